@@ -1,0 +1,45 @@
+"""Exceptions raised by wheelrail.
+
+Every error the package raises on purpose derives from :class:`WheelRailError`, so that callers (and the
+command-line interface) can tell a modelling or input problem from a programming error. The CLI prints the
+message of a :class:`WheelRailError` as one line and exits with a non-zero status.
+"""
+
+from __future__ import annotations
+
+__all__ = ["WheelRailError", "InputError", "NoContactError", "ConvergenceError", "ProfileFormatError"]
+
+
+class WheelRailError(Exception):
+    """Base class of all errors raised on purpose by wheelrail."""
+
+
+class InputError(WheelRailError, ValueError):
+    """An input value is outside its allowed range, of the wrong kind, or not a known name."""
+
+
+class ProfileFormatError(InputError):
+    """A profile file is empty, malformed or not ordered along the profile.
+
+    The message names the file and, where it applies, the line.
+    """
+
+
+class NoContactError(WheelRailError):
+    """Wheel and rail do not touch (for the given lateral shift, approach or load)."""
+
+
+class ConvergenceError(WheelRailError):
+    """An iterative solver did not converge.
+
+    Parameters
+    ----------
+    message : str
+        What did not converge.
+    residuals : sequence of float, optional
+        The residual history, newest last.
+    """
+
+    def __init__(self, message: str, residuals=None):
+        super().__init__(message)
+        self.residuals = list(residuals) if residuals is not None else []

@@ -1,0 +1,291 @@
+"""Wheelset–track geometry: place a wheel over its rail and find the undeformed separation.
+
+The right wheel of a wheelset is placed over the right rail in track coordinates (y lateral, positive towards
+the field side, origin at the track centre line; z vertical, positive downwards, z = 0 at the top of the rail).
+
+* The rail's gauge point — the point on its gauge side at ``gauge_height`` below its top — is put at
+  y = gauge/2. A rail not stored canted is first rotated by the cant (1:40 inclines its top towards the track
+  centre).
+* The wheel's flange back is put at y = flange_back_distance/2 + Δy. The wheel's nominal rolling radius holds
+  at the tread datum, ``datum_offset`` (70 mm, EN 13715) from the flange back towards the field side.
+* The wheel is lowered until it touches the rail (the rigid-body approach is then zero). The first point of
+  contact gives the contact angle (rail slope there), the rolling radius and the contact plane; the
+  separation f(s) of the two surfaces is measured normal to that plane, s along it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from wheelrail.errors import InputError, NoContactError
+from wheelrail.profiles import Profile, load_profile
+from wheelrail.profiles.io import envelope
+
+__all__ = ["TrackGeometry", "ContactGeometry", "place_wheel_on_rail", "DEFAULT_WHEEL", "DEFAULT_RAIL"]
+
+DEFAULT_WHEEL = "S1002"
+DEFAULT_RAIL = "UIC60"
+
+
+def _finite(name, value, lo=-math.inf, hi=math.inf, unit=""):
+    if not isinstance(value, (int, float)) or not math.isfinite(value) or not (lo <= value <= hi):
+        raise InputError(
+            f"{name}={value!r} is not allowed: must be a finite number in [{lo:g}, {hi:g}] {unit}".rstrip()
+        )
+
+
+@dataclass(frozen=True)
+class TrackGeometry:
+    """Standard wheelset and track parameters.
+
+    Parameters
+    ----------
+    gauge : float
+        Track gauge, measured between the rails' gauge faces at ``gauge_height``. [m]
+    gauge_height : float
+        Depth below the top of the rail at which the gauge is measured. [m]
+    cant : float or None
+        Rail inclination as a slope (1/40 = 1:40); ``None``: 1:40 unless the rail profile is stored canted,
+        then 0. [-]
+    flange_back_distance : float
+        Distance between the two wheels' flange backs. [m]
+    flange_back : float or None
+        Flange-back position in the wheel profile's coordinates; ``None``: the built-in profile's value, or
+        −70 mm (S1002 convention) for files. [m]
+    nominal_radius : float
+        Wheel rolling radius at the tread datum. [m]
+    datum_offset : float
+        Distance of the tread datum from the flange back. [m]
+    """
+
+    gauge: float = 1.435
+    gauge_height: float = 0.014
+    cant: float | None = None
+    flange_back_distance: float = 1.360
+    flange_back: float | None = None
+    nominal_radius: float = 0.46
+    datum_offset: float = 0.070
+
+    def __post_init__(self):
+        _finite("gauge", self.gauge, 0.5, 2.5, "m")
+        _finite("gauge_height", self.gauge_height, 0.0, 0.03, "m")
+        if self.cant is not None:
+            _finite("cant", self.cant, -0.2, 0.2)
+        _finite("flange_back_distance", self.flange_back_distance, 0.5, 2.5, "m")
+        if self.flange_back is not None:
+            _finite("flange_back", self.flange_back, -0.3, 0.3, "m")
+        _finite("nominal_radius", self.nominal_radius, 0.1, 1.5, "m")
+        _finite("datum_offset", self.datum_offset, 0.0, 0.2, "m")
+
+
+@dataclass(frozen=True, eq=False)
+class ContactGeometry:
+    """Wheel over rail in track and contact-plane coordinates (all SI).
+
+    Attributes
+    ----------
+    y_track : ndarray
+        Common lateral grid in track coordinates. [m]
+    z_rail, z_wheel : ndarray
+        Placed rail and wheel surfaces on ``y_track`` (z down, wheel touching the rail). [m]
+    y_contact, z_contact : float
+        Point of first contact in track coordinates. [m]
+    contact_angle : float
+        Angle of the contact plane against the track plane (positive: normal tilted towards the track
+        centre, as on a flange). [rad]
+    rolling_radius : float
+        Wheel radius at the contact point. [m]
+    s : ndarray
+        Lateral coordinate in the contact plane, uniform, s = 0 at the contact point. [m]
+    separation : ndarray
+        Undeformed distance f(s) of the surfaces, normal to the contact plane, f(0) = 0. [m]
+    rail_height : ndarray
+        Rail surface along s, normal coordinate in the contact plane (positive into the rail). [m]
+    dy : float
+        Lateral shift of the wheelset. [m]
+    wheel, rail : Profile
+    """
+
+    y_track: np.ndarray
+    z_rail: np.ndarray
+    z_wheel: np.ndarray
+    y_contact: float
+    z_contact: float
+    contact_angle: float
+    rolling_radius: float
+    s: np.ndarray
+    separation: np.ndarray
+    rail_height: np.ndarray
+    dy: float
+    roll: float
+    wheel: Profile
+    rail: Profile
+    track: TrackGeometry
+
+    @cached_property
+    def rail_slope(self) -> np.ndarray:
+        """Slope dn/ds of the rail surface in the contact plane (0 at the contact point). [-]"""
+        return np.gradient(self.rail_height, self.s)
+
+    @property
+    def spacing(self) -> float:
+        """Grid spacing of ``s``. [m]"""
+        return float(self.s[1] - self.s[0])
+
+
+def _rotate(y, z, theta):
+    """Rotate points so that the line z = 0 becomes the line of slope dz/dy = −tan θ (z down)."""
+    c, s = math.cos(theta), math.sin(theta)
+    return y * c + z * s, -y * s + z * c
+
+
+def place_rail(rail: Profile, track: TrackGeometry, spacing: float):
+    """Rail surface in track coordinates (canted, gauge point at gauge/2, top at z = 0)."""
+    cant = track.cant if track.cant is not None else (0.0 if rail.canted else 1.0 / 40.0)
+    y, z = rail.y, rail.z
+    if cant:
+        itop = int(np.argmin(z))
+        y, z = _rotate(y - y[itop], z - z[itop], math.atan(cant))
+    yg, zg = envelope(y, z, spacing, upper=True)
+    itop = int(np.argmin(zg))
+    ztop = zg[itop]
+    # gauge point: first point from the top towards the gauge side (negative y) below gauge_height
+    side = zg[: itop + 1][::-1] - ztop
+    k = np.flatnonzero(side >= track.gauge_height)
+    if k.size:
+        j = itop - int(k[0])  # grid index at/below the gauge height
+        # linear interpolation between j and j+1
+        z0, z1 = zg[j] - ztop, zg[j + 1] - ztop
+        t = (track.gauge_height - z0) / (z1 - z0) if z1 != z0 else 0.0
+        y_gauge = yg[j] + t * (yg[j + 1] - yg[j])
+    else:
+        # the profile may stop above the gauge height (e.g. a vertical gauge face cut off): use its end
+        y_gauge = float(rail.y.min() if not cant else y.min())
+    shift = 0.5 * track.gauge - y_gauge
+    return y + shift, z - ztop, cant
+
+
+def place_wheel_on_rail(
+    wheel=DEFAULT_WHEEL,
+    rail=DEFAULT_RAIL,
+    dy: float = 0.0,
+    roll: float = 0.0,
+    track: TrackGeometry | None = None,
+    spacing: float = 2e-5,
+    window: float = 0.04,
+    smooth: float | None = None,
+) -> ContactGeometry:
+    """Place a wheel over its rail and find the contact point and the undeformed separation.
+
+    Parameters
+    ----------
+    wheel, rail : str, Path or Profile
+        Built-in names, files or profiles.
+    dy : float
+        Lateral shift of the wheelset towards the field side of this (right) rail. [m]
+    roll : float
+        Roll of the wheel relative to the rail, positive lifting the field side of the wheel. [rad]
+    track : TrackGeometry, optional
+        Gauge, cant, flange-back distance, nominal radius.
+    spacing : float
+        Lateral grid spacing. [m]
+    window : float
+        Half width of the contact-plane window around the contact point. [m]
+    smooth : float, optional
+        Smoothing of both surfaces (see :meth:`Profile.surface`). [m³]
+
+    Returns
+    -------
+    ContactGeometry
+
+    Raises
+    ------
+    NoContactError
+        The profiles do not overlap laterally, or the closest approach lies at the end of the overlap (the
+        wheel is off the rail).
+    """
+    track = track or TrackGeometry()
+    _finite("dy", dy, -0.1, 0.1, "m")
+    _finite("roll", roll, -0.1, 0.1, "rad")
+    wheel = load_profile(wheel, kind="wheel")
+    rail = load_profile(rail, kind="rail")
+    yr, zr, _ = place_rail(rail, track, spacing)
+    fb = (
+        track.flange_back
+        if track.flange_back is not None
+        else (wheel.flange_back if wheel.flange_back is not None else -0.070)
+    )
+    y_datum = fb + track.datum_offset
+    z_datum = float(np.interp(y_datum, wheel.y, wheel.z))
+    yw = wheel.y - y_datum
+    zw = wheel.z - z_datum
+    if roll:
+        yw, zw = _rotate(yw, zw, -roll)
+    yw = yw + 0.5 * track.flange_back_distance + track.datum_offset + dy
+    lo, hi = max(yr.min(), yw.min()), min(yr.max(), yw.max())
+    if hi - lo < 10 * spacing:
+        raise NoContactError(
+            f"wheel and rail do not overlap laterally at dy={dy * 1e3:g} mm (rail spans {yr.min() * 1e3:.1f}"
+            f"..{yr.max() * 1e3:.1f} mm, wheel {yw.min() * 1e3:.1f}..{yw.max() * 1e3:.1f} mm in track y)"
+        )
+    yg, zrg = envelope(yr, zr, spacing, upper=True, y_range=(lo, hi))
+    _, zwg = envelope(yw, zw, spacing, upper=False, y_range=(lo, hi))
+    if smooth:
+        from scipy.interpolate import make_smoothing_spline
+
+        zrg = make_smoothing_spline(yg, zrg, lam=smooth)(yg)
+        zwg = make_smoothing_spline(yg, zwg, lam=smooth)(yg)
+    gap = zrg - zwg
+    ic = int(np.argmin(gap))
+    min_gap = float(gap[ic])
+    edge = 0.5e-3
+    if yg[ic] - lo < edge or hi - yg[ic] < edge:
+        raise NoContactError(
+            f"wheel and rail do not touch at dy={dy * 1e3:g} mm: the closest approach lies at the end of the "
+            f"profiles' overlap (y={yg[ic] * 1e3:.2f} mm, vertical gap {min_gap * 1e3:.3f} mm relative to "
+            f"the nominal wheel height); the wheel is off the rail"
+        )
+    zwg = zwg + min_gap  # lower the wheel onto the rail
+    # contact angle from the rail slope (central difference over ±0.1 mm)
+    k = max(1, int(round(1e-4 / spacing)))
+    i0, i1 = max(ic - k, 0), min(ic + k, len(yg) - 1)
+    slope = (zrg[i1] - zrg[i0]) / (yg[i1] - yg[i0])
+    gamma = -math.atan(slope)
+    yc, zc = float(yg[ic]), float(zrg[ic])
+    # rolling radius: nominal radius plus the wheel's z at the contact point (z down)
+    y_w_local = yc - (0.5 * track.flange_back_distance + track.datum_offset + dy) + y_datum
+    r_contact = track.nominal_radius + float(np.interp(y_w_local, wheel.y, wheel.z)) - z_datum
+    # contact plane: rotate both surfaces about the contact point so that the tangent is horizontal
+    sel = np.abs(yg - yc) <= window * 1.5 + 10 * spacing
+    sr, nr = _rotate(yg[sel] - yc, zrg[sel] - zc, -gamma)
+    sw, nw = _rotate(yg[sel] - yc, zwg[sel] - zc, -gamma)
+    s_lo, s_hi = max(sr.min(), sw.min(), -window), min(sr.max(), sw.max(), window)
+    n_lo, n_hi = int(math.ceil(s_lo / spacing)), int(math.floor(s_hi / spacing))
+    s = spacing * np.arange(n_lo, n_hi + 1)
+    _, fr = envelope(sr, nr, spacing, upper=True, y_range=(s[0], s[-1]))
+    _, fw = envelope(sw, nw, spacing, upper=False, y_range=(s[0], s[-1]))
+    f = fr - fw
+    j = int(np.argmin(f))
+    s = s - s[j]
+    f = f - f[j]
+    return ContactGeometry(
+        y_track=yg,
+        z_rail=zrg,
+        z_wheel=zwg,
+        y_contact=yc,
+        z_contact=zc,
+        contact_angle=gamma,
+        rolling_radius=r_contact,
+        s=s,
+        separation=f,
+        rail_height=fr,
+        dy=float(dy),
+        roll=float(roll),
+        wheel=wheel,
+        rail=rail,
+        track=track,
+    )

@@ -1,0 +1,114 @@
+"""Parsing of quantities with units at the command-line boundary (the package itself works in SI)."""
+
+from __future__ import annotations
+
+import math
+import re
+
+from wheelrail.errors import InputError
+
+__all__ = ["parse_load", "parse_range", "STANDARD_GRAVITY_RAIL", "axle_load_to_wheel_load"]
+
+#: gravitational acceleration used to turn tonnes into newtons (the reference paper: 14 t → 68.67 kN per wheel)
+STANDARD_GRAVITY_RAIL = 9.81
+
+_LOAD = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|nan|inf|-inf)\s*([a-zA-Z\-]*)\s*$")
+
+
+def axle_load_to_wheel_load(axle_tonnes: float) -> float:
+    """Static wheel load of an axle load in tonnes: m·g/2 with g = 9.81 m/s². [N]"""
+    return axle_tonnes * 1000.0 * STANDARD_GRAVITY_RAIL / 2.0
+
+
+def parse_load(text) -> float:
+    """A wheel load from text: ``68670`` (N), ``68.67kN``, ``0.06867MN``, ``7t`` (wheel mass), ``14t-axle``.
+
+    Returns
+    -------
+    float
+        Wheel load. [N]
+
+    Raises
+    ------
+    InputError
+        Unparseable, non-finite, zero or negative.
+    """
+    if isinstance(text, (int, float)):
+        value, unit = float(text), ""
+    else:
+        m = _LOAD.match(str(text))
+        if not m:
+            raise InputError(f"load {text!r} is not understood: give e.g. 68670, 68.67kN or 14t-axle")
+        value, unit = float(m.group(1)), m.group(2).lower()
+    factors = {
+        "": 1.0,
+        "n": 1.0,
+        "kn": 1e3,
+        "mn": 1e6,
+        "t": 1000.0 * STANDARD_GRAVITY_RAIL,
+        "t-axle": 500.0 * STANDARD_GRAVITY_RAIL,
+        "t-wheel": 1000.0 * STANDARD_GRAVITY_RAIL,
+    }
+    if unit not in factors:
+        raise InputError(f"load unit {unit!r} is not known: use N, kN, MN, t (per wheel) or t-axle")
+    load = value * factors[unit]
+    if not math.isfinite(load) or load <= 0:
+        raise InputError(f"load {text!r} is not allowed: must be a finite positive force (e.g. 68.67kN)")
+    return load
+
+
+def parse_range(text: str, name: str = "range") -> list[float]:
+    """``start:stop:step`` (inclusive of stop within half a step) or a comma list → list of floats."""
+    s = str(text).strip()
+    try:
+        if ":" in s:
+            parts = [float(p) for p in s.split(":")]
+            if len(parts) != 3:
+                raise ValueError
+            a, b, st = parts
+            if not (st > 0 and b >= a):
+                raise InputError(f"{name} {text!r}: need start:stop:step with stop ≥ start and step > 0")
+            n = int(math.floor((b - a) / st + 0.5)) + 1
+            if n > 100000:
+                raise InputError(f"{name} {text!r} has {n} points; at most 100000 are allowed")
+            vals = [a + i * st for i in range(n)]
+        else:
+            vals = [float(p) for p in s.split(",") if p.strip()]
+    except ValueError:
+        raise InputError(f"{name} {text!r} is not understood: give start:stop:step or a comma list") from None
+    if not vals or not all(math.isfinite(v) for v in vals):
+        raise InputError(f"{name} {text!r} must contain finite numbers")
+    return vals
+
+
+_LEN = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|nan|inf)\s*(mm|m|um|µm)?\s*$", re.I)
+
+
+def parse_length(text, default_unit: str = "mm", name: str = "length") -> float:
+    """A length from text with an optional unit (``460``, ``460mm``, ``0.46m``, ``inf``). [m]"""
+    if isinstance(text, (int, float)):
+        value, unit = float(text), default_unit
+    else:
+        m = _LEN.match(str(text))
+        if not m:
+            raise InputError(f"{name} {text!r} is not understood: give a number with optional unit mm or m")
+        value, unit = float(m.group(1)), (m.group(2) or default_unit).lower()
+    if math.isnan(value):
+        raise InputError(f"{name} {text!r} is not a number")
+    return value * {"mm": 1e-3, "m": 1.0, "um": 1e-6, "µm": 1e-6}[unit]
+
+
+def parse_slope(text, name: str = "cant") -> float:
+    """A slope: ``1:40``, ``1/40``, ``0.025`` or ``0``. [-]"""
+    s = str(text).strip()
+    try:
+        if ":" in s or "/" in s:
+            num, den = re.split(r"[:/]", s)
+            value = float(num) / float(den)
+        else:
+            value = float(s)
+    except (ValueError, ZeroDivisionError):
+        raise InputError(f"{name} {text!r} is not understood: give e.g. 1:40, 0.025 or 0") from None
+    if not math.isfinite(value):
+        raise InputError(f"{name} {text!r} must be finite")
+    return value
