@@ -3,14 +3,12 @@ from pathlib import Path
 
 import pytest
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-REFERENCE = SHARED / "reference" / "contact"
+REFERENCE = Path(__file__).resolve().parent / "data" / "contact"
 
 
 @pytest.fixture(scope="session")
 def reference_dir():
-    if not REFERENCE.is_dir():
-        pytest.skip(f"outside reference data not found at {REFERENCE}")
+    """CONTACT reference results shipped with the tests (see tests/data/contact/README.md)."""
     return REFERENCE
 
 
