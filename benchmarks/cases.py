@@ -29,9 +29,59 @@ def _normal_cases():
     ]
 
 
+def _tangential_cases():
+    from wheelrail.normal import solve_contact
+    from wheelrail.parameters import ParameterSet
+    from wheelrail.tangential.curves import ellipse_contact
+    from wheelrail.tangential.ecf import ECFOptions, ecf
+    from wheelrail.tangential.fastsim import fastsim
+
+    nc = solve_contact(68670.0)
+    patch = nc.main
+    g = patch.grid(100, 25)
+    law = ParameterSet("wet").law()
+    L = patch.flexibilities.L1
+    v0 = 300 / 3.6
+    numpy_opts = ECFOptions(engine="numpy")
+    hz = ellipse_contact(6.304e-3, 12.607e-3, 106.7e3).main
+    gf = hz.grid(48, 44)
+    fl = hz.flexibilities
+    return [
+        ("ECF + temperature, 100x25, xi = 4 % (numba)", lambda: ecf(g, L, law, v0, v0 * 0.96), 200, "aim <= 1 ms"),
+        (
+            "ECF + temperature, 100x25, xi = 4 % (numpy ref)",
+            lambda: ecf(g, L, law, v0, v0 * 0.96, options=numpy_opts),
+            3,
+            "",
+        ),
+        ("ECF + temperature, 100x25, xi = 30 % (numba)", lambda: ecf(g, L, law, v0, v0 * 0.70), 200, ""),
+        (
+            "FASTSIM 48x44, xi = 0.2 % (numba)",
+            lambda: fastsim(gf, fl, creepage=0.002, mu=0.33),
+            500,
+            "aim <= 0.25 ms; compiled Fortran ~0.5 ms",
+        ),
+        (
+            "FASTSIM 48x44, xi = 0.2 % (numpy ref)",
+            lambda: fastsim(gf, fl, creepage=0.002, mu=0.33, engine="numpy"),
+            20,
+            "",
+        ),
+    ]
+
+
 def all_cases():
     yield from _normal_cases()
+    yield from _tangential_cases()
 
 
 def ratios():
-    return []
+    out = []
+    pairs = [
+        ("ECF + temperature, 100x25, xi = 4 % (numpy ref)", "ECF + temperature, 100x25, xi = 4 % (numba)"),
+        ("FASTSIM 48x44, xi = 0.2 % (numpy ref)", "FASTSIM 48x44, xi = 0.2 % (numba)"),
+    ]
+    for slow, fast in pairs:
+        if slow in RESULTS and fast in RESULTS:
+            out.append(f"ratio numpy/numba: {RESULTS[slow] / RESULTS[fast]:8.1f}   ({fast.split(',')[0]})")
+    return out

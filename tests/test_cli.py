@@ -91,3 +91,74 @@ def test_malformed_profile_file(capsys, tmp_path):
     err = capsys.readouterr().err
     assert code == 2
     assert "w.txt:2" in err and len(err.strip().splitlines()) == 1
+
+
+def test_curve_json_has_the_documented_arrays(capsys, tmp_path):
+    csvf, png = tmp_path / "c.csv", tmp_path / "c.png"
+    code, out, err = run(
+        capsys,
+        "curve",
+        "--model",
+        "ecf",
+        "--params",
+        "wet",
+        "--speed",
+        "300",
+        "--creepage",
+        "0:8:0.5",
+        "--json",
+        "--out",
+        str(csvf),
+        "--plot",
+        str(png),
+    )
+    assert code == 0
+    d = json.loads(out)
+    for key in ("creepage", "mu", "Fx_N", "T_max_C", "tau_max_MPa", "converged"):
+        assert len(d[key]) == 17
+    assert d["creepage"][-1] == pytest.approx(8.0)
+    assert max(d["mu"]) == pytest.approx(0.07, abs=0.005)  # the second peak of the wet set
+    assert csvf.read_text().splitlines()[0].startswith("creepage_pct,mu,Fx_N,T_max_C")
+    assert png.stat().st_size > 10_000
+
+
+def test_curve_fastsim_on_explicit_ellipse(capsys):
+    code, out, _ = run(
+        capsys,
+        "curve",
+        "--model",
+        "fastsim",
+        "--semi-axes",
+        "6.304,12.607",
+        "--mu",
+        "0.33",
+        "--creepage",
+        "5",
+        "--json",
+    )
+    assert code == 0
+    assert json.loads(out)["mu"][0] == pytest.approx(0.33, rel=1e-9)  # full sliding at 5 %
+
+
+def test_curve_nonconvergence_is_reported(capsys):
+    code, out, err = run(capsys, "curve", "--creepage", "10", "--max-iterations", "1", "--json")
+    assert code == 0
+    assert json.loads(out)["converged"] == [False]
+    assert "did not converge" in err
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["curve", "--creepage", "0:100:10"], "creepage"),
+        (["curve", "--creepage=-1"], "creepage"),
+        (["curve", "--params", "damp"], "parameter set"),
+        (["curve", "--speed=-300"], "speed"),
+        (["curve", "--semi-axes", "6"], "semi-axes"),
+    ],
+)
+def test_curve_bad_input(capsys, argv, needle):
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err

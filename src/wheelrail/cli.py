@@ -158,6 +158,113 @@ def _print_contact(s, nc):
             )
 
 
+def _contact_for(args, load):
+    """Normal contact from the profile options or from explicit semi-axes."""
+    from wheelrail.normal import solve_contact
+    from wheelrail.tangential.curves import ellipse_contact
+
+    if args.semi_axes:
+        try:
+            a, b = (float(v) * 1e-3 for v in args.semi_axes.split(","))
+        except ValueError:
+            raise WheelRailError(f"--semi-axes {args.semi_axes!r}: give a,b in mm, e.g. 6.304,12.607") from None
+        return ellipse_contact(a, b, load)
+    return solve_contact(
+        load,
+        args.wheel,
+        args.rail,
+        dy=args.dy * 1e-3,
+        method=args.method,
+        roll=args.roll * 1e-3,
+        track=_track(args),
+        smooth=args.smooth,
+    )
+
+
+def _progress(label):
+    if not sys.stderr.isatty():
+        return None
+
+    def cb(i, n):
+        w = 30
+        k = int(w * i / n)
+        sys.stderr.write(f"\r{label} [{'#' * k}{'.' * (w - k)}] {i}/{n}")
+        if i == n:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return cb
+
+
+def _cmd_curve(args):
+    from wheelrail.tangential.curves import creep_curve
+    from wheelrail.units import parse_load, parse_range
+
+    load = parse_load(args.load)
+    xi_pct = parse_range(args.creepage, "creepage")
+    if min(xi_pct) < 0 or max(xi_pct) >= 100:
+        raise WheelRailError(f"creepage {args.creepage!r} %: values must lie in [0, 100) %")
+    if not args.speed > 0:
+        raise WheelRailError(f"speed {args.speed!r} km/h must be positive")
+    for path in (args.out, args.plot):
+        if path:
+            _writable(path)
+    falling = None
+    if args.falling:
+        try:
+            falling = tuple(float(v) for v in args.falling.split(","))
+            if len(falling) != 2:
+                raise ValueError
+        except ValueError:
+            raise WheelRailError(f"--falling {args.falling!r}: give A,B (e.g. 0.4,0.6 with B in s/m)") from None
+    contact = _contact_for(args, load)
+    options = None
+    if args.max_iterations is not None:
+        from dataclasses import replace
+
+        from wheelrail.parameters import ParameterSet
+        from wheelrail.tangential.ecf import ECFOptions
+
+        base = ECFOptions(**ParameterSet(args.params or "wet", "ecf").options) if args.model == "ecf" else None
+        options = replace(base, max_iterations=args.max_iterations) if base else None
+    curve = creep_curve(
+        args.model,
+        [x / 100 for x in xi_pct],
+        args.speed / 3.6,
+        contact=contact,
+        params=args.params,
+        start_temperature=args.temperature,
+        nx=args.nx,
+        ny=args.ny,
+        mu=args.mu,
+        falling=falling,
+        options=options,
+        progress=_progress("curve"),
+    )
+    if args.out:
+        curve.to_csv(args.out)
+    if args.plot:
+        from wheelrail.plotting.curves import plot_creep_curve
+
+        plot_creep_curve(curve, args.plot)
+    n_bad = int((~curve.converged).sum())
+    if n_bad:
+        print(
+            f"wheelrail: warning: the ECF temperature iteration did not converge at {n_bad} of "
+            f"{len(curve.creepage)} creepages (see 'converged')",
+            file=sys.stderr,
+        )
+    if args.json:
+        print(json.dumps(curve.to_dict()))
+    else:
+        i = int(curve.mu.argmax())
+        print(
+            f"{curve.model} creep curve, {len(curve.creepage)} points, {args.speed:g} km/h, "
+            f"load {load / 1e3:.2f} kN: max mu {curve.mu[i]:.4f} at {curve.creepage[i] * 100:.2f} %"
+        )
+    return 0
+
+
 def _cmd_profiles(args):
     from wheelrail.profiles import builtin_profiles
 
@@ -188,6 +295,42 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", default=None, help="write a figure of profiles, patch and pressure (PNG/PDF)")
     p.set_defaults(func=_cmd_contact)
 
+    p = sub.add_parser("curve", help="steady creep curve of FASTSIM, Polach or ECF")
+    p.add_argument("--model", choices=["ecf", "fastsim", "polach"], default="ecf", help="tangential model")
+    p.add_argument(
+        "--params", default=None, help="parameter set (ecf: wet, wet-isothermal, dry; polach: wet, dry); default wet"
+    )
+    p.add_argument("--speed", type=_num("speed"), default=300.0, help="vehicle speed [km/h] (default 300)")
+    p.add_argument("--load", default="14t-axle", help="wheel load: N, kN, t or t-axle (default 14t-axle)")
+    p.add_argument("--creepage", default="0:30:0.1", help="creepages [%%]: start:stop:step or a comma list")
+    p.add_argument(
+        "--temperature",
+        type=_num("temperature"),
+        default=25.0,
+        help="temperature of the surfaces entering the contact [°C] (default 25)",
+    )
+    p.add_argument("--mu", type=_num("mu"), default=0.3, help="FASTSIM friction coefficient (mu0 with --falling)")
+    p.add_argument("--falling", default=None, help="FASTSIM falling friction A,B (B in s/m), Polach's form")
+    p.add_argument("--method", choices=["hertz", "kp", "kpec"], default="kp", help="normal-contact method")
+    p.add_argument("--semi-axes", default=None, help="explicit Hertz ellipse a,b [mm] instead of profiles")
+    _add_profile_options(p)
+    p.add_argument("--nx", type=_int("nx", 2, 2000), default=100, help="cells per strip (default 100)")
+    p.add_argument("--ny", type=_int("ny", 1, 500), default=25, help="strips (default 25)")
+    p.add_argument(
+        "--max-iterations",
+        type=_int("max-iterations", 1, 10000),
+        default=None,
+        help="ECF temperature iteration cap per cell",
+    )
+    p.add_argument("--out", default=None, help="write the curve as CSV")
+    p.add_argument("--plot", default=None, help="write a figure (PNG/PDF)")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print JSON arrays: creepage [%%], mu, Fx_N, T_max_C, tau_max_MPa, converged",
+    )
+    p.set_defaults(func=_cmd_curve)
+
     p = sub.add_parser("profiles", help="list the built-in profiles")
     p.set_defaults(func=_cmd_profiles)
     return parser
@@ -206,6 +349,11 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("wheelrail: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into a command that stopped reading (e.g. head)
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

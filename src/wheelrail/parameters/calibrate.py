@@ -1,0 +1,172 @@
+"""Calibrate ECF parameter sets (scipy.optimize) and print them as TOML.
+
+Usage::
+
+    python -m wheelrail.parameters.calibrate wet   # refit the wet set to the paper's Fig. 8 features
+    python -m wheelrail.parameters.calibrate dry   # refit the dry set to typical dry-rail creep curves
+
+The wet target is the reference paper's Fig. 8 at 300 km/h, 14 t axle load, 25 °C, KP patch on S1002/UIC60
+(Δy = 0), 100 × 25 grid: first peak A μ ≈ 0.04 at ξ ≈ 0.6 %, dip B ≈ 0.035 near 2 %, second peak C ≈ 0.07 near
+4 %, μ ≈ 0.03 at 30 % (D). The paper's constants were not published with it, so the set is a calibration.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+import numpy as np
+
+WET_TARGET = {"A": (0.006, 0.040), "B": (0.02, 0.035), "C": (0.04, 0.070), "D": (0.30, 0.030)}
+#: dry target at 100 km/h (typical dry-rail creep curves, spec ecf §13.2: peak μ 0.3–0.45 at ξ 0.5–3 %, falling
+#: with creepage, faster at higher speed): peak 0.36 at 2 %, 0.30 at 10 %
+DRY_TARGET = {"peak": (0.02, 0.36), "at10": (0.10, 0.30)}
+DRY_XI = np.array([0.1, 0.2, 0.3, 0.5, 0.7, 1, 1.25, 1.5, 1.75, 2, 2.5, 3, 4, 5, 7, 10]) / 100
+DRY_KEYS = ("a1", "r2", "theta", "Le", "Lp")
+WET_XI = np.concatenate([np.arange(0.1, 1.01, 0.1), np.arange(1.2, 6.01, 0.2), [7, 8, 10, 12, 15, 20, 25, 30]]) / 100
+
+#: fitted variables (log-transformed); a2 = a1 (1 + r2) keeps τc2 > τc1
+WET_KEYS = (
+    "a1_wet",
+    "r2_wet",
+    "a1_dry",
+    "r2_dry",
+    "theta_wet",
+    "theta_dry",
+    "T_transition",
+    "dT_transition",
+    "Le",
+    "Lp",
+)
+
+
+def wet_features(curve_xi, curve_mu):
+    """A, B, C as (ξ, μ) and D = μ at the largest creepage; missing points are None."""
+    from wheelrail.features import loading_points
+
+    pts = loading_points(curve_xi, curve_mu)
+    out = {k: (None if i is None else (float(curve_xi[i]), float(curve_mu[i]))) for k, i in pts.items()}
+    out["D"] = (float(curve_xi[-1]), float(curve_mu[-1]))
+    return out
+
+
+def coefficients_from_fit(fit: dict) -> dict:
+    """Law coefficients from the fitted variables (a2 = a1 (1 + r2))."""
+    c = {k: v for k, v in fit.items() if not k.startswith("r2_")}
+    c["a2_wet"] = fit["a1_wet"] * (1 + fit["r2_wet"])
+    c["a2_dry"] = fit["a1_dry"] * (1 + fit["r2_dry"])
+    c.setdefault("T_ref", 25.0)
+    return c
+
+
+def _law(coeffs):
+    from wheelrail.parameters.laws import ThirdBodyLaw
+
+    return ThirdBodyLaw("transition", coefficients_from_fit(coeffs) if "r2_wet" in coeffs else dict(coeffs))
+
+
+def wet_objective(x, contact, speed, verbose=False):
+    from wheelrail.tangential.curves import creep_curve
+
+    coeffs = dict(zip(WET_KEYS, np.exp(x)))
+    cur = creep_curve("ecf", WET_XI, speed, contact=contact, law=_law(coeffs))
+    f = wet_features(cur.creepage, cur.mu)
+    err = 0.0
+    for key, (xt, mt) in WET_TARGET.items():
+        pt = f.get(key)
+        if pt is None:
+            err += 10.0
+            continue
+        err += ((pt[1] - mt) / 0.002) ** 2 + (math.log(pt[0] / xt) / 0.15) ** 2 * (key != "D")
+    if verbose:
+        print(err, {k: v for k, v in f.items()}, file=sys.stderr)
+    return err
+
+
+def calibrate_wet(start=None, maxiter=600):
+    """Nelder–Mead fit of the ``transition`` law to :data:`WET_TARGET`; returns (coefficients, result)."""
+    from scipy.optimize import minimize
+
+    from wheelrail.normal import solve_contact
+
+    contact = solve_contact(68670.0)
+    x0 = (
+        np.log([start[k] for k in WET_KEYS])
+        if start
+        else np.log([0.0457, 0.045, 0.1017, 0.697, 17.2, 58.6, 38.5, 1.55, 0.81, 2.71])
+    )
+    res = minimize(
+        wet_objective,
+        x0,
+        args=(contact, 300 / 3.6),
+        method="Nelder-Mead",
+        options={"maxiter": maxiter, "xatol": 1e-4, "fatol": 1e-3},
+    )
+    return coefficients_from_fit(dict(zip(WET_KEYS, np.exp(res.x)))), res
+
+
+def dry_coefficients(fit: dict) -> dict:
+    """One layer (wet and dry branches equal) with exponential thermal softening."""
+    a1, a2 = fit["a1"], fit["a1"] * (1 + fit["r2"])
+    return {
+        "a1_wet": a1,
+        "a2_wet": a2,
+        "a1_dry": a1,
+        "a2_dry": a2,
+        "theta_wet": fit["theta"],
+        "theta_dry": fit["theta"],
+        "T_transition": 100.0,
+        "dT_transition": 10.0,
+        "T_ref": 25.0,
+        "Le": fit["Le"],
+        "Lp": fit["Lp"],
+    }
+
+
+def dry_objective(x, contact, speed):
+    from wheelrail.parameters.laws import ThirdBodyLaw
+    from wheelrail.tangential.curves import creep_curve
+
+    law = ThirdBodyLaw("transition", dry_coefficients(dict(zip(DRY_KEYS, np.exp(x)))))
+    cur = creep_curve("ecf", DRY_XI, speed, contact=contact, law=law)
+    i = int(np.argmax(cur.mu))
+    (xp, mp), (_, m10) = DRY_TARGET["peak"], DRY_TARGET["at10"]
+    return (
+        ((cur.mu[i] - mp) / 0.005) ** 2
+        + (math.log(cur.creepage[i] / xp) / 0.2) ** 2
+        + ((cur.mu[-1] - m10) / 0.005) ** 2
+    )
+
+
+def calibrate_dry(maxiter=300):
+    from scipy.optimize import minimize
+
+    from wheelrail.normal import solve_contact
+
+    contact = solve_contact(68670.0)
+    x0 = np.log([0.30, 0.33, 600.0, 0.1, 0.5])
+    res = minimize(
+        dry_objective,
+        x0,
+        args=(contact, 100 / 3.6),
+        method="Nelder-Mead",
+        options={"maxiter": maxiter, "xatol": 1e-4, "fatol": 1e-3},
+    )
+    return dry_coefficients(dict(zip(DRY_KEYS, np.exp(res.x)))), res
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("set", choices=["wet", "dry"])
+    ap.add_argument("--maxiter", type=int, default=600)
+    args = ap.parse_args(argv)
+    coeffs, res = (calibrate_wet if args.set == "wet" else calibrate_dry)(maxiter=args.maxiter)
+    print(f"# objective {res.fun:.4g} after {res.nit} iterations")
+    print("[coefficients]")
+    for k, v in coeffs.items():
+        print(f"{k} = {v:.6g}")
+
+
+if __name__ == "__main__":
+    main()

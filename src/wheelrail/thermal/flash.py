@@ -1,0 +1,195 @@
+"""1-D flash temperature under a moving heat source (Péclet number ≫ 10).
+
+A surface point of a body that moves through the contact at speed v has been heated for the time s/v, s being
+its distance from the leading edge. Heat conducts only normal to the surface (semi-infinite body), so
+
+.. math::
+    T(t) = T_\\text{start}
+         + \\frac{1}{\\sqrt{\\pi\\lambda\\rho c}} \\int_{t_0}^{t} \\frac{q(t')}{\\sqrt{t-t'}}\\,dt'
+
+(reference paper Eqs. 18–19). Requiring the same surface temperature of wheel and rail at every s splits the
+frictional power q into q_w = α q and q_r = (1 − α) q with α = β_w√v_w / (β_w√v_w + β_r√v_r), β = √(λρc), and
+gives one kernel in the distance s:
+
+.. math:: \\Delta T(s) = \\frac{2}{\\sqrt{\\pi}(\\beta_w\\sqrt{v_w} + \\beta_r\\sqrt{v_r})}
+          \\sum_j q_j\\left[\\sqrt{s - s_{j-1}} - \\sqrt{s - s_j}\\right]
+
+for q piecewise constant on cells (s_{j−1}, s_j] (spec ecf §10.2–10.3).
+
+References
+----------
+.. [1] M. Ertz, K. Knothe, "A comparison of analytical and numerical methods for the calculation of temperatures
+   in wheel/rail contact", Wear 253 (2002) 498–508, doi:10.1016/S0043-1648(02)00068-5.
+.. [2] E. A. H. Vollebregt, CONTACT ``src/m_temperature.f90`` (same kernel; CONTACT weights a cell's own heat
+   with 2√(Δx/2)), GitHub eve70a/CONTACT commit d431cdb.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from wheelrail.errors import InputError
+from wheelrail.materials import STEEL, Material
+
+__all__ = ["heat_partition", "kernel_constant", "kernel_weights", "flash_temperature", "constant_flux_temperature"]
+
+
+def _speeds(wheel_speed, rail_speed):
+    vw = np.asarray(wheel_speed, float)
+    vr = np.asarray(rail_speed, float)
+    if np.any(vw <= 0) or np.any(vr <= 0) or not (np.all(np.isfinite(vw)) and np.all(np.isfinite(vr))):
+        raise InputError("wheel and rail surface speeds must be finite and positive [m/s]")
+    return vw, vr
+
+
+def heat_partition(wheel_speed, rail_speed, wheel: Material = STEEL, rail: Material = STEEL, mode: str = "speed"):
+    """Fraction α of the frictional power that flows into the wheel.
+
+    Parameters
+    ----------
+    wheel_speed : float or array_like
+        Circumferential speed of the wheel surface relative to the contact, v_w. [m/s]
+    rail_speed : float or array_like
+        Speed of the rail surface relative to the contact (vehicle speed), v_0. [m/s]
+    wheel, rail : Material
+    mode : {"speed", "effusivity", "half"}
+        ``"speed"`` (default): α = β_w√v_w/(β_w√v_w + β_r√v_0), equal surface temperatures (spec ecf §10.3,
+        the reference paper lists λ, κ, v_w and v_0 as the variables of its α); ``"effusivity"``: α = β_w/(β_w +
+        β_r), CONTACT's choice; ``"half"``: α = ½.
+
+    Returns
+    -------
+    float or ndarray
+        α. [-]
+
+    Examples
+    --------
+    >>> round(float(heat_partition(0.7 * 83.3, 83.3)), 3)
+    0.456
+    """
+    vw, vr = _speeds(wheel_speed, rail_speed)
+    bw, br = wheel.effusivity, rail.effusivity
+    if mode == "speed":
+        a = bw * np.sqrt(vw) / (bw * np.sqrt(vw) + br * np.sqrt(vr))
+    elif mode == "effusivity":
+        a = np.full(np.broadcast(vw, vr).shape, bw / (bw + br))
+    elif mode == "half":
+        a = np.full(np.broadcast(vw, vr).shape, 0.5)
+    else:
+        raise InputError(f"unknown heat-partition mode {mode!r}; valid: speed, effusivity, half")
+    return a[()] if np.ndim(a) == 0 else a
+
+
+def kernel_constant(
+    wheel_speed, rail_speed, wheel: Material = STEEL, rail: Material = STEEL, mode: str = "speed"
+) -> float:
+    """K such that ΔT = K Σ_j q_j [√(s − s_{j−1}) − √(s − s_j)]. [K m^(3/2) / W ... i.e. K/(W/m²·√m)]
+
+    Parameters
+    ----------
+    wheel_speed, rail_speed : float
+        Surface speeds v_w, v_0. [m/s]
+    wheel, rail : Material
+    mode : str
+        Heat partition, see :func:`heat_partition`.
+
+    Notes
+    -----
+    K = 2/(√π(β_w√v_w + β_r√v_0)) for the speed-dependent partition. For another partition α the wheel's
+    temperature is used: K = 2α/(√π β_w √v_w).
+    """
+    vw, vr = (float(v) for v in _speeds(wheel_speed, rail_speed))
+    if mode == "speed":
+        return 2.0 / (math.sqrt(math.pi) * (wheel.effusivity * math.sqrt(vw) + rail.effusivity * math.sqrt(vr)))
+    alpha = float(heat_partition(vw, vr, wheel, rail, mode))
+    return 2.0 * alpha / (math.sqrt(math.pi) * wheel.effusivity * math.sqrt(vw))
+
+
+def kernel_weights(n: int, dx: float, own_weight: float = 1.0) -> np.ndarray:
+    """Lower-triangular matrix W with ΔT_k = K Σ_i W[k, i] q_i at cell centres of a uniform strip.
+
+    Parameters
+    ----------
+    n : int
+        Cells along the strip, numbered from the leading edge. [-]
+    dx : float
+        Cell length. [m]
+    own_weight : float
+        Factor on a cell's own contribution √(Δx/2): 1 is the exact piecewise-constant kernel, 2 reproduces
+        CONTACT's weighting (spec ecf §13.1). [-]
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        W[k, i] = √Δx (√(k − i + ½) − √(k − i − ½)) for i < k, W[k, k] = own_weight·√(Δx/2). [√m]
+    """
+    k = np.arange(n)
+    d = k[:, None] - k[None, :]
+    with np.errstate(invalid="ignore"):
+        w = np.sqrt(dx) * (np.sqrt(np.maximum(d + 0.5, 0)) - np.sqrt(np.maximum(d - 0.5, 0)))
+    w = np.where(d > 0, w, 0.0)
+    w[k, k] = own_weight * math.sqrt(0.5 * dx)
+    return w
+
+
+def flash_temperature(
+    q,
+    dx,
+    wheel_speed,
+    rail_speed,
+    start_temperature=0.0,
+    wheel: Material = STEEL,
+    rail: Material = STEEL,
+    own_weight: float = 1.0,
+    mode: str = "speed",
+):
+    """Surface temperature at the cell centres of strips under a given frictional power density.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., n)
+        Frictional power density per cell, cells ordered from the leading edge. [W/m²]
+    dx : float or array_like, shape (...)
+        Cell length of each strip. [m]
+    wheel_speed, rail_speed : float
+        v_w, v_0. [m/s]
+    start_temperature : float
+        Temperature of the surfaces entering the contact. [°C]
+    own_weight : float
+        See :func:`kernel_weights`. [-]
+
+    Returns
+    -------
+    ndarray, shape like q
+        Temperature. [°C]
+
+    Examples
+    --------
+    Constant flux reproduces ΔT = K q √s at the last cell centre:
+
+    >>> import numpy as np
+    >>> T = flash_temperature(np.full(100, 1e8), 1e-4, 80.0, 80.0)
+    >>> K = kernel_constant(80.0, 80.0)
+    >>> bool(abs(T[-1] / (K * 1e8 * np.sqrt(99.5e-4)) - 1) < 1e-12)
+    True
+    """
+    q = np.asarray(q, float)
+    n = q.shape[-1]
+    K = kernel_constant(wheel_speed, rail_speed, wheel, rail, mode)
+    dx = np.broadcast_to(np.asarray(dx, float), q.shape[:-1])
+    out = np.empty_like(q)
+    unit = kernel_weights(n, 1.0, own_weight)
+    flat_q = q.reshape(-1, n)
+    flat_dx = dx.reshape(-1)
+    res = (flat_q @ unit.T) * np.sqrt(flat_dx)[:, None]
+    out = start_temperature + K * res.reshape(q.shape)
+    return out
+
+
+def constant_flux_temperature(
+    q: float, distance, wheel_speed: float, rail_speed: float, wheel: Material = STEEL, rail: Material = STEEL
+):
+    """Analytic ΔT = 2 q √s / (√π (β_w√v_w + β_r√v_0)) for a constant flux q [W/m²] over a distance s [m]. [K]"""
+    return kernel_constant(wheel_speed, rail_speed, wheel, rail) * q * np.sqrt(np.asarray(distance, float))

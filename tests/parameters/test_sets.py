@@ -1,0 +1,81 @@
+import numpy as np
+import pytest
+
+from wheelrail.errors import InputError
+from wheelrail.parameters import SCHEMA, ParameterSet, parameter_sets
+from wheelrail.parameters.laws import ThirdBodyLaw
+
+
+@pytest.mark.parametrize("model", ["ecf", "polach"])
+def test_every_set_loads_and_names_its_source(model):
+    names = parameter_sets(model)
+    assert names
+    for name in names:
+        ps = ParameterSet(name, model)
+        prov = ps.provenance
+        assert prov["status"] in ("calibration", "literature", "published")
+        assert prov["source"]
+        if prov["status"] == "calibration":
+            assert prov["calibrated_to"]
+        for key in ps.coefficients:
+            assert key in SCHEMA[model]
+
+
+def test_unknown_set_lists_valid():
+    with pytest.raises(InputError, match="wet"):
+        ParameterSet("damp")
+
+
+def test_wet_sets_share_the_law_and_differ_in_temperature_dependence():
+    wet, iso = ParameterSet("wet"), ParameterSet("wet-isothermal")
+    assert wet.coefficients == iso.coefficients
+    assert wet.options["temperature_dependence"] is True
+    assert iso.options["temperature_dependence"] is False
+
+
+def test_laws_enforce_physical_bounds():
+    law = ParameterSet("wet").law()
+    p = np.linspace(0, 1.5e9, 20)
+    for T in (-20.0, 25.0, 60.0, 400.0, 2000.0):
+        t1, t2, le, lp = law.evaluate(p, np.full_like(p, T))
+        assert np.all(t1 > 0) and np.all(t2 > t1) and np.all(le >= 0) and np.all(lp > 0)
+
+
+def test_kernel_law_matches_numpy_law():
+    from wheelrail.tangential._kernels import law_eval
+
+    laws = [
+        ParameterSet("wet").law(),
+        ParameterSet("dry").law(),
+        ThirdBodyLaw(
+            "quadratic",
+            {
+                "tau_c1": [5, 0.1, -0.01, 1e-5, -1e-5, 1e-6],
+                "tau_c2": [8, 0.15, -0.01, 0, 0, 0],
+                "Le": [0.5, 1e-4, 1e-3, 0, 0, 0],
+                "Lp": [2, 0, 0.01, 0, 0, 0],
+            },
+        ),
+        ThirdBodyLaw(
+            "exponential",
+            {
+                "tau_c1": [5, 0.1, 0, 0.002, 0, 0],
+                "tau_c2": [8, 0.15, 0, 0.001, 0, 0],
+                "Le": [0.5, 0, 0, 0, 0, 0],
+                "Lp": [2, 0, 0, 0, 0, 0, 25.0],
+            },
+        ),
+    ]
+    for law in laws:
+        lid, coef = law.kernel_spec()
+        for p, T in [(2e8, 25.0), (6e8, 80.0), (1e9, 300.0)]:
+            ref = law.evaluate(p, T)
+            got = law_eval(lid, coef, p, T)
+            assert np.allclose(got, ref, rtol=1e-12)
+
+
+def test_bad_law():
+    with pytest.raises(InputError):
+        ThirdBodyLaw("cubic", {})
+    with pytest.raises(InputError):
+        ThirdBodyLaw("quadratic", {"tau_c1": [1, 2]})

@@ -1,0 +1,195 @@
+import math
+
+import numpy as np
+import pytest
+
+from wheelrail.errors import InputError
+from wheelrail.features import loading_points
+from wheelrail.parameters import ParameterSet
+from wheelrail.parameters.laws import ThirdBodyLaw
+from wheelrail.tangential.curves import creep_curve
+from wheelrail.tangential.ecf import ECFOptions, ecf
+
+V0 = 300 / 3.6
+
+
+def _const_law(k1, k2, le, lp):
+    """tau_c1 = k1 p, tau_c2 = k2 p (p in MPa -> MPa), Le, Lp in um/MPa, no temperature dependence."""
+    z = [0.0] * 6
+    return ThirdBodyLaw(
+        "quadratic",
+        {"tau_c1": [0, k1, 0, 0, 0, 0], "tau_c2": [0, k2, 0, 0, 0, 0], "Le": [le, 0, 0, 0, 0, 0], "Lp": [lp, *z[1:]]},
+    )
+
+
+def test_elastic_limit_slope(eurosprinter):
+    # tau_c -> infinity: mu = (G a b c11 / N) * L/(L + Le) * xi_V  (spec ecf §5)
+    h, patch = eurosprinter
+    g = patch.grid(200, 80)
+    L = patch.flexibilities.L1
+    law = _const_law(1e3, 2e3, 0.5, 1.0)
+    xi = 0.002
+    vw = V0 * (1 - xi)
+    xi_v = (V0 - vw) / (0.5 * (V0 + vw))
+    r = ecf(g, L, law, V0, vw)
+    c11 = patch.kalker.c11
+    expected = 82e9 * h.a * h.b * c11 / g.load * L / (L + 0.5e-12) * xi_v
+    assert r.mu == pytest.approx(expected, rel=2e-3)
+    assert r.plastic_fraction == 0.0
+    assert r.dissipated_power == 0.0
+    assert np.all(r.temperature == 25.0)
+
+
+def test_fully_plastic_limit(eurosprinter):
+    # tau -> tau_c2 everywhere at large creepage: F = integral of tau_c2 dA; with tau_c2 = 0.1 p, mu = 0.1
+    _, patch = eurosprinter
+    g = patch.grid(100, 40)
+    law = _const_law(0.0999, 0.1, 1e-4, 1e-4)
+    r = ecf(g, patch.flexibilities.L1, law, V0, V0 * 0.7)
+    assert r.force == pytest.approx(float(np.sum(0.1 * g.pressure * g.area)), rel=1e-3)
+    assert r.mu == pytest.approx(0.1, rel=1e-3)
+
+
+def test_voce_branch_is_continuous_and_saturates():
+    from wheelrail.tangential._kernels import stress
+
+    L, t1, t2, le, lp = 5e-14, 30e6, 40e6, 0.8e-12, 2.7e-12
+    u1 = (L + le) * t1
+    lo, _ = stress(u1 * (1 - 1e-12), L, t1, t2, le, lp, 0)
+    hi, el = stress(u1 * (1 + 1e-12), L, t1, t2, le, lp, 0)
+    assert not el
+    assert hi == pytest.approx(lo, rel=1e-9)
+    us = np.linspace(0.5 * u1, 200 * u1, 400)
+    taus = np.array([stress(u, L, t1, t2, le, lp, 0)[0] for u in us])
+    assert np.all(np.diff(taus) >= 0) and np.all(np.diff(taus[:50]) > 0)
+    assert taus[-1] <= t2 and taus[-1] > t2 * (1 - 1e-6)
+    # the implicit Voce equation holds: u = L tau + du - Lp dtau ln((t2 - tau)/dtau)
+    u = 5 * u1
+    tau, _ = stress(u, L, t1, t2, le, lp, 0)
+    dt = t2 - t1
+    assert L * tau + t1 * le - lp * dt * math.log((t2 - tau) / dt) == pytest.approx(u, rel=1e-10)
+    # the paper's literal branch (u3 ~ u) jumps at tau_c1
+    jump, _ = stress(u1 * (1 + 1e-12), L, t1, t2, le, lp, 1)
+    assert jump > lo * (1 + 1e-3)
+
+
+@pytest.mark.parametrize("xi", [0.01, 0.04, 0.3])
+def test_energy_balance(kp_contact, xi):
+    # all plastic work becomes heat (kq = 1): F w = sum q dA + the elastic energy the bristles carry out of the
+    # trailing edge, 1/2 tau^2 (L + Le) V per unit width
+    p = kp_contact.main
+    law = ParameterSet("wet").law()
+    g = p.grid(100, 25)
+    L = p.flexibilities.L1
+    vw = V0 * (1 - xi)
+    r = ecf(g, L, law, V0, vw)
+    V = 0.5 * (V0 + vw)
+    tau_te = r.tau[:, 0]  # grid order: x ascending, the trailing edge first
+    le = law.evaluate(g.pressure[:, 0], r.temperature[:, 0])[2]
+    outflow = float(np.sum(0.5 * tau_te**2 * (L + le) * V * g.dy))
+    work = r.force * r.sliding_speed
+    assert r.dissipated_power < work
+    assert (r.dissipated_power + outflow) / work == pytest.approx(1.0, abs=0.01)
+
+
+def test_numpy_reference_agrees(kp_contact):
+    p = kp_contact.main
+    g = p.grid(60, 15)
+    law = ParameterSet("wet").law()
+    for xi in (0.006, 0.03, 0.3):
+        a = ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi))
+        b = ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi), options=ECFOptions(engine="numpy"))
+        assert b.mu == pytest.approx(a.mu, rel=1e-9)
+        assert b.temperature_max == pytest.approx(a.temperature_max, rel=1e-9)
+        assert b.n_unconverged == a.n_unconverged
+        assert np.array_equal(a.elastic, b.elastic)
+
+
+def test_plain_callable_law_runs_on_numpy(kp_contact):
+    p = kp_contact.main
+    law = ParameterSet("wet").law()
+    g = p.grid(40, 10)
+    a = ecf(g, p.flexibilities.L1, law, V0, V0 * 0.98)
+    b = ecf(g, p.flexibilities.L1, lambda pr, T: law.evaluate(pr, T), V0, V0 * 0.98)
+    assert b.mu == pytest.approx(a.mu, rel=1e-9)
+
+
+@pytest.mark.parametrize("xi", [0.006, 0.02, 0.04, 0.3])
+def test_grid_convergence(kp_contact, xi):
+    # halving dx and dy changes mu by < 0.5 % and T_max by < 2 %
+    p = kp_contact.main
+    law = ParameterSet("wet").law()
+    L = p.flexibilities.L1
+    a = ecf(p.grid(100, 25), L, law, V0, V0 * (1 - xi))
+    b = ecf(p.grid(200, 50), L, law, V0, V0 * (1 - xi))
+    assert b.mu == pytest.approx(a.mu, rel=5e-3)
+    assert b.temperature_max == pytest.approx(a.temperature_max, rel=2e-2)
+
+
+def test_sign_follows_creepage(kp_contact):
+    p = kp_contact.main
+    g = p.grid(50, 15)
+    law = ParameterSet("wet").law()
+    a = ecf(g, p.flexibilities.L1, law, V0, V0 * 0.97)
+    b = ecf(g, p.flexibilities.L1, law, V0 * 0.97, V0)  # traction: the wheel is faster
+    assert a.force > 0 > b.force
+
+
+def test_provoked_non_convergence_is_flagged(kp_contact):
+    p = kp_contact.main
+    law = ParameterSet("wet").law()
+    r = ecf(p.grid(50, 15), p.flexibilities.L1, law, V0, V0 * 0.9, options=ECFOptions(max_iterations=1))
+    assert not r.converged
+    assert r.n_unconverged > 0
+    ok = ecf(p.grid(50, 15), p.flexibilities.L1, law, V0, V0 * 0.9)
+    assert ok.converged
+
+
+def test_bad_inputs(kp_contact):
+    p = kp_contact.main
+    law = ParameterSet("wet").law()
+    g = p.grid(20, 5)
+    with pytest.raises(InputError):
+        ecf(g, p.flexibilities.L1, law, -1.0, 10.0)
+    with pytest.raises(InputError):
+        ecf(g, math.nan, law, 10.0, 9.0)
+    with pytest.raises(InputError):
+        ECFOptions(plastic_branch="guess")
+
+
+WET_XI = np.concatenate([np.arange(0.1, 1.01, 0.1), np.arange(1.2, 6.01, 0.2), [8, 10, 15, 20, 25, 30]]) / 100
+
+
+@pytest.fixture(scope="module")
+def wet_curve(kp_contact):
+    return creep_curve("ecf", WET_XI, V0, contact=kp_contact, params="wet")
+
+
+def test_wet_set_reproduces_fig8_features(wet_curve):
+    # the wet set's calibration target (reference paper Fig. 8, 300 km/h, 14 t, 25 C, KP patch):
+    # A 0.04 at 0.6 %, B 0.035 near 2 %, C 0.07 near 4 %, 0.03 at 30 %; within +-0.005 in mu,
+    # +-0.2 % (A) and +-1 % (B, C) in creepage
+    pts = loading_points(wet_curve.creepage, wet_curve.mu)
+    xi, mu = wet_curve.creepage, wet_curve.mu
+    assert None not in pts.values()
+    assert mu[pts["A"]] == pytest.approx(0.040, abs=0.005) and xi[pts["A"]] == pytest.approx(0.006, abs=0.002)
+    assert mu[pts["B"]] == pytest.approx(0.035, abs=0.005) and xi[pts["B"]] == pytest.approx(0.02, abs=0.01)
+    assert mu[pts["C"]] == pytest.approx(0.070, abs=0.005) and xi[pts["C"]] == pytest.approx(0.04, abs=0.01)
+    assert mu[-1] == pytest.approx(0.030, abs=0.005)
+    assert np.all(wet_curve.converged)
+
+
+def test_isothermal_set_has_no_negative_slope_on_loading(kp_contact):
+    # the paper's Fig. 11: with the pressure dependence only, the curve never falls
+    c = creep_curve("ecf", WET_XI, V0, contact=kp_contact, params="wet-isothermal")
+    assert np.all(np.diff(c.mu) >= -1e-9)
+    assert np.all(np.isfinite(c.temperature_max))  # temperature is still computed
+
+
+def test_peaks_fall_with_speed(kp_contact):
+    # higher speed -> more heat at the same creepage -> thermal softening earlier: lower peaks (paper Fig. 12)
+    peaks = []
+    for kmh in (200, 300, 400):
+        c = creep_curve("ecf", WET_XI, kmh / 3.6, contact=kp_contact, params="wet")
+        peaks.append(c.mu.max())
+    assert peaks[0] > peaks[1] > peaks[2]
