@@ -369,8 +369,8 @@ def solve_contact(
     Examples
     --------
     >>> nc = solve_contact(68670.0)
-    >>> nc.n_patches if hasattr(nc, "n_patches") else len(nc.patches)
-    1
+    >>> len(nc.patches), round(nc.p_max / 1e6)
+    (1, 554)
     """
     from wheelrail.geometry import place_wheel_on_rail
 
