@@ -17,8 +17,8 @@ $(STAMP): $(BIN)/python pyproject.toml
 install: $(STAMP)
 
 demo: $(STAMP)
-	mkdir -p results
-	$(BIN)/wheelrail contact --load 14t-axle --plot results/contact.png | tee results/contact.txt
+	$(BIN)/wheelrail contact --load 14t-axle
+	$(BIN)/wheelrail paper --out results
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

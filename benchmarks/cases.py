@@ -70,9 +70,31 @@ def _tangential_cases():
     ]
 
 
-def all_cases():
+def _braking_cases():
+    from wheelrail.braking import BrakingScenario, BrakingSimulation
+
+    sim = BrakingSimulation(BrakingScenario.paper(300))
+    return [("braking: 300 km/h, 10 s, 1001 steps, 100x25, temperature on", lambda: sim.run(), 1, "aim < 1 s")]
+
+
+def paper_case():
+    import tempfile
+
+    from wheelrail.paper import run_paper
+
+    def go():
+        with tempfile.TemporaryDirectory() as d:
+            run_paper(d)
+
+    return ("paper: every case, figures, report", go, 1, "aim < 30 s")
+
+
+def all_cases(quick=False):
     yield from _normal_cases()
     yield from _tangential_cases()
+    yield from _braking_cases()
+    if not quick:
+        yield paper_case()
 
 
 def ratios():

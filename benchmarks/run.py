@@ -31,9 +31,9 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="one short repeat per benchmark (CI)")
     ap.add_argument("--only", default=None, help="run benchmarks whose name contains this")
     args = ap.parse_args(argv)
-    repeat, scale = (1, 0.1) if args.quick else (5, 1.0)
+    repeat, scale = (1, 0.1) if args.quick else (3, 1.0)
     print(f"{'benchmark':48s} {'time':>12s}   note")
-    for name, fn, number, note in cases.all_cases():
+    for name, fn, number, note in cases.all_cases(quick=args.quick):
         if args.only and args.only not in name:
             continue
         t = timeit(fn, repeat, max(1, int(number * scale)))

@@ -162,3 +162,72 @@ def test_curve_bad_input(capsys, argv, needle):
     err = capsys.readouterr().err
     assert code == 2
     assert len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err
+
+
+def test_braking_cli_writes_everything(capsys, tmp_path):
+    out = tmp_path / "run"
+    code, o, err = run(
+        capsys,
+        "braking",
+        "--speed",
+        "300",
+        "--max-creepage",
+        "6",
+        "--duration",
+        "2",
+        "--dt",
+        "0.05",
+        "--nx",
+        "40",
+        "--ny",
+        "10",
+        "--out",
+        str(out),
+        "--json",
+    )
+    assert code == 0
+    s = json.loads(o)
+    assert set(s["points"]) >= {"A", "D"}
+    for k in ("t_s", "creepage", "mu", "T_max_C", "tau_max_MPa", "stable"):
+        assert k in s["points"]["A"]
+    assert "runtime_s" in s and s["converged_fraction"] == 1.0
+    for f in (
+        "braking.nc",
+        "braking_timeseries.csv",
+        "summary.json",
+        "fig08_adhesion.png",
+        "fig08_adhesion.pdf",
+        "fig09_stress_maps.png",
+        "fig10_temperature_maps.png",
+        "fig07_speed.png",
+    ):
+        assert (out / f).stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["braking", "--deceleration", "9"], "stops the train"),
+        (["braking", "--max-creepage", "120"], "max-creepage"),
+        (["braking", "--programme", "zigzag"], "programme"),
+        (["braking", "--params", "damp"], "parameter set"),
+        (["braking", "--load", "0"], "load"),
+        (["braking", "--out", "/proc/forbidden/x"], "output directory"),
+    ],
+)
+def test_braking_bad_input(capsys, argv, needle):
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err
+
+
+def test_paper_cli_subset(capsys, tmp_path):
+    code, o, err = run(capsys, "paper", "--out", str(tmp_path), "--cases", "fig8,fig11")
+    assert code == 0
+    rep = (tmp_path / "report.md").read_text()
+    assert "Table 1" in rep and "| B | T_max_C | 104.3 |" in rep and "typo" in rep
+    assert (tmp_path / "report.html").read_text().startswith("<!DOCTYPE html>")
+    for f in ("fig07_speed", "fig08_adhesion", "fig09_stress_maps", "fig10_temperature_maps", "fig11_isothermal"):
+        assert (tmp_path / "figures" / f"{f}.png").exists() and (tmp_path / "figures" / f"{f}.pdf").exists()
+    assert (tmp_path / "table1.csv").read_text().startswith("point,t_s,creepage_pct")

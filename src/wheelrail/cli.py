@@ -265,6 +265,131 @@ def _cmd_curve(args):
     return 0
 
 
+def _step_progress(label):
+    cb = _progress(label)
+    if cb is None:
+        return None
+    return lambda i, n: cb(i, n) if (i % 20 == 0 or i == n) else None
+
+
+def _cmd_braking(args):
+    from wheelrail.braking import BrakingScenario, BrakingSimulation, programme_from_name
+    from wheelrail.units import parse_load
+
+    if not (0 < args.max_creepage < 100):
+        raise WheelRailError(f"--max-creepage {args.max_creepage!r} %: must lie in (0, 100) %")
+    if not args.speed > 0:
+        raise WheelRailError(f"--speed {args.speed!r} km/h must be positive")
+    limit = None if args.limit is None else args.limit / 100
+    if limit is not None and not 0 < limit < 1:
+        raise WheelRailError(f"--limit {args.limit!r} %: must lie in (0, 100) %")
+    prog = programme_from_name(
+        args.programme, args.max_creepage / 100, args.duration, limit=limit, limit_mode=args.limit_mode
+    )
+    from wheelrail.parameters import ParameterSet
+
+    ParameterSet(args.params, "ecf")  # fail early on an unknown set
+    opts = {}
+    if args.max_iterations is not None:
+        opts["max_iterations"] = args.max_iterations
+    sc = BrakingScenario(
+        initial_speed=args.speed / 3.6,
+        deceleration=args.deceleration,
+        wheel_load=parse_load(args.load),
+        ambient_temperature=args.temperature,
+        programme=prog,
+        time_step=args.dt,
+        params=args.params,
+        wheel=args.wheel,
+        rail=args.rail,
+        dy=args.dy * 1e-3,
+        normal_method=args.method,
+        nx=args.nx,
+        ny=args.ny,
+        thermal_memory=args.thermal_memory,
+        ecf_options=opts,
+        name=f"{args.speed:g} km/h, {args.programme}, {args.params}",
+    )
+    if args.out:
+        _prepare_dir(args.out)
+    res = BrakingSimulation(sc).run(progress=_step_progress("braking"))
+    summary = res.summary()
+    if args.out:
+        from pathlib import Path
+
+        from wheelrail.plotting import braking as fig
+
+        res.save(args.out, stem="braking")
+        figs = Path(args.out)
+        fig.save(fig.fig_speed(res), figs, "fig07_speed")
+        fig.save(fig.fig_adhesion(res), figs, "fig08_adhesion")
+        fig.save(fig.fig_maps(res, "tau_map", "Fig. 9"), figs, "fig09_stress_maps")
+        fig.save(fig.fig_maps(res, "T_map", "Fig. 10"), figs, "fig10_temperature_maps")
+        (figs / "summary.json").write_text(json.dumps(summary, indent=2))
+    bad = 1 - summary["converged_fraction"]
+    if bad > 0:
+        print(
+            f"wheelrail: warning: the ECF temperature iteration did not converge in {bad * 100:.1f} % of the "
+            "time steps (see 'converged' in the data)",
+            file=sys.stderr,
+        )
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(f"braking run {sc.name}: {summary['steps']} steps in {summary['runtime_s']:.2f} s")
+        for k, p in summary["points"].items():
+            print(
+                f"  {k}: t {p['t_s']:6.2f} s  xi {p['creepage_pct']:6.2f} %  mu {p['mu']:.4f}  "
+                f"T_max {p['T_max_C']:6.1f} °C  tau_max {p['tau_max_MPa']:6.1f} MPa  "
+                f"{'stable' if p['stable'] else 'unstable'}"
+            )
+        for k, why in summary["missing_points"].items():
+            print(f"  {k}: not found ({why})")
+        if args.out:
+            print(f"  written to {args.out}/")
+    return 0
+
+
+def _prepare_dir(path):
+    import os
+    from pathlib import Path
+
+    d = Path(path)
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise WheelRailError(f"cannot create output directory {d}: {exc.strerror or exc}") from None
+    if not os.access(d, os.W_OK):
+        raise WheelRailError(f"output directory {d} is not writable")
+
+
+def _cmd_paper(args):
+    from wheelrail.paper import run_paper
+
+    _prepare_dir(args.out)
+    cb = _progress("paper")
+    prog = None
+    if cb is not None:
+
+        def prog(case, i, n):
+            if i % 50 == 0 or i == n:
+                sys.stderr.write(f"\r{case:12s} {i:5d}/{n}")
+                if i == n:
+                    sys.stderr.write("\n")
+                sys.stderr.flush()
+
+    cases = args.cases.split(",") if args.cases else None
+    summary = run_paper(args.out, progress=prog, cases=cases)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(
+            f"reproduced {len(summary['cases'])} cases of the paper in {summary['runtime_s']:.1f} s: "
+            f"{args.out}/report.md, report.html, table1.md, figures/"
+        )
+    return 0
+
+
 def _cmd_profiles(args):
     from wheelrail.profiles import builtin_profiles
 
@@ -330,6 +455,45 @@ def build_parser() -> argparse.ArgumentParser:
         help="print JSON arrays: creepage [%%], mu, Fx_N, T_max_C, tau_max_MPa, converged",
     )
     p.set_defaults(func=_cmd_curve)
+
+    p = sub.add_parser("braking", help="transient braking run (the paper's main job)")
+    p.add_argument("--speed", type=_num("speed"), default=300.0, help="initial speed [km/h] (default 300)")
+    p.add_argument("--max-creepage", type=_num("max-creepage"), default=30.0, help="maximum creepage [%%]")
+    p.add_argument(
+        "--programme",
+        default="sine",
+        help="creepage programme: sine (default), cosine, eq23, or a CSV file (t_s, creepage_pct)",
+    )
+    p.add_argument("--limit", type=_num("limit"), default=None, help="cap of the eq23 programme [%%] (Figs. 14-15)")
+    p.add_argument("--limit-mode", choices=["cap", "scale"], default="cap", help="cap (dwell) or rescale")
+    p.add_argument("--duration", type=_num("duration"), default=10.0, help="programme duration [s] (default 10)")
+    p.add_argument("--deceleration", type=_num("deceleration"), default=0.75, help="[m/s^2] (default 0.75)")
+    p.add_argument("--dt", type=_num("dt"), default=0.01, help="time step [s] (default 0.01)")
+    p.add_argument("--load", default="14t-axle", help="wheel load: N, kN, t or t-axle (default 14t-axle)")
+    p.add_argument("--temperature", type=_num("temperature"), default=25.0, help="ambient temperature [°C]")
+    p.add_argument("--params", default="wet", help="ECF parameter set: wet, wet-isothermal, dry (default wet)")
+    p.add_argument("--method", choices=["kp", "kpec", "hertz"], default="kp", help="normal-contact method")
+    p.add_argument("--thermal-memory", action="store_true", help="slow tread temperature of the wheel (option)")
+    p.add_argument("--wheel", default="S1002", help="wheel profile (built-in name or file)")
+    p.add_argument("--rail", default="UIC60", help="rail profile (built-in name or file)")
+    p.add_argument("--dy", type=_num("dy"), default=0.0, help="lateral shift [mm]")
+    p.add_argument("--nx", type=_int("nx", 2, 2000), default=100, help="cells per strip (default 100)")
+    p.add_argument("--ny", type=_int("ny", 1, 500), default=25, help="strips (default 25)")
+    p.add_argument(
+        "--max-iterations",
+        type=_int("max-iterations", 1, 10000),
+        default=None,
+        help="ECF temperature iteration cap per cell",
+    )
+    p.add_argument("--out", default=None, help="directory for the dataset, CSV, figures and summary.json")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=_cmd_braking)
+
+    p = sub.add_parser("paper", help="run every case of the paper: figures, Table 1, report.md/html")
+    p.add_argument("--out", default="results", help="output directory (default results)")
+    p.add_argument("--cases", default=None, help="comma list of cases (default all): fig8, fig11, fig12_200, ...")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=_cmd_paper)
 
     p = sub.add_parser("profiles", help="list the built-in profiles")
     p.set_defaults(func=_cmd_profiles)

@@ -104,7 +104,7 @@ def stress_incremental(u, up_old, L, t1, t2, le, lp):
         dfx = -1.0 / cl - e / a
         dx_ = -f / dfx
         x += dx_
-        if abs(dx_) <= 1e-12 * (abs(x) + 1e-9):
+        if abs(dx_) <= 1e-10 * (abs(x) + 1e-9):
             break
     return (u - x) / cl, False, x
 

@@ -1,0 +1,347 @@
+"""Braking scenarios (like PyBaMM's Experiment): speed, load, temperature, profiles, parameter set and a
+creepage programme, built from typed constructors. All quantities are SI; the CLI converts km/h, % and °C."""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from wheelrail.errors import InputError
+from wheelrail.units import axle_load_to_wheel_load
+
+__all__ = [
+    "Programme",
+    "SineProgramme",
+    "RiseHoldFallProgramme",
+    "TabulatedProgramme",
+    "CallableProgramme",
+    "BrakingScenario",
+    "programme_from_name",
+    "PROGRAMMES",
+]
+
+
+class Programme:
+    """A creepage programme ξ(t) = (v0 − vw)/v0 over time. Subclasses implement :meth:`creepage`."""
+
+    duration: float
+
+    def creepage(self, t):
+        raise NotImplementedError
+
+    def __call__(self, t):
+        return self.creepage(t)
+
+    def describe(self) -> str:
+        return type(self).__name__
+
+
+def _check_max(max_creepage):
+    if not (isinstance(max_creepage, (int, float)) and 0 < max_creepage < 1):
+        raise InputError(f"maximum creepage {max_creepage!r} must lie in (0, 100) %")
+
+
+@dataclass(frozen=True)
+class SineProgramme(Programme):
+    """The paper's trigonometric programme (Eq. 22, formula lost): 0 → ξmax at T/2 → 0 at T.
+
+    Parameters
+    ----------
+    max_creepage : float
+        ξmax. [-]
+    duration : float
+        T. [s]
+    form : {"sine", "cosine"}
+        ``"sine"`` (default): ξ = ξmax sin(π t/T), which rises almost linearly from t = 0 (the paper: "increases
+        linearly to the first peak"); ``"cosine"``: ξ = ξmax (1 − cos(2π t/T))/2, which starts with zero slope.
+    """
+
+    max_creepage: float = 0.30
+    duration: float = 10.0
+    form: str = "sine"
+
+    def __post_init__(self):
+        _check_max(self.max_creepage)
+        if not self.duration > 0:
+            raise InputError("programme duration must be positive [s]")
+        if self.form not in ("sine", "cosine"):
+            raise InputError(f"unknown sine-programme form {self.form!r}; valid: sine, cosine")
+
+    def creepage(self, t):
+        t = np.clip(np.asarray(t, float), 0.0, self.duration)
+        if self.form == "sine":
+            return self.max_creepage * np.sin(math.pi * t / self.duration)
+        return self.max_creepage * 0.5 * (1 - np.cos(2 * math.pi * t / self.duration))
+
+    def describe(self):
+        eq = "sin(pi t/T)" if self.form == "sine" else "(1 - cos(2 pi t/T))/2"
+        return f"xi = {self.max_creepage * 100:g} % * {eq}, T = {self.duration:g} s"
+
+
+@dataclass(frozen=True)
+class RiseHoldFallProgramme(Programme):
+    """wheelrail's stand-in for the paper's Eq. 23 (Fig. 13a; the formula was lost).
+
+    Smooth (half-cosine) rise from 0 to ξpeak over ``rise``, hold until ``duration − fall``, smooth fall to 0 at
+    ``duration``. ``limit`` caps the programme (Figs. 14–15: "controlled to be no more than 15 %" / "does not
+    exceed 2 %"): ``limit_mode="cap"`` (default) clips it, so the creepage dwells at the limit; ``"scale"``
+    rescales the whole programme to peak at the limit.
+
+    Parameters
+    ----------
+    max_creepage : float
+        ξpeak of the uncapped programme. [-]
+    duration, rise, fall : float
+        [s]
+    limit : float, optional
+        [-]
+    limit_mode : {"cap", "scale"}
+    """
+
+    max_creepage: float = 0.30
+    duration: float = 10.0
+    rise: float = 3.0
+    fall: float = 3.0
+    limit: float | None = None
+    limit_mode: str = "cap"
+
+    def __post_init__(self):
+        _check_max(self.max_creepage)
+        if not (self.rise > 0 and self.fall > 0 and self.rise + self.fall <= self.duration):
+            raise InputError("rise and fall must be positive and fit in the duration [s]")
+        if self.limit is not None:
+            _check_max(self.limit)
+        if self.limit_mode not in ("cap", "scale"):
+            raise InputError(f"unknown limit mode {self.limit_mode!r}; valid: cap, scale")
+
+    def creepage(self, t):
+        t = np.clip(np.asarray(t, float), 0.0, self.duration)
+        up = np.clip(t / self.rise, 0, 1)
+        down = np.clip((self.duration - t) / self.fall, 0, 1)
+        shape = 0.5 * (1 - np.cos(math.pi * np.minimum(up, down)))
+        xi = self.max_creepage * shape
+        if self.limit is not None:
+            xi = np.minimum(xi, self.limit) if self.limit_mode == "cap" else xi * (self.limit / self.max_creepage)
+        return xi
+
+    def describe(self):
+        s = (
+            f"half-cosine rise 0->{self.max_creepage * 100:g} % in {self.rise:g} s, hold, fall in "
+            f"{self.fall:g} s (T = {self.duration:g} s)"
+        )
+        if self.limit is not None:
+            s += f", {self.limit_mode} at {self.limit * 100:g} %"
+        return s
+
+
+@dataclass(frozen=True)
+class TabulatedProgramme(Programme):
+    """A programme from samples (t [s], ξ [-]), linear in between."""
+
+    times: tuple
+    creepages: tuple
+
+    def __post_init__(self):
+        t, x = np.asarray(self.times, float), np.asarray(self.creepages, float)
+        if t.size < 2 or t.shape != x.shape:
+            raise InputError("a tabulated programme needs at least two (t, creepage) samples")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
+            raise InputError("programme samples must be finite")
+        if np.any(np.diff(t) <= 0) or t[0] != 0:
+            raise InputError("programme times must start at 0 s and increase")
+        if np.any(x < 0) or np.any(x >= 1):
+            raise InputError("programme creepages must lie in [0, 100) %")
+
+    @property
+    def duration(self):
+        return float(self.times[-1])
+
+    def creepage(self, t):
+        return np.interp(np.asarray(t, float), self.times, self.creepages)
+
+    @classmethod
+    def from_csv(cls, path) -> TabulatedProgramme:
+        """Read a CSV with columns ``t_s`` and ``creepage_pct`` (or two unnamed columns: s, %)."""
+        path = Path(path)
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise InputError(f"cannot read programme file {path}: {exc.strerror or exc}") from None
+        rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
+        if rows and not _is_number(rows[0][0]):
+            header = [h.strip().lower() for h in rows[0]]
+            rows = rows[1:]
+            scale = 0.01 if any("pct" in h or "%" in h for h in header[1:2]) else 1.0
+        else:
+            scale = 0.01
+        t, x = [], []
+        for i, r in enumerate(rows, 2):
+            try:
+                t.append(float(r[0]))
+                x.append(float(r[1]) * scale)
+            except (ValueError, IndexError):
+                raise InputError(f"{path}:{i}: expected 't_s, creepage_pct', got {','.join(r)!r}") from None
+        return cls(tuple(t), tuple(x))
+
+    def to_csv(self, path) -> None:
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["t_s", "creepage_pct"])
+            for t, x in zip(self.times, self.creepages):
+                w.writerow([repr(float(t)), repr(float(x) * 100)])
+
+    def describe(self):
+        return f"tabulated, {len(self.times)} samples over {self.duration:g} s"
+
+
+def _is_number(s):
+    try:
+        float(s)
+        return True
+    except ValueError:
+        return False
+
+
+@dataclass(frozen=True)
+class CallableProgramme(Programme):
+    """A programme from a Python callable t [s] ↦ ξ [-] (vectorised or scalar)."""
+
+    function: object
+    duration: float = 10.0
+
+    def creepage(self, t):
+        t = np.asarray(t, float)
+        out = np.vectorize(lambda s: float(self.function(s)))(t) if t.ndim else float(self.function(float(t)))
+        out = np.asarray(out, float)
+        if not np.all(np.isfinite(out)) or np.any(out < 0) or np.any(out >= 1):
+            raise InputError("the programme returned a creepage outside [0, 100) % or a non-finite value")
+        return out
+
+
+PROGRAMMES = {
+    "sine": "xi_max sin(pi t/T) (default for Eq. 22)",
+    "cosine": "xi_max (1 - cos(2 pi t/T))/2",
+    "eq23": "rise-hold-fall stand-in for Eq. 23 (Fig. 13a)",
+}
+
+
+def programme_from_name(
+    name: str, max_creepage: float = 0.30, duration: float = 10.0, limit=None, limit_mode: str = "cap"
+) -> Programme:
+    """``sine``, ``cosine``, ``eq23`` or a CSV file path."""
+    key = str(name).lower()
+    if key in ("sine", "cosine"):
+        if limit is not None:
+            raise InputError("a limit applies to the eq23 programme only")
+        return SineProgramme(max_creepage, duration, key)
+    if key == "eq23":
+        return RiseHoldFallProgramme(max_creepage, duration, limit=limit, limit_mode=limit_mode)
+    if Path(name).suffix.lower() in (".csv", ".txt") and Path(name).exists():
+        return TabulatedProgramme.from_csv(name)
+    raise InputError(
+        f"unknown creepage programme {name!r}; valid: {', '.join(PROGRAMMES)} or a CSV file (t_s, creepage_pct)"
+    )
+
+
+@dataclass(frozen=True)
+class BrakingScenario:
+    """A braking run.
+
+    Parameters
+    ----------
+    initial_speed : float
+        v0 at t = 0. [m/s]
+    deceleration : float
+        Constant train deceleration a (v = v0 − a t, the paper's Fig. 7). [m/s²]
+    wheel_load : float
+        [N]
+    ambient_temperature : float
+        Temperature of wheel and rail away from the contact. [°C]
+    programme : Programme
+        Creepage ξ(t); its duration is the run's.
+    time_step : float
+        [s]
+    params : str
+        ECF parameter set.
+    wheel, rail : str
+        Profiles (built-in names or files).
+    dy : float
+        Lateral shift. [m]
+    normal_method : {"kp", "kpec", "hertz"}
+    nx, ny : int
+        ECF grid.
+    thermal_memory : bool
+        Slow tread temperature of the wheel (spec ecf §10.6); the rail is always fresh.
+    ecf_options : dict
+        Overrides of the parameter set's ECF options.
+    """
+
+    initial_speed: float = 300 / 3.6
+    deceleration: float = 0.75
+    wheel_load: float = field(default_factory=lambda: axle_load_to_wheel_load(14.0))
+    ambient_temperature: float = 25.0
+    programme: Programme = field(default_factory=SineProgramme)
+    time_step: float = 0.01
+    params: str = "wet"
+    wheel: str = "S1002"
+    rail: str = "UIC60"
+    dy: float = 0.0
+    normal_method: str = "kp"
+    nx: int = 100
+    ny: int = 25
+    thermal_memory: bool = False
+    ecf_options: dict = field(default_factory=dict)
+    name: str = ""
+
+    def __post_init__(self):
+        for key, lo in (("initial_speed", 0.0), ("deceleration", -1e9), ("wheel_load", 0.0), ("time_step", 0.0)):
+            v = getattr(self, key)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > lo):
+                raise InputError(f"{key}={v!r} must be finite and > {lo:g}")
+        if not math.isfinite(self.ambient_temperature) or self.ambient_temperature < -273.15:
+            raise InputError(f"ambient temperature {self.ambient_temperature!r} °C is not physical")
+        if not isinstance(self.programme, Programme):
+            raise InputError("programme must be a Programme (SineProgramme, RiseHoldFallProgramme, ...)")
+        T = self.duration
+        end_speed = self.initial_speed - self.deceleration * T
+        if end_speed <= 0:
+            raise InputError(
+                f"a deceleration of {self.deceleration:g} m/s² stops the train after "
+                f"{self.initial_speed / self.deceleration:.2f} s, before the run ends at {T:g} s"
+            )
+        if self.time_step > T:
+            raise InputError(f"time step {self.time_step:g} s exceeds the duration {T:g} s")
+        if not (isinstance(self.nx, int) and self.nx >= 2 and isinstance(self.ny, int) and self.ny >= 1):
+            raise InputError("grid: nx ≥ 2 and ny ≥ 1 whole numbers")
+
+    @property
+    def duration(self) -> float:
+        return float(self.programme.duration)
+
+    @property
+    def times(self) -> np.ndarray:
+        n = int(round(self.duration / self.time_step))
+        return np.linspace(0.0, n * self.time_step, n + 1)
+
+    def speed(self, t):
+        """Vehicle speed v(t) = v0 − a t. [m/s]"""
+        return self.initial_speed - self.deceleration * np.asarray(t, float)
+
+    @classmethod
+    def paper(
+        cls,
+        speed_kmh: float = 300.0,
+        max_creepage: float = 0.30,
+        programme: str = "sine",
+        params: str = "wet",
+        limit=None,
+        **kw,
+    ) -> BrakingScenario:
+        """The reference paper's case: 14 t axle, 25 °C, 0.75 m/s², 10 s, Δy = 0, KP on S1002/UIC60."""
+        prog = programme_from_name(programme, max_creepage, 10.0, limit=limit)
+        name = kw.pop("name", f"{speed_kmh:g} km/h, {programme}, {params}")
+        return cls(initial_speed=speed_kmh / 3.6, programme=prog, params=params, name=name, **kw)

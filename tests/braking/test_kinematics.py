@@ -1,0 +1,44 @@
+import math
+
+import numpy as np
+import pytest
+
+from wheelrail.braking.kinematics import WheelThermalMemory, transient_displacement
+from wheelrail.materials import STEEL
+
+
+def test_steady_when_step_exceeds_transit():
+    s = np.linspace(0, 0.012, 50)
+    V = 80.0
+    u = transient_displacement(s, V, [0.01, 0.02], [1.0, 2.5])  # step 10 ms >> transit 0.15 ms
+    assert np.allclose(u, 2.5 * s / V, rtol=1e-14)
+
+
+def test_step_change_travels_through_the_patch_in_one_transit():
+    # fine steps: w = 1 m/s before t* = 1 ms, 3 m/s after; a bristle at s has u = w_old (s - V dt) + w_new dt
+    # for dt = t - t* < s/V, and the steady 3 s/V once dt >= s/V
+    V, length = 80.0, 0.012
+    transit = length / V
+    dt = transit / 40
+    ends = np.arange(1, 400) * dt
+    tstar = ends[99]
+    w = np.where(np.arange(len(ends)) <= 99, 1.0, 3.0)
+    s = np.linspace(0, length, 31)
+    for k in (110, 120, 135):
+        tn = ends[k]
+        u = transient_displacement(s, V, ends[: k + 1], w[: k + 1])
+        el = tn - tstar
+        expected = np.where(s / V <= el, 3.0 * s / V, 1.0 * (s / V - el) + 3.0 * el)
+        assert np.allclose(u, expected, rtol=1e-9, atol=1e-15)
+    u_after = transient_displacement(s, V, ends[:160], w[:160])  # more than one transit after the step
+    assert np.allclose(u_after, 3.0 * s / V)
+
+
+def test_wheel_memory_constant_flux():
+    # constant power into the wheel: T = T0 + 2 q sqrt(t)/(sqrt(pi) beta)
+    m = WheelThermalMemory(25.0, 0.46, 0.02)
+    P = 5e3
+    for k in range(1, 101):
+        m.add(0.01 * k, P)
+    q = P / (2 * math.pi * 0.46 * 0.02)
+    assert m.temperature(1.0) == pytest.approx(25 + 2 * q * 1.0 / (math.sqrt(math.pi) * STEEL.effusivity), rel=1e-12)
