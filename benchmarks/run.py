@@ -42,6 +42,9 @@ def main(argv=None):
         cases.RESULTS[name] = t
     for line in cases.ratios():
         print(line)
+    if not args.only or "sweep" in args.only:
+        for line in cases.sweep_benchmark(20 if args.quick else 200):
+            print(line)
 
 
 if __name__ == "__main__":

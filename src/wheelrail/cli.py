@@ -390,6 +390,49 @@ def _cmd_paper(args):
     return 0
 
 
+def _cmd_sweep(args):
+    from wheelrail import sweep as sw
+
+    if args.status:
+        st = sw.sweep_status(args.status)
+        if args.json:
+            print(json.dumps(st, indent=2))
+        else:
+            print(
+                f"sweep {st['name']}: {st['done']} done, {st['failed']} failed, {st['pending']} pending "
+                f"of {st['total']}"
+            )
+            for cid, err in st["errors"].items():
+                print(f"  failed {cid}: {err}")
+        return 0
+    if not args.spec:
+        raise WheelRailError("give a SPEC.toml to run, or --status DIR")
+    if not args.out:
+        raise WheelRailError("--out DIR is required for a sweep")
+    if args.workers < 0:
+        raise WheelRailError(f"--workers {args.workers}: must be ≥ 0 (0 runs without Dask)")
+    spec = sw.SweepSpec.load(args.spec)
+    ds = sw.sweep(
+        spec,
+        args.out,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=(sw.print_progress if sys.stderr.isatty() or args.progress else None),
+        retry_failed=args.retry_failed,
+    )
+    st = sw.sweep_status(args.out)
+    if args.plot:
+        sw.plot_sweep(ds, args.metric, args.x, args.y, args.plot)
+    if args.json:
+        print(json.dumps(st, indent=2))
+    else:
+        print(
+            f"sweep {st['name']}: {st['done']} done, {st['failed']} failed, {st['pending']} pending of "
+            f"{st['total']}; index: {args.out}/index.csv"
+        )
+    return 1 if st["failed"] else 0
+
+
 def _cmd_profiles(args):
     from wheelrail.profiles import builtin_profiles
 
@@ -494,6 +537,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cases", default=None, help="comma list of cases (default all): fig8, fig11, fig12_200, ...")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_cmd_paper)
+
+    p = sub.add_parser("sweep", help="parameter study of braking runs on Dask, resumable")
+    p.add_argument("spec", nargs="?", default=None, help="sweep specification (TOML)")
+    p.add_argument("--out", default=None, help="result directory (finished cases in it are skipped)")
+    p.add_argument("--workers", type=int, default=2, help="local Dask worker processes (0: no Dask; default 2)")
+    p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://HOST:PORT")
+    p.add_argument("--status", default=None, metavar="DIR", help="show done/failed/pending cases of DIR")
+    p.add_argument("--retry-failed", action="store_true", help="run the cases recorded as failed again")
+    p.add_argument("--plot", default=None, help="plot a metric over two swept fields (PNG/PDF)")
+    p.add_argument("--metric", default="mu_max", help="metric for --plot (default mu_max)")
+    p.add_argument("--x", default="speed_kmh", help="field on the x axis of --plot")
+    p.add_argument("--y", default="max_creepage_pct", help="field on the y axis of --plot")
+    p.add_argument("--progress", action="store_true", help="show progress even when stderr is not a terminal")
+    p.add_argument("--json", action="store_true", help="print the status as JSON")
+    p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser("profiles", help="list the built-in profiles")
     p.set_defaults(func=_cmd_profiles)

@@ -35,7 +35,7 @@ def test_dataset_units_and_bounded_memory(paper_run, tmp_path):
     assert ds.mu.attrs["units"] == "1" and ds.T_max.attrs["units"] == "degC" and ds.tau_map.attrs["units"] == "Pa"
     assert ds.tau_map.dims == ("point", "strip", "cell") and ds.sizes["point"] == 5  # maps only at A-E
     paths = paper_run.save(tmp_path)
-    back = xr.open_dataset(paths["netcdf"], engine="h5netcdf")
+    back = xr.open_dataset(paths["netcdf"], engine="scipy")
     assert np.allclose(back.mu.values, ds.mu.values)
     assert back.T_map.attrs["units"] == "degC"
     back.close()

@@ -113,7 +113,7 @@ class BrakingResult:
             raise InputError(f"output directory {d} is not writable")
         paths = {}
         nc = d / f"{stem}.nc"
-        _atomic(nc, lambda p: self.dataset.to_netcdf(p, engine="h5netcdf"))
+        _atomic(nc, lambda p: self.dataset.to_netcdf(p, engine="scipy"))
         paths["netcdf"] = nc
         ts = d / f"{stem}_timeseries.csv"
         _atomic(ts, self._write_csv)
@@ -326,7 +326,6 @@ class BrakingSimulation:
                 "parameter_set": ps.name,
                 "parameter_status": ps.provenance.get("status", ""),
                 "ecf_options": json.dumps(meta["ecf_options"]),
-                "runtime_s": runtime,
                 "points_missing": json.dumps(points.get("missing", {})),
             }
         )

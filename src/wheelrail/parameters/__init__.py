@@ -52,7 +52,7 @@ def _sets_dir(model):
 def parameter_sets(model: str = "ecf") -> dict:
     """Names and descriptions of the parameter sets of a model."""
     try:
-        entries = sorted(p for p in _sets_dir(model).iterdir() if p.name.endswith(".toml"))
+        entries = sorted((p for p in _sets_dir(model).iterdir() if p.name.endswith(".toml")), key=lambda p: p.name[:-5])
     except (FileNotFoundError, NotADirectoryError):
         return {}
     out = {}

@@ -1,0 +1,86 @@
+"""The bad-input catalogue of docs/bad-input.md, fed to every command."""
+
+import pytest
+
+from wheelrail.cli import main
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    d = tmp_path_factory.mktemp("bad")
+    (d / "empty.txt").write_text("")
+    (d / "malformed.txt").write_text("-10 0.5\n0 0\n1 abc\n10 0.5\n")
+    (d / "zigzag.txt").write_text("-10 0.5\n-5 0.1\n0 0\n-2 0.01\n5 0.1\n10 0.5\n")
+    (d / "far.txt").write_text("\n".join(f"{300 + i} {0.01 * (i - 15) ** 2}" for i in range(31)))
+    (d / "prog.csv").write_text("t_s,creepage_pct\n0,0\n1,abc\n")
+    (d / "unknown_field.toml").write_text("[vary]\nspeeds = [1, 2]\n")
+    (d / "empty_list.toml").write_text("[vary]\nspeed_kmh = []\n")
+    (d / "bad.toml").write_text("[vary\nspeed_kmh = [1]\n")
+    (d / "zip.toml").write_text("[zip]\nspeed_kmh = [1.0, 2.0]\nparams = ['wet']\n")
+    (d / "ok.toml").write_text("[base]\nduration_s = 1.0\ntime_step_s = 0.1\n[vary]\nspeed_kmh = [300]\n")
+    (d / "notasweep").mkdir()
+    return d
+
+
+CATALOGUE = [
+    # (argv, needle)
+    (["contact", "--load", "0"], "load"),
+    (["contact", "--load=-5kN"], "load"),
+    (["contact", "--load", "nan"], "load"),
+    (["curve", "--load", "0"], "load"),
+    (["braking", "--load=-5kN"], "load"),
+    (["curve", "--creepage", "0:100:10"], "[0, 100) %"),
+    (["curve", "--creepage=-1"], "[0, 100) %"),
+    (["braking", "--max-creepage", "120"], "(0, 100) %"),
+    (["curve", "--speed=-300"], "speed"),
+    (["braking", "--speed=-300"], "speed"),
+    (["braking", "--deceleration", "9"], "stops the train"),
+    (["contact", "--rail", "{far.txt}"], "do not "),
+    (["curve", "--rail", "{far.txt}"], "do not "),
+    (["braking", "--rail", "{far.txt}"], "do not "),
+    (["contact", "--rail", "{empty.txt}"], "empty.txt: a profile needs at least 3 points"),
+    (["contact", "--rail", "{malformed.txt}"], "malformed.txt:3"),
+    (["curve", "--rail", "{malformed.txt}"], "malformed.txt:3"),
+    (["contact", "--rail", "{zigzag.txt}"], "not monotone"),
+    (["braking", "--rail", "{zigzag.txt}"], "not monotone"),
+    (["contact", "--wheel", "S1003"], "built-in name"),
+    (["curve", "--params", "damp"], "valid: dry, wet, wet-isothermal"),
+    (["braking", "--params", "damp"], "valid: dry, wet, wet-isothermal"),
+    (["braking", "--programme", "zigzag"], "valid: sine, cosine, eq23"),
+    (["braking", "--programme", "{prog.csv}"], "prog.csv:3"),
+    (["sweep", "{unknown_field.toml}", "--out", "{out}"], "unknown field 'speeds'"),
+    (["sweep", "{empty_list.toml}", "--out", "{out}"], "non-empty list"),
+    (["sweep", "{bad.toml}", "--out", "{out}"], "not valid TOML"),
+    (["sweep", "{zip.toml}", "--out", "{out}"], "equal lengths"),
+    (["sweep", "{missing.toml}", "--out", "{out}"], "cannot read sweep spec"),
+    (["sweep", "{ok.toml}", "--out", "/proc/forbidden/out", "--workers", "0"], "cannot create output directory"),
+    (["curve", "--out", "/proc/forbidden/c.csv"], "does not exist"),
+    (["braking", "--out", "/proc/forbidden/run"], "output directory"),
+    (["paper", "--out", "/proc/forbidden/run"], "output directory"),
+    (["paper", "--out", "{out}", "--cases", "fig99"], "unknown paper case"),
+    (["sweep", "--status", "{notasweep}"], "not a sweep directory"),
+]
+
+
+@pytest.mark.parametrize("argv,needle", CATALOGUE, ids=[" ".join(a) for a, _ in CATALOGUE])
+def test_bad_input(files, tmp_path, capsys, argv, needle):
+    names = {p.name: str(p) for p in files.iterdir()}
+    names["missing.toml"] = str(files / "missing.toml")
+    names["out"] = str(tmp_path / "out")
+    args = [
+        a.format(**{k.replace(".", "_"): v for k, v in names.items()}) if "{" in a else a
+        for a in (x.replace(".", "_") if x.startswith("{") else x for x in argv)
+    ]
+    try:
+        code = main(args)
+    except SystemExit as exc:  # argparse's own errors
+        code = exc.code
+    err = capsys.readouterr().err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert code not in (0, None)
+    assert len(lines) == 1, err
+    assert needle in lines[0], lines[0]
+    assert "Traceback" not in err and lines[0].startswith("wheelrail: error:")
+    out = tmp_path / "out"
+    for marker in ("summary.json", "report.md", "index.csv", "braking_summary.json"):
+        assert not (out / marker).exists()
