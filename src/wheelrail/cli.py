@@ -74,6 +74,17 @@ def _add_profile_options(p):
     )
 
 
+def _add_grid_options(p):
+    p.add_argument("--nx", type=_int("nx", 2, 2000), default=100, help="cells per strip (default 100)")
+    p.add_argument("--ny", type=_int("ny", 1, 500), default=25, help="strips (default 25)")
+    p.add_argument(
+        "--max-iterations",
+        type=_int("max-iterations", 1, 10000),
+        default=None,
+        help="ECF temperature iteration cap per cell",
+    )
+
+
 def _track(args):
     from wheelrail.geometry import TrackGeometry
     from wheelrail.units import parse_length, parse_slope
@@ -91,7 +102,7 @@ def _track(args):
 
 
 def _cmd_contact(args):
-    from wheelrail.normal import hertz_from_radii, solve_contact
+    from wheelrail.normal import hertz_from_radii
     from wheelrail.units import parse_length, parse_load
 
     load = parse_load(args.load)
@@ -107,17 +118,7 @@ def _cmd_contact(args):
             parse_length(args.wheel_profile_radius, "m", "wheel-profile-radius"),
         )
     else:
-        nc = solve_contact(
-            load,
-            args.wheel,
-            args.rail,
-            dy=args.dy * 1e-3,
-            method=args.method,
-            roll=args.roll * 1e-3,
-            track=_track(args),
-            epsilon=args.epsilon,
-            smooth=args.smooth,
-        )
+        nc = _contact_for(args, load)
     summary = nc.summary()
     if args.plot:
         from wheelrail.plotting.contact import plot_contact
@@ -163,7 +164,7 @@ def _contact_for(args, load):
     from wheelrail.normal import solve_contact
     from wheelrail.tangential.curves import ellipse_contact
 
-    if args.semi_axes:
+    if getattr(args, "semi_axes", None):
         try:
             a, b = (float(v) * 1e-3 for v in args.semi_axes.split(","))
         except ValueError:
@@ -178,6 +179,7 @@ def _contact_for(args, load):
         roll=args.roll * 1e-3,
         track=_track(args),
         smooth=args.smooth,
+        epsilon=getattr(args, "epsilon", 0.55),
     )
 
 
@@ -351,16 +353,9 @@ def _cmd_braking(args):
 
 
 def _prepare_dir(path):
-    import os
-    from pathlib import Path
+    from wheelrail._io import ensure_directory
 
-    d = Path(path)
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise WheelRailError(f"cannot create output directory {d}: {exc.strerror or exc}") from None
-    if not os.access(d, os.W_OK):
-        raise WheelRailError(f"output directory {d} is not writable")
+    ensure_directory(path)
 
 
 def _cmd_paper(args):
@@ -482,14 +477,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", choices=["hertz", "kp", "kpec"], default="kp", help="normal-contact method")
     p.add_argument("--semi-axes", default=None, help="explicit Hertz ellipse a,b [mm] instead of profiles")
     _add_profile_options(p)
-    p.add_argument("--nx", type=_int("nx", 2, 2000), default=100, help="cells per strip (default 100)")
-    p.add_argument("--ny", type=_int("ny", 1, 500), default=25, help="strips (default 25)")
-    p.add_argument(
-        "--max-iterations",
-        type=_int("max-iterations", 1, 10000),
-        default=None,
-        help="ECF temperature iteration cap per cell",
-    )
+    _add_grid_options(p)
     p.add_argument("--out", default=None, help="write the curve as CSV")
     p.add_argument("--plot", default=None, help="write a figure (PNG/PDF)")
     p.add_argument(
@@ -520,14 +508,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--wheel", default="S1002", help="wheel profile (built-in name or file)")
     p.add_argument("--rail", default="UIC60", help="rail profile (built-in name or file)")
     p.add_argument("--dy", type=_num("dy"), default=0.0, help="lateral shift [mm]")
-    p.add_argument("--nx", type=_int("nx", 2, 2000), default=100, help="cells per strip (default 100)")
-    p.add_argument("--ny", type=_int("ny", 1, 500), default=25, help="strips (default 25)")
-    p.add_argument(
-        "--max-iterations",
-        type=_int("max-iterations", 1, 10000),
-        default=None,
-        help="ECF temperature iteration cap per cell",
-    )
+    _add_grid_options(p)
     p.add_argument("--out", default=None, help="directory for the dataset, CSV, figures and summary.json")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_cmd_braking)

@@ -7,8 +7,8 @@ from __future__ import annotations
 import html
 import json
 import time as _time
-from pathlib import Path
 
+from wheelrail._io import ensure_directory, write_atomic
 from wheelrail.braking import BrakingScenario, BrakingSimulation
 from wheelrail.braking.simulation import table_markdown
 from wheelrail.errors import InputError
@@ -47,10 +47,12 @@ EXPLANATIONS = {
     ("C", "T_max_C"): "28.1 °C at the second peak (ξ ≈ 4 %, 300 km/h) is impossible in the stated model: the "
     "full-sliding bound is ~129 °C; 128.1 °C would fit, so 28.1 is probably a typo (the text "
     "repeats it).",
-    ("D", "T_max_C"): "Lower than the paper: wheelrail's wet set softens strongly above ~60 °C, so μ and the heat at "
-    "30 % are lower; the paper's constants are unknown.",
-    ("E", "T_max_C"): "Without wheel thermal memory E retraces the loading branch near C; the paper's 119 °C is "
-    "consistent with no memory (with the memory the temperature would be far higher).",
+    ("D", "T_max_C"): "Lower than the paper at the same μ: the KP patch on S1002/UIC60 is large (181 mm², p_max "
+    "554 MPa, half the Hertz pressure of the spec's 0.43 m / 0.30 m check case), so the heat flux density is "
+    "lower; the paper's profiles and 3BL constants are not known.",
+    ("E", "T_max_C"): "Without wheel thermal memory E retraces the loading branch near C, so T_max(E) ≈ T_max(C) "
+    "here; the paper's 119 °C is close to its C too if 28.1 °C means 128.1 °C — consistent with no memory (with "
+    "the memory the surfaces would enter hotter).",
     ("B", "tau_max_MPa"): "The set is calibrated on μ only; τ_max follows from the KP pressure (p_max 554 MPa).",
     ("C", "tau_max_MPa"): "As B.",
     ("D", "tau_max_MPa"): "As B.",
@@ -103,13 +105,9 @@ def run_paper(out, progress=None, cases=None) -> dict:
     """
     from wheelrail.plotting import braking as fig
 
-    out = Path(out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "data").mkdir(exist_ok=True)
-        (out / "figures").mkdir(exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create output directory {out}: {exc.strerror or exc}") from None
+    out = ensure_directory(out)
+    ensure_directory(out / "data")
+    ensure_directory(out / "figures")
     t0 = _time.perf_counter()
     chosen = cases or list(PAPER_CASES)
     unknown = [c for c in chosen if c not in PAPER_CASES]
@@ -164,14 +162,14 @@ def run_paper(out, progress=None, cases=None) -> dict:
         )
     if "fig8" in results:
         tab = results["fig8"].point_table()
-        (out / "table1.md").write_text(table_markdown(tab))
-        (out / "table1.csv").write_text((out / "data" / "fig8_table1.csv").read_text())
+        write_atomic(out / "table1.md", table_markdown(tab))
+        write_atomic(out / "table1.csv", (out / "data" / "fig8_table1.csv").read_text())
     runtime = _time.perf_counter() - t0
     summary = {"runtime_s": runtime, "cases": {k: r.summary() for k, r in results.items()}}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
     md = _report_markdown(results, runtime)
-    (out / "report.md").write_text(md)
-    (out / "report.html").write_text(markdown_to_html(md, "wheelrail: reproduction of the reference paper"))
+    write_atomic(out / "report.md", md)
+    write_atomic(out / "report.html", markdown_to_html(md, "wheelrail: reproduction of the reference paper"))
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2))  # last: marks the run complete
     return summary
 
 

@@ -28,12 +28,12 @@ import hashlib
 import itertools
 import json
 import math
-import os
 import sys
 import time
 import tomllib
 from pathlib import Path
 
+from wheelrail._io import ensure_directory, write_atomic
 from wheelrail.errors import InputError, WheelRailError
 
 __all__ = ["SweepSpec", "sweep", "open_sweep", "sweep_status", "run_case", "FIELDS", "plot_sweep"]
@@ -211,13 +211,6 @@ def _metrics(summary: dict) -> dict:
     return m
 
 
-def _write_atomic(path: Path, data: bytes | str):
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with open(tmp, "wb") as fh:  # rename is atomic: a killed process leaves only a temporary name behind
-        fh.write(data.encode() if isinstance(data, str) else data)
-    os.replace(tmp, path)
-
-
 def _to_netcdf_local(ds, path):
     """Write netCDF without xarray's distributed lock (each case file has a single writer; on a worker xarray
     would otherwise take a lock through the scheduler for every file)."""
@@ -240,10 +233,7 @@ def run_case(fields: dict, out: str) -> dict:
     try:
         res = BrakingSimulation(scenario_from_fields(fields)).run()
         t_store = time.perf_counter()
-        nc = cases / f"{cid}.nc"
-        tmp = nc.with_name(f".{nc.name}.tmp-{os.getpid()}")
-        _to_netcdf_local(res.dataset, tmp)
-        os.replace(tmp, nc)
+        write_atomic(cases / f"{cid}.nc", lambda tmp: _to_netcdf_local(res.dataset, tmp))
         summ = res.summary()
         summ.pop("runtime_s", None)
         record = {
@@ -256,7 +246,7 @@ def run_case(fields: dict, out: str) -> dict:
         }
         (cases / f"{cid}.failed.json").unlink(missing_ok=True)
         record["meta"]["store_s"] = time.perf_counter() - t_store  # the result store's share (netCDF + JSON)
-        _write_atomic(cases / f"{cid}.json", json.dumps(record, indent=1, sort_keys=True))
+        write_atomic(cases / f"{cid}.json", json.dumps(record, indent=1, sort_keys=True))
     except Exception as exc:  # a failing case is recorded and does not stop the others
         msg = str(exc).replace("\n", " ") if isinstance(exc, WheelRailError) else f"{type(exc).__name__}: {exc}"
         record = {
@@ -266,22 +256,17 @@ def run_case(fields: dict, out: str) -> dict:
             "error": msg,
             "meta": {"runtime_s": time.perf_counter() - t0},
         }
-        _write_atomic(cases / f"{cid}.failed.json", json.dumps(record, indent=1, sort_keys=True))
+        write_atomic(cases / f"{cid}.failed.json", json.dumps(record, indent=1, sort_keys=True))
     return record
 
 
 def _prepare(out: Path, spec: SweepSpec):
-    try:
-        (out / "cases").mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create output directory {out}: {exc.strerror or exc}") from None
-    if not os.access(out, os.W_OK):
-        raise InputError(f"output directory {out} is not writable")
+    ensure_directory(out / "cases")
     spec_file = out / "spec.json"
     text = json.dumps(spec.to_dict(), indent=1, sort_keys=True)
     if spec_file.exists() and spec_file.read_text() != text:
         raise InputError(f"{out} holds the results of a different sweep spec; use another --out directory")
-    _write_atomic(spec_file, text)
+    write_atomic(spec_file, text)
 
 
 def _state(out: Path, cases: list[dict]):
@@ -333,7 +318,7 @@ def _write_index(out: Path):
         vals = [r["case"]] + [r["fields"][k] for k in FIELDS] + [r["metrics"][m] for m in METRICS]
         vals.append(r["meta"]["runtime_s"])
         lines.append(",".join("" if v is None else str(v) for v in vals))
-    _write_atomic(out / "index.csv", "\n".join(lines) + "\n")
+    write_atomic(out / "index.csv", "\n".join(lines) + "\n")
 
 
 def sweep(spec, out, workers: int = 2, scheduler: str | None = None, progress=None, retry_failed: bool = False):
@@ -429,7 +414,7 @@ def sweep(spec, out, workers: int = 2, scheduler: str | None = None, progress=No
                             "error": f"{type(exc).__name__}: {exc}",
                             "meta": {"runtime_s": None},
                         }
-                        _write_atomic(out / "cases" / f"{case_id(f)}.failed.json", json.dumps(rec, indent=1))
+                        write_atomic(out / "cases" / f"{case_id(f)}.failed.json", json.dumps(rec, indent=1))
                     n_done += rec["status"] == "done"
                     n_failed += rec["status"] == "failed"
                     report(dash)

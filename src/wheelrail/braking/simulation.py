@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import time as _time
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 
 import numpy as np
 
+from wheelrail._io import ensure_directory, write_atomic
 from wheelrail.braking.kinematics import WheelThermalMemory, transient_displacement
 from wheelrail.braking.phases import POINT_NAMES, classify_segments, find_points
 from wheelrail.braking.scenario import BrakingScenario
@@ -104,27 +103,21 @@ class BrakingResult:
     def save(self, directory, stem: str = "braking") -> dict:
         """Write ``<stem>.nc`` (netCDF), ``<stem>_timeseries.csv``, ``<stem>_summary.json`` and ``<stem>_table1``
         (.csv, .md) atomically (temporary name, then rename). Returns the paths."""
-        d = Path(directory)
-        try:
-            d.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise InputError(f"cannot create output directory {d}: {exc.strerror or exc}") from None
-        if not os.access(d, os.W_OK):
-            raise InputError(f"output directory {d} is not writable")
+        d = ensure_directory(directory)
         paths = {}
         nc = d / f"{stem}.nc"
-        _atomic(nc, lambda p: self.dataset.to_netcdf(p, engine="scipy"))
+        write_atomic(nc, lambda p: self.dataset.to_netcdf(p, engine="scipy"))
         paths["netcdf"] = nc
         ts = d / f"{stem}_timeseries.csv"
-        _atomic(ts, self._write_csv)
+        write_atomic(ts, self._write_csv)
         paths["csv"] = ts
         tab = self.point_table()
         t1c = d / f"{stem}_table1.csv"
-        _atomic(t1c, lambda p: _write_table_csv(p, tab))
+        write_atomic(t1c, lambda p: _write_table_csv(p, tab))
         t1m = d / f"{stem}_table1.md"
-        _atomic(t1m, lambda p: Path(p).write_text(table_markdown(tab)))
+        write_atomic(t1m, table_markdown(tab))
         sj = d / f"{stem}_summary.json"
-        _atomic(sj, lambda p: Path(p).write_text(json.dumps(self.summary(), indent=2)))
+        write_atomic(sj, json.dumps(self.summary(), indent=2))
         paths.update(table1_csv=t1c, table1_md=t1m, summary=sj)
         return paths
 
@@ -162,19 +155,6 @@ def table_markdown(rows) -> str:
             f"{r['T_max_C']:.1f} | {r['tau_max_MPa']:.1f} | {phase} |"
         )
     return "\n".join(out) + "\n"
-
-
-def _atomic(path, writer):
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        writer(tmp)
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise InputError(f"cannot write {path}: {exc.strerror or exc}") from None
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 class BrakingSimulation:

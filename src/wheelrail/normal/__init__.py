@@ -12,7 +12,8 @@ import numpy as np
 
 from wheelrail.errors import InputError
 from wheelrail.materials import STEEL, CombinedElastic, Material, combined_elastic
-from wheelrail.normal.hertz import HertzSolution, curvatures_from_radii, hertz
+from wheelrail.normal.hertz import HertzSolution, curvatures_from_radii
+from wheelrail.normal.hertz import hertz as hertz_solution
 from wheelrail.normal.kik_piotrowski import COMBINE_DISTANCE, EPSILON_KP, SEPARATE_ANGLE, kp_for_load
 from wheelrail.normal.kpec import kpec_epsilon
 from wheelrail.normal.patch import ContactGrid, Patch
@@ -187,7 +188,7 @@ def hertz_from_radii(
     """
     el = combined_elastic(wheel, rail)
     A, B = curvatures_from_radii(wheel_radius, wheel_profile_radius, rail_crown_radius)
-    h = hertz(A, B, load, el.contact_modulus)
+    h = hertz_solution(A, B, load, el.contact_modulus)
     return NormalContact(
         method="hertz",
         load=float(load),
@@ -262,7 +263,7 @@ def solve_normal(
     s, f, R = geometry.s, geometry.separation, geometry.rolling_radius
     A = 0.5 / R
     try:
-        hz = hertz(A, profile_curvature(s, f, curvature_window), load, el.contact_modulus)
+        hz = hertz_solution(A, profile_curvature(s, f, curvature_window), load, el.contact_modulus)
     except InputError:
         if key == "hertz":
             raise

@@ -282,15 +282,30 @@ def kp_for_load(
 
     Parameters
     ----------
+    s : ndarray
+        Uniform lateral grid in the contact plane. [m]
+    separation : ndarray
+        Undeformed separation f(s) ≥ 0 with min f = 0. [m]
+    rolling_radius : float
+        Wheel radius at the contact point. [m]
     load : float
         Normal force > 0. [N]
+    contact_modulus : float
+        E*. [Pa]
+    epsilon : float or ndarray
+        Virtual-penetration factor. [-]
+    method : str
+        Name stored in the patches.
     epsilon_of_approach : callable, optional
         δ ↦ ε(s) for methods whose ε depends on δ (KPEC).
     rtol : float
         Relative tolerance on the load. [-]
+    max_iter : int
+        Cap on the evaluations of N(δ). [-]
+    min_strips, coupled, combine_distance, separate_angle, slope :
+        As :func:`kp_for_approach`.
     approach_guess : float, optional
         Starting value of δ (e.g. the Hertz approach). [m]
-    (others as :func:`kp_for_approach`)
 
     Returns
     -------

@@ -85,10 +85,11 @@ def stress(u, L, t1, t2, le, lp, branch):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def stress_incremental(u, up_old, L, t1, t2, le, lp):
+def stress_incremental(u, up_old, L, t1, t2, le, lp, guess):
     """Incremental 3BL law (spec ecf §7.4): elastic predictor τ = (u − u_p)/(L + Le), Voce yield stress
     τ_y(u_p) = τc2 − Δτ exp(−u_p/(Δτ Lp)) with the current parameters, u_p never decreasing.
-    Returns (τ, elastic flag, u_p)."""
+    ``guess`` is a starting value for u_p (e.g. the last solution of the same cell). Returns (τ, elastic, u_p).
+    """
     cl = L + le
     dt = t2 - t1
     a = dt * lp
@@ -96,8 +97,9 @@ def stress_incremental(u, up_old, L, t1, t2, le, lp):
     ttr = (u - up_old) / cl
     if ttr <= ty:
         return ttr, True, up_old
-    # f(x) = (u − x)/cl − τc2 + Δτ e^(−x/a): convex, decreasing; Newton from the left converges monotonically
-    x = up_old
+    # f(x) = (u − x)/cl − τc2 + Δτ e^(−x/a): convex, decreasing; Newton converges monotonically from the left,
+    # and from a guess on the right its first step lands on the left
+    x = guess if guess > up_old else up_old
     for _ in range(80):
         e = dt * math.exp(-x / a)
         f = (u - x) / cl - t2 + e
@@ -110,12 +112,12 @@ def stress_incremental(u, up_old, L, t1, t2, le, lp):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def cell_state(T, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch):
+def cell_state(T, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch, guess):
     """Stress, elastic flag, plastic displacement and heat flux of one cell at the temperature T."""
     Tl = T if temp_dep else T_law
     t1, t2, le, lp = law_eval(law, coef, pk, Tl)
     if branch == 2:
-        tk, el, upk = stress_incremental(uk, up_prev, L, t1, t2, le, lp)
+        tk, el, upk = stress_incremental(uk, up_prev, L, t1, t2, le, lp, guess)
     else:
         tk, el = stress(uk, L, t1, t2, le, lp, branch)
         upk = up_prev if el else max(up_prev, uk - (L + le) * tk)
@@ -178,6 +180,7 @@ def ecf_kernel(
             w[d] = sq * (math.sqrt(d + 0.5) - math.sqrt(d - 0.5))
         c_own = K * own_weight * math.sqrt(0.5 * h)
         up_prev = 0.0
+        dup_prev = 0.0
         al = math.exp(-h / lag) if lag > 0.0 else 0.0
         T3 = T_start
         for k in range(nx):
@@ -196,10 +199,12 @@ def ecf_kernel(
                 elastic[j, k] = True
                 iters[j, k] = 0
                 continue
+            ug = up_prev + dup_prev  # Newton's starting guess for u_p, updated with each evaluation
             # r(base) >= 0 because q >= 0
             tk, el, upk, qk = cell_state(
-                al * T3 + (1.0 - al) * base, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch
+                al * T3 + (1.0 - al) * base, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch, ug
             )
+            ug = upk
             a = base
             ra = c_own * qk
             nev = 1
@@ -211,8 +216,9 @@ def ecf_kernel(
                 # positive (at most 10 fixed-point steps), so that the lowest root above base is found
                 Tb = base + ra
                 tk, el, upk, qk = cell_state(
-                    al * T3 + (1.0 - al) * Tb, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch
+                    al * T3 + (1.0 - al) * Tb, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch, ug
                 )
+                ug = upk
                 rb = base + c_own * qk - Tb
                 nev += 1
                 while rb >= tol and nev < maxit:
@@ -224,8 +230,9 @@ def ecf_kernel(
                     ra = rb
                     Tb = Tb + step
                     tk, el, upk, qk = cell_state(
-                        al * T3 + (1.0 - al) * Tb, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch
+                        al * T3 + (1.0 - al) * Tb, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch, ug
                     )
+                    ug = upk
                     rb = base + c_own * qk - Tb
                     nev += 1
                 converged = abs(rb) < tol
@@ -233,8 +240,9 @@ def ecf_kernel(
                 while not converged and nev < maxit:
                     Tc = Tb - rb * (Tb - a) / (rb - ra)
                     tk, el, upk, qk = cell_state(
-                        al * T3 + (1.0 - al) * Tc, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch
+                        al * T3 + (1.0 - al) * Tc, uk, pk, up_prev, L, kq, V, h, law, coef, temp_dep, T_law, branch, ug
                     )
+                    ug = upk
                     rc = base + c_own * qk - Tc
                     nev += 1
                     if rc * rb < 0.0:
@@ -257,6 +265,7 @@ def ecf_kernel(
             q[j, k] = qk
             elastic[j, k] = el
             iters[j, k] = nev
+            dup_prev = upk - up_prev
             up_prev = upk
     return nonconv
 

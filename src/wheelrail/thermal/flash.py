@@ -157,8 +157,12 @@ def flash_temperature(
         v_w, v_0. [m/s]
     start_temperature : float
         Temperature of the surfaces entering the contact. [°C]
+    wheel, rail : Material
+        Thermal properties of the two bodies.
     own_weight : float
         See :func:`kernel_weights`. [-]
+    mode : {"speed", "effusivity", "half"}
+        Heat partition, see :func:`heat_partition`.
 
     Returns
     -------

@@ -1,0 +1,52 @@
+"""File helpers shared by the writers: writable output directories and atomic writes."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from wheelrail.errors import InputError
+
+__all__ = ["ensure_directory", "write_atomic"]
+
+
+def ensure_directory(path) -> Path:
+    """Create ``path`` (and parents) if needed and check that it is writable; one readable error otherwise."""
+    d = Path(path)
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create output directory {d}: {exc.strerror or exc}") from None
+    if not os.access(d, os.W_OK):
+        raise InputError(f"output directory {d} is not writable")
+    return d
+
+
+def write_atomic(path, content) -> Path:
+    """Write a file under a temporary name in the same directory, then rename it into place.
+
+    Parameters
+    ----------
+    path : str or Path
+    content : str, bytes or callable
+        The data, or a function ``writer(temporary_path)`` that writes the file.
+
+    A process killed at any moment leaves either the old file or the complete new one (plus, at worst, a
+    temporary ``.name.tmp-PID`` file that nothing reads).
+    """
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        if callable(content):
+            content(tmp)
+        else:
+            with open(tmp, "wb") as fh:
+                fh.write(content.encode() if isinstance(content, str) else content)
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise InputError(f"cannot write {path}: {exc.strerror or exc}") from None
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path

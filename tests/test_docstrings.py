@@ -1,0 +1,82 @@
+"""The numpydoc contract of the physics API: every parameter is documented, and every numeric one has a unit."""
+
+import inspect
+import re
+
+import pytest
+
+from wheelrail import geometry, kalker, materials
+from wheelrail.braking import kinematics
+from wheelrail.normal import hertz, hertz_from_radii, kik_piotrowski, kpec, solve_contact, solve_normal
+from wheelrail.tangential import ecf, fastsim, polach
+from wheelrail.tangential.curves import creep_curve
+from wheelrail.thermal import flash
+
+FUNCTIONS = [
+    hertz.hertz,
+    hertz.curvature_ratio,
+    hertz.curvatures_from_radii,
+    kik_piotrowski.kp_for_approach,
+    kik_piotrowski.kp_for_load,
+    kik_piotrowski.strip_kernel_integral,
+    kpec.kpec_epsilon,
+    kalker.kalker_coefficients,
+    kalker.flexibilities,
+    kalker.weighted_flexibility,
+    materials.combined_elastic,
+    geometry.place_wheel_on_rail,
+    solve_normal,
+    solve_contact,
+    hertz_from_radii,
+    fastsim.fastsim,
+    polach.polach_force_coefficient,
+    polach.falling_friction,
+    ecf.ecf,
+    ecf.steady_displacement,
+    flash.heat_partition,
+    flash.kernel_constant,
+    flash.kernel_weights,
+    flash.flash_temperature,
+    creep_curve,
+    kinematics.transient_displacement,
+]
+NUMERIC = re.compile(r"\b(float|int|array_like|ndarray)\b")
+
+
+def _documented(doc):
+    """name -> [type, description] of the numpydoc Parameters section (inspect.getdoc has dedented it)."""
+    lines = doc.splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.strip() == "Parameters") + 2
+    entries, current = {}, None
+    for ln in lines[start:]:
+        if ln and not ln.startswith(" "):
+            if re.match(r"^-+$", ln) or (ln.strip() and start < len(lines) and ":" not in ln):
+                break  # the next section starts
+            m = re.match(r"^([\w*, ]+?)\s*:\s*(.*)$", ln)
+            if not m:
+                break
+            current = [n.strip() for n in m.group(1).split(",")]
+            for n in current:
+                entries[n] = [m.group(2), ""]
+        elif current and ln.strip():
+            for n in current:
+                entries[n][1] += " " + ln.strip()
+    return entries
+
+
+@pytest.mark.parametrize("fn", FUNCTIONS, ids=lambda f: f"{f.__module__}.{f.__name__}")
+def test_parameters_documented_with_units(fn):
+    doc = inspect.getdoc(fn)
+    entries = _documented(doc)
+    params = [
+        p
+        for p in inspect.signature(fn).parameters.values()
+        if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL) and p.name != "self"
+    ]
+    for p in params:
+        assert p.name in entries, f"{fn.__name__}: parameter {p.name!r} is not documented"
+        typ, desc = entries[p.name]
+        if NUMERIC.search(typ):
+            assert re.search(r"\[[^\]]*\]", desc), f"{fn.__name__}: {p.name!r} ({typ}) has no [unit]"
+    for name in entries:
+        assert name in inspect.signature(fn).parameters, f"{fn.__name__}: documents unknown parameter {name!r}"
