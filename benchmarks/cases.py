@@ -115,10 +115,9 @@ def _warm_worker():
     BrakingSimulation(BrakingScenario(programme=SineProgramme(0.05, 0.2), time_step=0.1, nx=20, ny=5)).run()
 
 
-def sweep_benchmark(n_cases: int = 200, workers: int = 2):
-    """Serial versus local-cluster sweep of short braking runs; prints efficiency and the store overhead."""
+def _timed_sweeps(spec, d, workers):
+    """(serial time, parallel time, cluster start time, store times) of one spec, workers warmed."""
     import json
-    import tempfile
     import time
     from pathlib import Path
 
@@ -126,43 +125,48 @@ def sweep_benchmark(n_cases: int = 200, workers: int = 2):
 
     from wheelrail.sweep import sweep
 
-    speeds = [150.0 + i for i in range(n_cases)]
-    spec = {
-        "name": "bench",
-        "base": {"duration_s": 1.0, "time_step_s": 0.05, "nx": 60, "ny": 15},
-        "vary": {"speed_kmh": speeds},
-    }
+    _warm_worker()  # the serial run gets the same warm start
+    t0 = time.perf_counter()
+    sweep(spec, Path(d) / "serial", workers=0)
+    t_serial = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    cluster = LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0", host="127.0.0.1"
+    )
+    client = Client(cluster)
+    client.run(_warm_worker)  # imports, numba cache, profiles: the one-off cost of a fresh worker process
+    t_start = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    sweep(spec, Path(d) / "parallel", scheduler=cluster.scheduler_address)
+    t_par = time.perf_counter() - t0
+    client.close()
+    cluster.close()
+    stores = [
+        json.loads(p.read_text())["meta"]["store_s"]
+        for p in (Path(d) / "serial" / "cases").glob("*.json")
+        if not p.name.endswith(".failed.json")
+    ]
+    return t_serial, t_par, t_start, stores
+
+
+def sweep_benchmark(n_cases: int = 200, workers: int = 2, long_cases: int = 40):
+    """Serial versus local-cluster sweeps of short braking runs (21 steps) and of longer ones (101 steps on the
+    paper's grid); prints the parallel efficiency and the store overhead."""
+    import tempfile
+
     lines = []
-    with tempfile.TemporaryDirectory() as d:
-        _warm_worker()  # the serial run gets the same warm start
-        t0 = time.perf_counter()
-        sweep(spec, Path(d) / "serial", workers=0)
-        t_serial = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0", host="127.0.0.1"
+    for label, n, base in (
+        ("short", n_cases, {"duration_s": 1.0, "time_step_s": 0.05, "nx": 60, "ny": 15}),
+        ("longer", long_cases, {"duration_s": 2.0, "time_step_s": 0.02, "nx": 100, "ny": 25}),
+    ):
+        spec = {"name": f"bench-{label}", "base": base, "vary": {"speed_kmh": [150.0 + i for i in range(n)]}}
+        with tempfile.TemporaryDirectory() as d:
+            t_serial, t_par, t_start, stores = _timed_sweeps(spec, d, workers)
+        eff = t_serial / (workers * t_par)
+        lines.append(
+            f"sweep {n} {label} cases ({1e3 * t_serial / n:.0f} ms each): serial {t_serial:.2f} s, {workers} workers "
+            f"{t_par:.2f} s (+ {t_start:.2f} s cluster start): parallel efficiency {eff * 100:.0f} % "
+            f"({t_serial / (workers * (t_par + t_start)) * 100:.0f} % with the start-up); "
+            f"store {1e3 * sum(stores) / len(stores):.1f} ms per case"
         )
-        client = Client(cluster)
-        client.run(_warm_worker)  # imports, numba cache, profiles: the one-off cost of a fresh worker process
-        t_start = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        sweep(spec, Path(d) / "parallel", scheduler=cluster.scheduler_address)
-        t_par = time.perf_counter() - t0
-        client.close()
-        cluster.close()
-        stores = [
-            json.loads(p.read_text())["meta"]["store_s"]
-            for p in (Path(d) / "serial" / "cases").glob("*.json")
-            if not p.name.endswith(".failed.json")
-        ]
-    eff = t_serial / (workers * t_par)
-    lines.append(
-        f"sweep {n_cases} cases: serial {t_serial:.2f} s, {workers} workers {t_par:.2f} s "
-        f"(+ {t_start:.2f} s cluster start): parallel efficiency {eff * 100:.0f} % "
-        f"({t_serial / (workers * (t_par + t_start)) * 100:.0f} % with the start-up)"
-    )
-    lines.append(
-        f"result store per case: {1e3 * sum(stores) / len(stores):.1f} ms of "
-        f"{1e3 * t_serial / n_cases:.1f} ms (netCDF + JSON, atomic)"
-    )
     return lines

@@ -43,7 +43,7 @@ def main(argv=None):
     for line in cases.ratios():
         print(line)
     if not args.only or "sweep" in args.only:
-        for line in cases.sweep_benchmark(20 if args.quick else 200):
+        for line in cases.sweep_benchmark(20, long_cases=4) if args.quick else cases.sweep_benchmark():
             print(line)
 
 

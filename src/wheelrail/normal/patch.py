@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -19,7 +20,7 @@ from wheelrail.kalker import Flexibilities, KalkerCoefficients, flexibilities, k
 __all__ = ["Patch", "ContactGrid"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ContactGrid:
     """A strip-adapted grid on one patch: each strip has ``nx`` cells of equal length.
 
@@ -49,12 +50,12 @@ class ContactGrid:
     half_length: np.ndarray
     pressure: np.ndarray
 
-    @property
+    @cached_property
     def area(self) -> np.ndarray:
         """Cell areas, shape (ny, nx). [m²]"""
         return np.broadcast_to((self.dx * self.dy)[:, None], self.x.shape)
 
-    @property
+    @cached_property
     def load(self) -> float:
         """Σ p ΔA. [N]"""
         return float(np.sum(self.pressure * self.area))
@@ -63,10 +64,15 @@ class ContactGrid:
     def shape(self):
         return self.x.shape
 
-    @property
+    @cached_property
     def distance_from_leading_edge(self) -> np.ndarray:
         """x_lead − x at cell centres, shape (ny, nx). [m]"""
         return self.x_lead[:, None] - self.x
+
+    @cached_property
+    def pressure_from_leading_edge(self) -> np.ndarray:
+        """The pressure with the cells of each strip ordered from the leading edge (kernel layout). [Pa]"""
+        return np.ascontiguousarray(self.pressure[:, ::-1])
 
 
 def _semi_ellipse_primitive(x, xl):

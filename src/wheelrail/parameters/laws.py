@@ -134,7 +134,14 @@ class ThirdBodyLaw:
         return self.evaluate(pressure, temperature)
 
     def kernel_spec(self):
-        """(law id, flat float64 coefficient vector) for the compiled kernels."""
+        """(law id, flat float64 coefficient vector) for the compiled kernels (computed once per law)."""
+        spec = self.__dict__.get("_kernel_spec")
+        if spec is None:
+            spec = self._build_kernel_spec()
+            object.__setattr__(self, "_kernel_spec", spec)
+        return spec
+
+    def _build_kernel_spec(self):
         v = np.zeros(N_COEF)
         v[0:2] = self.p_range
         v[2:4] = self.T_range

@@ -74,7 +74,7 @@ class ECFOptions:
     heat_partition: str = "speed"
     dissipation: float = 1.0
     own_weight: float = 1.0
-    tolerance: float = 1e-3
+    tolerance: float = 1e-2
     max_iterations: int = 100
     thermal_lag_time: float = 6e-6
     engine: str = "numba"
@@ -237,7 +237,7 @@ def ecf(
     K = kernel_constant(vw, v0, wheel, rail, opts.heat_partition)
     # kernel order: leading edge first
     uf = np.ascontiguousarray(u[:, ::-1])
-    pf = np.ascontiguousarray(grid.pressure[:, ::-1])
+    pf = grid.pressure_from_leading_edge
     engine = opts.engine
     has_spec = hasattr(law, "kernel_spec")
     if not has_spec:

@@ -100,7 +100,10 @@ def kernel_constant(
     K = 2/(√π(β_w√v_w + β_r√v_0)) for the speed-dependent partition. For another partition α the wheel's
     temperature is used: K = 2α/(√π β_w √v_w).
     """
-    vw, vr = (float(v) for v in _speeds(wheel_speed, rail_speed))
+    if isinstance(wheel_speed, float) and isinstance(rail_speed, float) and wheel_speed > 0 and rail_speed > 0:
+        vw, vr = wheel_speed, rail_speed
+    else:
+        vw, vr = (float(v) for v in _speeds(wheel_speed, rail_speed))
     if mode == "speed":
         return 2.0 / (math.sqrt(math.pi) * (wheel.effusivity * math.sqrt(vw) + rail.effusivity * math.sqrt(vr)))
     alpha = float(heat_partition(vw, vr, wheel, rail, mode))
