@@ -441,6 +441,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = _Parser(prog="wheelrail", description="Wheel–rail rolling contact and adhesion, transient and hot.")
     parser.add_argument("--version", action="version", version=f"wheelrail {__version__}")
+    parser.add_argument(
+        "--cite", action="store_true", help="after the command, print the references it used (BibTeX) on stderr"
+    )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("contact", help="normal contact (Hertz, KP, KPEC) on profiles or radii")
@@ -544,7 +547,13 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return args.func(args)
+        code = args.func(args)
+        if args.cite:
+            from wheelrail.citations import bibtex, used
+
+            print(f"% wheelrail used: {', '.join(used())}", file=sys.stderr)
+            print(bibtex(), file=sys.stderr)
+        return code
     except WheelRailError as exc:
         msg = str(exc).replace("\n", " ")
         print(f"wheelrail: error: {msg}", file=sys.stderr)

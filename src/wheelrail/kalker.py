@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wheelrail.citations import cite
 from wheelrail.errors import InputError
 
 __all__ = [
@@ -128,6 +129,7 @@ def kalker_coefficients(a, b, poisson_ratio: float = 0.28) -> KalkerCoefficients
     >>> round(float(c.c11), 3), round(float(c.c22), 3), round(float(c.c23), 3)
     (4.488, 4.065, 1.799)
     """
+    cite("Kalker1990", "CONTACT")
     a = np.asarray(a, float)
     b = np.asarray(b, float)
     if not (np.all(a > 0) and np.all(b > 0) and np.all(np.isfinite(a)) and np.all(np.isfinite(b))):

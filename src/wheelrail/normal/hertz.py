@@ -16,6 +16,7 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
+from wheelrail.citations import cite
 from wheelrail.errors import InputError
 
 __all__ = [
@@ -209,6 +210,7 @@ def hertz(A: float, B: float, load: float, contact_modulus: float) -> HertzSolut
         raise InputError(f"normal load {load!r} N is not allowed: must be a finite positive force")
     if not (A > 0 and B > 0 and math.isfinite(A) and math.isfinite(B)):
         raise InputError(f"relative curvatures A={A!r}, B={B!r} must be finite and positive [1/m]")
+    cite("Johnson1985")
     a1, b1, p1, d1 = _unit_solution(A, B, contact_modulus)
     s = load ** (1 / 3)
     return HertzSolution(a=a1 * s, b=b1 * s, p0=p1 * s, approach=d1 * s * s, load=float(load), A=A, B=B)

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from scipy.special import ellipe, ellipk
 
+from wheelrail.citations import cite
 from wheelrail.errors import ConvergenceError, InputError, NoContactError
 from wheelrail.normal.patch import Patch
 
@@ -326,6 +327,7 @@ def kp_for_load(
     if not (isinstance(load, (int, float)) and math.isfinite(load) and load > 0):
         raise InputError(f"normal load {load!r} N is not allowed: must be a finite positive force")
 
+    cite("PiotrowskiKik2008", "ReferencePaper")
     opts = (min_strips, coupled, combine_distance, separate_angle, slope)
     h = float(s[1] - s[0])
 

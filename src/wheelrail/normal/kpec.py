@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wheelrail.citations import cite
 from wheelrail.normal.hertz import hertz_for_approach
 
 __all__ = ["kpec_epsilon"]
@@ -40,6 +41,7 @@ def kpec_epsilon(s, separation, rolling_radius, contact_modulus):
     3. ε(y) = [A a² − (A a² − B b²)((y − y_m)/b)²]/δ, clipped to [0, 1]. For h = Ax² + By² this gives
        x² ≤ a²(1 − y²/b²): the Hertz ellipse.
     """
+    cite("CONTACT")
     A = 0.5 / rolling_radius
     j0 = int(np.argmin(separation))
 

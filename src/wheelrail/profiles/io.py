@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wheelrail.citations import cite
 from wheelrail.errors import InputError, ProfileFormatError
 
 __all__ = ["Profile", "read_profile", "load_profile", "builtin_profiles", "BUILTIN_PROFILES"]
@@ -392,6 +393,7 @@ def load_profile(spec, kind: str | None = None, **kwargs) -> Profile:
     else:
         key = {k.lower(): k for k in BUILTIN_PROFILES}.get(str(spec).lower())
         if key is not None:
+            cite("CONTACT")
             prof = _BUILTIN_CACHE.get(key)
             if prof is None:
                 fname, bkind, opts, desc = BUILTIN_PROFILES[key]

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wheelrail.citations import cite
 from wheelrail.errors import InputError
 from wheelrail.materials import STEEL, Material
 from wheelrail.thermal.flash import kernel_constant, kernel_weights
@@ -217,6 +218,7 @@ def ecf(
     along the strip. Temperature: T = T_start + K Σ_j q_j [√(s − s_{j−1}) − √(s − s_j)],
     K = 2/(√π(β_w√v_w + β_r√v_0)) (spec §10.3).
     """
+    cite("Meierhofer2015", "ReferencePaper", "ErtzKnothe2002")
     opts = options or ECFOptions()
     _check_speed("vehicle_speed", vehicle_speed)
     _check_speed("wheel_speed", wheel_speed)

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wheelrail.citations import cite
 from wheelrail.errors import InputError
 
 __all__ = ["fastsim", "FastsimResult", "parabolic_bound"]
@@ -130,6 +131,9 @@ def fastsim(
         raise InputError("speed must be positive [m/s]")
     if bound not in ("elliptic", "parabolic"):
         raise InputError(f"unknown traction bound {bound!r}; valid: elliptic, parabolic")
+    cite("Kalker1982")
+    if falling is not None:
+        cite("Polach2005")
     A, B = (1.0, 0.0) if falling is None else (float(falling[0]), float(falling[1]))
     p = grid.pressure if bound == "elliptic" else parabolic_bound(grid, ellipse)
     rev = (slice(None), slice(None, None, -1))

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from wheelrail.citations import cite
 from wheelrail.errors import InputError
 
 __all__ = ["falling_friction", "polach_force_coefficient"]
@@ -93,6 +94,7 @@ def polach_force_coefficient(
     """
     if not (load > 0 and speed > 0):
         raise InputError("Polach: load and speed must be positive")
+    cite("Polach2005")
     s = np.asarray(creepage, float)
     mu = falling_friction(np.abs(s) * speed, mu0, A, B)
     eps = shear_modulus * math.pi * a * b * c11 * np.abs(s) / (4.0 * load * mu)
