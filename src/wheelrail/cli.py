@@ -412,7 +412,7 @@ def _cmd_sweep(args):
         args.out,
         workers=args.workers,
         scheduler=args.scheduler,
-        progress=(sw.print_progress if sys.stderr.isatty() or args.progress else None),
+        progress=sw.print_progress,
         retry_failed=args.retry_failed,
     )
     st = sw.sweep_status(args.out)
@@ -533,7 +533,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--metric", default="mu_max", help="metric for --plot (default mu_max)")
     p.add_argument("--x", default="speed_kmh", help="field on the x axis of --plot")
     p.add_argument("--y", default="max_creepage_pct", help="field on the y axis of --plot")
-    p.add_argument("--progress", action="store_true", help="show progress even when stderr is not a terminal")
     p.add_argument("--json", action="store_true", help="print the status as JSON")
     p.set_defaults(func=_cmd_sweep)
 

@@ -485,13 +485,20 @@ def plot_sweep(ds, metric: str = "mu_max", x: str = "speed_kmh", y: str = "max_c
     return fig
 
 
-def print_progress(info, stream=sys.stderr):
+def print_progress(info, stream=None):
+    """Progress line: cases done/failed, rate, ETA and the dashboard address (on a terminal it is redrawn in
+    place; otherwise a line is written at every tenth of the cases)."""
+    stream = stream or sys.stderr
     eta = "?" if not math.isfinite(info["eta"]) else f"{info['eta']:.0f} s"
     dash = f"  dashboard {info['dashboard']}" if info.get("dashboard") else ""
-    stream.write(
-        f"\rcases done {info['done']}/{info['total']}, failed {info['failed']}, "
-        f"{info['rate']:.2f}/s, ETA {eta}{dash}   "
-    )
-    if info["done"] + info["failed"] == info["total"]:
-        stream.write("\n")
+    line = f"cases done {info['done']}/{info['total']}, failed {info['failed']}, {info['rate']:.2f}/s, ETA {eta}{dash}"
+    finished = info["done"] + info["failed"]
+    if stream.isatty():
+        stream.write("\r" + line + "   ")
+        if finished == info["total"]:
+            stream.write("\n")
+    else:
+        step = max(1, info["total"] // 10)
+        if finished % step == 0 or finished == info["total"]:
+            stream.write(line + "\n")
     stream.flush()
