@@ -1,0 +1,24 @@
+"""Steady creep curves of ECF (wet, wet-isothermal), FASTSIM and Polach at 300 km/h on the KP patch.
+
+Run: python examples/creep_curves.py [OUTDIR]
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from wheelrail.plotting.curves import plot_creep_curve
+from wheelrail.tangential import creep_curve
+
+out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
+xi = np.concatenate([np.arange(0.001, 0.02, 0.001), np.arange(0.02, 0.301, 0.01)])
+curves = [
+    creep_curve("ecf", xi, 300 / 3.6, params="wet"),
+    creep_curve("ecf", xi, 300 / 3.6, params="wet-isothermal"),
+    creep_curve("polach", xi, 300 / 3.6, params="wet"),
+]
+for c in curves:
+    i = int(np.argmax(c.mu))
+    print(f"{c.model:7s} {c.params or '':15s} max mu {c.mu[i]:.4f} at {c.creepage[i] * 100:.1f} %")
+plot_creep_curve(curves, out / "creep_curves.png", title="wet rail, 300 km/h, 14 t axle")

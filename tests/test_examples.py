@@ -1,0 +1,28 @@
+"""The example scripts run (runnable documentation) and print what they promise."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+@pytest.mark.parametrize(
+    "script,needle,image",
+    [
+        ("contact_kp.py", "kpec", "contact_kp.png"),
+        ("creep_curves.py", "max mu", "creep_curves.png"),
+        ("braking_fig8.py", "| E |", "fig08_adhesion.png"),
+    ],
+)
+def test_example_runs(tmp_path, script, needle, image):
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(EXAMPLES.parent / "src"))
+    r = subprocess.run(
+        [sys.executable, str(EXAMPLES / script), str(tmp_path)], capture_output=True, text=True, env=env, timeout=300
+    )
+    assert r.returncode == 0, r.stderr
+    assert needle in r.stdout
+    assert (tmp_path / image).stat().st_size > 10_000
