@@ -7,7 +7,7 @@ from pathlib import Path
 
 from wheelrail.errors import InputError
 
-__all__ = ["ensure_directory", "write_atomic"]
+__all__ = ["ensure_directory", "write_atomic", "read_text"]
 
 
 def ensure_directory(path) -> Path:
@@ -50,3 +50,12 @@ def write_atomic(path, content) -> Path:
         tmp.unlink(missing_ok=True)
         raise
     return path
+
+
+def read_text(path, what: str = "file") -> str:
+    """Read a text file; one readable error (naming ``what`` and the path) when it cannot be read."""
+    path = Path(path)
+    try:
+        return path.read_text(errors="replace")
+    except OSError as exc:
+        raise InputError(f"cannot read {what} {path}: {exc.strerror or exc}") from None

@@ -385,6 +385,10 @@ def _cmd_paper(args):
     return 0
 
 
+def _status_line(st):
+    return f"sweep {st['name']}: {st['done']} done, {st['failed']} failed, {st['pending']} pending of {st['total']}"
+
+
 def _cmd_sweep(args):
     from wheelrail import sweep as sw
 
@@ -393,10 +397,7 @@ def _cmd_sweep(args):
         if args.json:
             print(json.dumps(st, indent=2))
         else:
-            print(
-                f"sweep {st['name']}: {st['done']} done, {st['failed']} failed, {st['pending']} pending "
-                f"of {st['total']}"
-            )
+            print(_status_line(st))
             for cid, err in st["errors"].items():
                 print(f"  failed {cid}: {err}")
         return 0
@@ -421,10 +422,7 @@ def _cmd_sweep(args):
     if args.json:
         print(json.dumps(st, indent=2))
     else:
-        print(
-            f"sweep {st['name']}: {st['done']} done, {st['failed']} failed, {st['pending']} pending of "
-            f"{st['total']}; index: {args.out}/index.csv"
-        )
+        print(f"{_status_line(st)}; index: {args.out}/index.csv")
     return 1 if st["failed"] else 0
 
 

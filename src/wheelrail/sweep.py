@@ -33,7 +33,7 @@ import time
 import tomllib
 from pathlib import Path
 
-from wheelrail._io import ensure_directory, write_atomic
+from wheelrail._io import ensure_directory, read_text, write_atomic
 from wheelrail.errors import InputError, WheelRailError
 
 __all__ = ["SweepSpec", "sweep", "open_sweep", "sweep_status", "run_case", "FIELDS", "plot_sweep"]
@@ -140,10 +140,7 @@ class SweepSpec:
     @classmethod
     def load(cls, path) -> SweepSpec:
         path = Path(path)
-        try:
-            text = path.read_text()
-        except OSError as exc:
-            raise InputError(f"cannot read sweep spec {path}: {exc.strerror or exc}") from None
+        text = read_text(path, "sweep spec")
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:

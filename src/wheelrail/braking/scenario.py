@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wheelrail._io import read_text
 from wheelrail.errors import InputError
 from wheelrail.units import axle_load_to_wheel_load
 
@@ -167,10 +168,7 @@ class TabulatedProgramme(Programme):
     def from_csv(cls, path) -> TabulatedProgramme:
         """Read a CSV with columns ``t_s`` and ``creepage_pct`` (or two unnamed columns: s, %)."""
         path = Path(path)
-        try:
-            text = path.read_text()
-        except OSError as exc:
-            raise InputError(f"cannot read programme file {path}: {exc.strerror or exc}") from None
+        text = read_text(path, "programme file")
         rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
         if rows and not _is_number(rows[0][0]):
             header = [h.strip().lower() for h in rows[0]]

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wheelrail._io import read_text
 from wheelrail.citations import cite
 from wheelrail.errors import InputError, ProfileFormatError
 
@@ -256,10 +257,7 @@ def read_profile(
         are not steep (the message names file and line).
     """
     path = Path(path)
-    try:
-        text = path.read_text(errors="replace")
-    except OSError as exc:
-        raise InputError(f"cannot read profile file {path}: {exc.strerror or exc}") from None
+    text = read_text(path, "profile file")
     lines = text.splitlines()
     ext = path.suffix.lower()
     if ext in (".prw", ".prr"):
