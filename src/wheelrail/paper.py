@@ -8,6 +8,8 @@ import html
 import json
 import time as _time
 
+import numpy as np
+
 from wheelrail._io import ensure_directory, write_atomic
 from wheelrail.braking import BrakingScenario, BrakingSimulation
 from wheelrail.braking.simulation import table_markdown
@@ -27,6 +29,14 @@ PAPER_CASES = {
     "fig8_memory": (
         "as fig8 with the wheel's thermal memory (option, spec §10.6)",
         dict(speed_kmh=300, thermal_memory=True),
+    ),
+    "fig14_memory": (
+        "as fig14 with the wheel's thermal memory",
+        dict(speed_kmh=300, programme="eq23", limit=0.15, thermal_memory=True),
+    ),
+    "fig15_memory": (
+        "as fig15 with the wheel's thermal memory",
+        dict(speed_kmh=300, programme="eq23", limit=0.02, thermal_memory=True),
     ),
 }
 
@@ -150,6 +160,16 @@ def run_paper(out, progress=None, cases=None) -> dict:
     for k, n in (("fig13", 13), ("fig14", 14), ("fig15", 15)):
         if k in results:
             paths[k] = fig.save(fig.fig_adhesion(results[k], f"Fig. {n}"), figs, f"fig{n}_programme")
+    if "fig15_memory" in results and "fig15" in results:
+        paths["fig15_memory"] = fig.save(
+            fig.fig_curves(
+                [results["fig15"], results["fig15_memory"]],
+                ["no thermal memory (default)", "wheel thermal memory"],
+                "Fig. 15 programme (cap 2 %) with and without the wheel's memory",
+            ),
+            figs,
+            "fig15_memory_comparison",
+        )
     if "fig8_memory" in results and "fig8" in results:
         paths["memory"] = fig.save(
             fig.fig_curves(
@@ -291,9 +311,37 @@ def _report_markdown(results, runtime) -> str:
             "Fig. 14 in the paper: at D μ first falls to ~0.041 and then rises to ~0.044 while the creepage dwells "
             "at 15 %. Fig. 15: μ rises from C to D while the creepage dwells at 2 %. In wheelrail's default model "
             "(no slow state) μ at constant creepage only drifts with the falling speed; an evolution at constant "
-            "creepage needs a slow state such as the wheel's thermal memory.",
+            "creepage needs a slow state such as the wheel's thermal memory:",
             "",
         ]
+        dwell = [
+            (k, m) for k, m in (("fig14", "fig14_memory"), ("fig15", "fig15_memory")) if k in results and m in results
+        ]
+        if dwell:
+            L += [
+                "| case | memory | μ at the start of the dwell | μ at D (end of the dwell) | tread T at D [°C] |",
+                "|---|---|---|---|---|",
+            ]
+            for k, m in dwell:
+                for lab, r in (("off", results[k]), ("on", results[m])):
+                    ds = r.dataset
+                    xi = ds.creepage.values
+                    first = int(np.flatnonzero(xi >= xi.max() - 1e-12)[0])
+                    d = r.points["D"]
+                    L.append(
+                        f"| {k} | {lab} | {float(ds.mu[first]):.4f} | {float(ds.mu[d]):.4f} | "
+                        f"{float(ds.T_wheel[d]):.1f} |"
+                    )
+            L += [
+                "",
+                "With the memory the tread warms during the dwell, the layer turns dry and μ rises at "
+                "constant creepage, as in the paper's Fig. 15 (C→D); without it the dwell is flat. The memory "
+                "therefore explains the paper's dwell behaviour, while the default (no memory) explains its "
+                "unloading peak E ≈ C: the paper's figures do not point to one choice.",
+                "",
+            ]
+            if "fig15_memory" in results and "fig15" in results:
+                L += ["![Fig. 15 with memory](figures/fig15_memory_comparison.png)", ""]
     if "fig8_memory" in results and "fig8" in results:
         a, b = results["fig8"], results["fig8_memory"]
         ta = {r["point"]: r for r in a.point_table()}
