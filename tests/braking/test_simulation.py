@@ -109,3 +109,20 @@ def test_peaks_fall_with_initial_speed():
         peaks.append((s["A"]["mu"], s["C"]["mu"], s["E"]["mu"]))
     for k in range(3):
         assert peaks[0][k] > peaks[1][k] > peaks[2][k]
+
+
+def test_dwell_at_two_percent_rises_only_with_memory():
+    # the paper's Fig. 15: μ rises from C to D while the creepage dwells at its 2 % cap; only a slow state (the
+    # wheel's thermal memory) can do that, the quasi-static default stays flat (report.md says so)
+    def dwell(memory):
+        r = BrakingSimulation(
+            BrakingScenario.paper(300, programme="eq23", limit=0.02, thermal_memory=memory, time_step=0.05)
+        ).run()
+        xi, mu = r.dataset.creepage.values, r.dataset.mu.values
+        first = int(np.flatnonzero(xi >= xi.max() - 1e-12)[0])
+        return mu[first], mu[r.points["D"]]
+
+    a0, a1 = dwell(False)
+    assert abs(a1 - a0) < 0.003
+    b0, b1 = dwell(True)
+    assert b1 > b0 + 0.01
