@@ -160,26 +160,18 @@ def run_paper(out, progress=None, cases=None) -> dict:
     for k, n in (("fig13", 13), ("fig14", 14), ("fig15", 15)):
         if k in results:
             paths[k] = fig.save(fig.fig_adhesion(results[k], f"Fig. {n}"), figs, f"fig{n}_programme")
-    if "fig15_memory" in results and "fig15" in results:
-        paths["fig15_memory"] = fig.save(
-            fig.fig_curves(
-                [results["fig15"], results["fig15_memory"]],
-                ["no thermal memory (default)", "wheel thermal memory"],
-                "Fig. 15 programme (cap 2 %) with and without the wheel's memory",
-            ),
-            figs,
+    for base, variant, title, stem in (
+        (
+            "fig15",
+            "fig15_memory",
+            "Fig. 15 programme (cap 2 %) with and without the wheel's memory",
             "fig15_memory_comparison",
-        )
-    if "fig8_memory" in results and "fig8" in results:
-        paths["memory"] = fig.save(
-            fig.fig_curves(
-                [results["fig8"], results["fig8_memory"]],
-                ["no thermal memory (default)", "wheel thermal memory"],
-                "Loading/unloading with and without the wheel's memory",
-            ),
-            figs,
-            "memory_comparison",
-        )
+        ),
+        ("fig8", "fig8_memory", "Loading/unloading with and without the wheel's memory", "memory_comparison"),
+    ):
+        if base in results and variant in results:
+            labels = ["no thermal memory (default)", "wheel thermal memory"]
+            paths[stem] = fig.save(fig.fig_curves([results[base], results[variant]], labels, title), figs, stem)
     if "fig8" in results:
         tab = results["fig8"].point_table()
         write_atomic(out / "table1.md", table_markdown(tab))

@@ -9,13 +9,6 @@ from wheelrail.features import loading_points
 __all__ = ["find_points", "classify_segments", "POINT_NAMES"]
 
 POINT_NAMES = ("A", "B", "C", "D", "E")
-_MEANING = {
-    "A": "first peak (loading)",
-    "B": "dip after the first peak",
-    "C": "second peak (loading)",
-    "D": "maximum creepage, unloading starts",
-    "E": "unloading peak",
-}
 
 
 def find_points(creepage, mu, min_prominence: float = 5e-4) -> dict:
@@ -96,7 +89,3 @@ def classify_segments(points: dict, time, mu) -> list[dict]:
         dmu = float(mu[i1] - mu[i0])
         segs.append({"from": a, "to": b, "i0": int(i0), "i1": int(i1), "stable": bool(dmu > 0), "dmu": dmu})
     return segs
-
-
-def describe(name: str) -> str:
-    return _MEANING[name]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 import time as _time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -18,7 +18,7 @@ from wheelrail._io import ensure_directory, write_atomic
 from wheelrail.braking.kinematics import WheelThermalMemory, transient_displacement
 from wheelrail.braking.phases import POINT_NAMES, classify_segments, find_points
 from wheelrail.braking.scenario import BrakingScenario
-from wheelrail.errors import InputError, WheelRailError
+from wheelrail.errors import InputError
 
 __all__ = ["BrakingSimulation", "BrakingResult"]
 
@@ -340,11 +340,3 @@ def _describe(sc: BrakingScenario) -> dict:
         "grid": [sc.nx, sc.ny],
         "thermal_memory": sc.thermal_memory,
     }
-
-
-def with_changes(scenario: BrakingScenario, **changes) -> BrakingScenario:
-    """A copy of the scenario with fields changed (validated again)."""
-    try:
-        return replace(scenario, **changes)
-    except TypeError as exc:
-        raise WheelRailError(f"unknown scenario field: {exc}") from None
