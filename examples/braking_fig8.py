@@ -6,12 +6,13 @@ Run: python examples/braking_fig8.py [OUTDIR]
 import sys
 from pathlib import Path
 
-from wheelrail.braking import BrakingScenario, BrakingSimulation
-from wheelrail.braking.simulation import table_markdown
-from wheelrail.plotting import braking as fig
+import wheelrail as wr
+from wheelrail.simulation.braking import table_markdown
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
-res = BrakingSimulation(BrakingScenario.paper(speed_kmh=300, max_creepage=0.30, programme="sine")).run()
+scenario = wr.BrakingScenario(initial_speed=300 / 3.6, programme=wr.SineProgramme(max_creepage=0.30))
+contact = wr.ContactSetup(wheel="S1002", rail="UIC60", method="kp")
+model = wr.ModelSetup(model="ecf", params="wet")
+res = wr.BrakingSimulation(scenario, contact, model).run()
 print(table_markdown(res.point_table()))
-fig.save(fig.fig_adhesion(res), out, "fig08_adhesion")
-fig.save(fig.fig_maps(res, "tau_map", "Fig. 9"), out, "fig09_stress_maps")
+res.save_figures(out)

@@ -12,7 +12,7 @@ def files(tmp_path_factory):
     (d / "malformed.txt").write_text("-10 0.5\n0 0\n1 abc\n10 0.5\n")
     (d / "zigzag.txt").write_text("-10 0.5\n-5 0.1\n0 0\n-2 0.01\n5 0.1\n10 0.5\n")
     (d / "far.txt").write_text("\n".join(f"{300 + i} {0.01 * (i - 15) ** 2}" for i in range(31)))
-    (d / "prog.csv").write_text("t_s,creepage_pct\n0,0\n1,abc\n")
+    (d / "prog.csv").write_text("time [s],creepage [%]\n0,0\n1,abc\n")
     (d / "unknown_field.toml").write_text("[vary]\nspeeds = [1, 2]\n")
     (d / "empty_list.toml").write_text("[vary]\nspeed_kmh = []\n")
     (d / "bad.toml").write_text("[vary\nspeed_kmh = [1]\n")
@@ -29,9 +29,10 @@ CATALOGUE = [
     (["contact", "--load", "nan"], "load"),
     (["curve", "--load", "0"], "load"),
     (["braking", "--load=-5kN"], "load"),
-    (["curve", "--creepage", "0:100:10"], "[0, 100) %"),
-    (["curve", "--creepage=-1"], "[0, 100) %"),
+    (["curve", "--creepage", "0:100:10"], "(−100 %, 100 %)"),
+    (["curve", "--creepage=-100"], "(−100 %, 100 %)"),
     (["braking", "--max-creepage", "120"], "(0, 100) %"),
+    (["braking", "--limit", "0.0001", "--programme", "sine"], "eq23 programme only"),
     (["curve", "--speed=-300"], "speed"),
     (["braking", "--speed=-300"], "speed"),
     (["braking", "--deceleration", "9"], "stops the train"),
@@ -59,6 +60,14 @@ CATALOGUE = [
     (["paper", "--out", "/proc/forbidden/run"], "output directory"),
     (["paper", "--out", "{out}", "--cases", "fig99"], "unknown paper case"),
     (["sweep", "--status", "{notasweep}"], "not a sweep directory"),
+    (["contact", "--gauge", "-5"], "gauge"),
+    (["contact", "--plot", "/nonexistent/dir/x.png"], "does not exist"),
+    (["contact", "--method", "analyn"], "invalid choice"),
+    (["contact", "--dy", "nan"], "must be finite"),
+    (["curve", "--semi-axes", "6"], "semi-axes"),
+    (["curve", "--mu", "0.3"], "--model fastsim"),
+    (["curve", "--model", "polach", "--max-iterations", "3"], "has no options"),
+    (["braking", "--nx", "1"], "nx=1"),
 ]
 
 

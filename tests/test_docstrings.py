@@ -6,10 +6,17 @@ import re
 import pytest
 
 from wheelrail import geometry, kalker, materials
-from wheelrail.braking import kinematics
-from wheelrail.normal import hertz, hertz_from_radii, kik_piotrowski, kpec, solve_contact, solve_normal
-from wheelrail.tangential import ecf, fastsim, polach
-from wheelrail.tangential.curves import creep_curve
+from wheelrail.normal import (
+    ellipse_contact,
+    hertz,
+    hertz_from_radii,
+    kik_piotrowski,
+    kpec,
+    solve_contact,
+    solve_normal,
+)
+from wheelrail.simulation import creep_curve
+from wheelrail.tangential import ecf, fastsim, friction, kinematics, polach
 from wheelrail.thermal import flash
 
 FUNCTIONS = [
@@ -28,12 +35,14 @@ FUNCTIONS = [
     solve_normal,
     solve_contact,
     hertz_from_radii,
+    ellipse_contact,
     fastsim.fastsim,
+    polach.polach,
     polach.polach_force_coefficient,
-    polach.falling_friction,
+    friction.falling_friction,
     ecf.ecf,
-    ecf.steady_displacement,
     flash.heat_partition,
+    flash.entry_temperature,
     flash.kernel_constant,
     flash.kernel_weights,
     flash.flash_temperature,

@@ -9,8 +9,10 @@ from hypothesis import strategies as st
 
 from wheelrail.normal import solve_contact
 from wheelrail.parameters import ParameterSet
+from wheelrail.tangential import RollingState
 from wheelrail.tangential.ecf import ecf
 from wheelrail.tangential.fastsim import fastsim
+from wheelrail.tangential.friction import FrictionLaw
 
 WET = ParameterSet("wet")
 WET_LAW = WET.law()
@@ -30,12 +32,13 @@ def test_ecf_is_finite_signed_and_bounded(load_kn, creepage, speed_kmh, traction
     g = p.grid(30, 8)
     v = speed_kmh / 3.6
     v0, vw = (v, v * (1 - creepage)) if not traction else (v * (1 - creepage), v)
-    r = ecf(g, p.flexibilities.L1, WET_LAW, v0, vw)
-    assert math.isfinite(r.mu) and np.all(np.isfinite(r.tau)) and np.all(np.isfinite(r.temperature))
-    if r.sliding_speed == 0:  # creepage 0, or one too small to change the wheel speed in floating point
-        assert r.force == 0.0
+    state = RollingState(v0, vw)
+    r = ecf(g, p.flexibilities, state, WET_LAW)
+    assert math.isfinite(r.mu) and np.all(np.isfinite(r.tau_x)) and np.all(np.isfinite(r.temperature))
+    if state.sliding_speed == 0:  # creepage 0, or one too small to change the wheel speed in floating point
+        assert r.force_x == 0.0
     else:
-        assert np.sign(r.force) == (-1 if traction else 1)
+        assert np.sign(r.force_x) == (-1 if traction else 1)
     assert abs(r.mu) <= MU_BOUND * (1 + 1e-9)
     assert np.all(r.temperature >= 25.0 - 1e-9)
 
@@ -46,10 +49,12 @@ def test_fastsim_is_bounded_by_coulomb(load_kn, creepage, mu):
     nc = solve_contact(load_kn * 1e3)
     p = nc.main
     g = p.grid(30, 8)
-    r = fastsim(g, p.flexibilities, creepage=creepage, mu=mu)
-    assert math.isfinite(r.fx)
-    assert abs(r.fx) <= mu * g.load * (1 + 1e-12)
-    assert np.sign(r.fx) == np.sign(creepage)
+    state = RollingState.from_kalker_creepage(1.0, creepage)
+    r = fastsim(g, p.flexibilities, state, FrictionLaw(mu))
+    assert math.isfinite(r.force_x)
+    assert abs(r.force_x) <= mu * g.load * (1 + 1e-12)
+    # the sign of the creepage the speeds carry (a creepage below 1e-16 leaves the speeds equal)
+    assert np.sign(r.force_x) == np.sign(state.kalker_creepage)
 
 
 @pytest.mark.parametrize("load_kn", [1.0, 200.0])

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from wheelrail.errors import InputError
 
-__all__ = ["ensure_directory", "write_atomic", "read_text"]
+__all__ = ["ensure_directory", "write_atomic", "read_text", "write_csv"]
 
 
 def ensure_directory(path) -> Path:
@@ -59,3 +59,30 @@ def read_text(path, what: str = "file") -> str:
         return path.read_text(errors="replace")
     except OSError as exc:
         raise InputError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
+
+
+def write_csv(path, columns, fmt: str = ".8g") -> None:
+    """Write columns as CSV with the one header convention ``name [unit]`` (docs/glossary.md).
+
+    Parameters
+    ----------
+    path : str or Path
+    columns : list of (name, unit, values)
+        ``unit`` "1" for dimensionless quantities; booleans are written as 0/1, NaN as an empty field.
+    """
+    import math
+
+    header = ",".join(f"{name} [{unit}]" for name, unit, _ in columns)
+    arrays = [list(values) for _, _, values in columns]
+    n = len(arrays[0]) if arrays else 0
+
+    def cell(v):
+        if isinstance(v, (bool,)) or type(v).__name__ == "bool_":
+            return str(int(v))
+        v = float(v)
+        return "" if math.isnan(v) else format(v, fmt)
+
+    with open(path, "w") as fh:
+        fh.write(header + "\n")
+        for i in range(n):
+            fh.write(",".join(cell(a[i]) for a in arrays) + "\n")

@@ -1,7 +1,8 @@
 """Command-line interface: a thin skin over the Python API.
 
-Units at this boundary are labelled in every option's help (mm, km/h, %, °C, kN); everything is converted to
-SI before it reaches the package.
+The CLI parses, turns the options into fields in user units (mm, km/h, %, °C, kN; labelled in every option's
+help), lets :mod:`wheelrail.inputs` convert them once, calls the API and prints. It checks nothing the API checks;
+every :class:`~wheelrail.errors.WheelRailError` becomes one line on stderr and exit status 2.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import sys
 
 from wheelrail.errors import WheelRailError
 
-__all__ = ["main"]
+__all__ = ["main", "build_parser"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,102 +35,117 @@ def _num(name):
     return conv
 
 
-def _int(name, lo=1, hi=100000):
+def _int(name):
     def conv(text):
         try:
-            v = int(text)
+            return int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} {text!r} is not a whole number") from None
-        if not lo <= v <= hi:
-            raise argparse.ArgumentTypeError(f"{name} {v} must lie in [{lo}, {hi}]")
-        return v
 
     return conv
 
 
+def _default(field):
+    from wheelrail.inputs import field_defaults
+
+    v = field_defaults()[field]
+    return "none" if v is None else f"{v:g}" if isinstance(v, float) else str(v)
+
+
+# ---- options -> fields -------------------------------------------------------------------------------------
+#: CLI option dest -> field of wheelrail.inputs
+_FIELD_OF = {
+    "speed": "speed_kmh",
+    "deceleration": "deceleration_mps2",
+    "temperature": "ambient_C",
+    "dt": "time_step_s",
+    "programme": "programme",
+    "max_creepage": "max_creepage_pct",
+    "duration": "duration_s",
+    "limit": "limit_pct",
+    "limit_mode": "limit_mode",
+    "load": "load",
+    "wheel": "wheel",
+    "rail": "rail",
+    "dy": "dy_mm",
+    "roll": "roll_mrad",
+    "method": "method",
+    "epsilon": "epsilon",
+    "smooth": "smooth_m3",
+    "semi_axes": "semi_axes_mm",
+    "gauge": "gauge_mm",
+    "gauge_height": "gauge_height_mm",
+    "cant": "cant",
+    "flange_back": "flange_back_mm",
+    "flange_back_pos": "flange_back_pos_mm",
+    "nominal_radius": "nominal_radius_mm",
+    "model": "model",
+    "params": "params",
+    "nx": "nx",
+    "ny": "ny",
+    "thermal_memory": "thermal_memory",
+    "max_iterations": "max_iterations",
+}
+
+
+def _fields(args, *groups) -> dict:
+    from wheelrail.inputs import FIELDS
+
+    out = {}
+    for dest, name in _FIELD_OF.items():
+        v = getattr(args, dest, None)
+        if v is not None and FIELDS[name].group in groups:
+            out[name] = v
+    return out
+
+
 def _add_profile_options(p):
-    g = p.add_argument_group("profiles and wheelset/track geometry")
-    g.add_argument("--wheel", default="S1002", help="wheel profile: built-in name or file (default S1002)")
-    g.add_argument("--rail", default="UIC60", help="rail profile: built-in name or file (default UIC60, stored canted)")
-    g.add_argument("--dy", type=_num("dy"), default=0.0, help="lateral wheelset shift [mm] (default 0)")
-    g.add_argument("--roll", type=_num("roll"), default=0.0, help="wheel roll relative to the rail [mrad]")
-    g.add_argument("--gauge", default="1435", help="track gauge [mm] (default 1435)")
-    g.add_argument("--gauge-height", default="14", help="gauge measuring depth below top of rail [mm] (default 14)")
+    from wheelrail.normal import NORMAL_METHODS
+
+    g = p.add_argument_group("contact: profiles and wheelset/track geometry")
+    g.add_argument(
+        "--load", default=None, help=f"wheel load: 68670 [N], 68.67kN, 7t or 14t-axle (default {_default('load')} N)"
+    )
+    g.add_argument("--method", choices=NORMAL_METHODS.names(), default=None, help="normal-contact method (default kp)")
+    g.add_argument(
+        "--epsilon", type=_num("epsilon"), default=None, help="KP virtual-penetration factor [-] (default 0.55)"
+    )
+    g.add_argument("--wheel", default=None, help="wheel profile: built-in name or file (default S1002)")
+    g.add_argument("--rail", default=None, help="rail profile: built-in name or file (default UIC60, stored canted)")
+    g.add_argument("--dy", type=_num("dy"), default=None, help="lateral wheelset shift [mm] (default 0)")
+    g.add_argument("--roll", type=_num("roll"), default=None, help="wheel roll relative to the rail [mrad] (default 0)")
+    g.add_argument("--gauge", default=None, help=f"track gauge [mm] (default {_default('gauge_mm')})")
+    g.add_argument("--gauge-height", default=None, help="gauge measuring depth below top of rail [mm] (default 14)")
     g.add_argument(
         "--cant", default=None, help="rail cant, e.g. 1:40 or 0 (default: 1:40, or 0 if the rail file is stored canted)"
     )
-    g.add_argument("--flange-back", default="1360", help="flange-back distance of the wheelset [mm] (default 1360)")
+    g.add_argument("--flange-back", default=None, help="flange-back distance of the wheelset [mm] (default 1360)")
     g.add_argument(
         "--flange-back-pos",
         default=None,
         help="flange-back position in the wheel profile's coordinates [mm] (default: built-in value, "
         "-70 for S1002 and for files)",
     )
-    g.add_argument("--nominal-radius", default="460", help="nominal wheel rolling radius [mm] (default 460)")
-    g.add_argument(
-        "--smooth",
-        type=_num("smooth"),
-        default=None,
-        help="profile smoothing-spline parameter lambda [m^3] (default: none)",
-    )
+    g.add_argument("--nominal-radius", default=None, help="nominal wheel rolling radius [mm] (default 460)")
+    g.add_argument("--smooth", type=_num("smooth"), default=None, help="profile smoothing-spline lambda [m^3]")
 
 
-def _add_grid_options(p):
-    p.add_argument("--nx", type=_int("nx", 2, 2000), default=100, help="cells per strip (default 100)")
-    p.add_argument("--ny", type=_int("ny", 1, 500), default=25, help="strips (default 25)")
-    p.add_argument(
-        "--max-iterations",
-        type=_int("max-iterations", 1, 10000),
-        default=None,
-        help="ECF temperature iteration cap per cell",
-    )
+def _add_model_options(p, models=True):
+    from wheelrail.tangential import TANGENTIAL_MODELS
 
-
-def _track(args):
-    from wheelrail.geometry import TrackGeometry
-    from wheelrail.units import parse_length, parse_slope
-
-    return TrackGeometry(
-        gauge=parse_length(args.gauge, "mm", "gauge"),
-        gauge_height=parse_length(args.gauge_height, "mm", "gauge-height"),
-        cant=None if args.cant is None else parse_slope(args.cant),
-        flange_back_distance=parse_length(args.flange_back, "mm", "flange-back"),
-        flange_back=None
-        if args.flange_back_pos is None
-        else parse_length(args.flange_back_pos, "mm", "flange-back-pos"),
-        nominal_radius=parse_length(args.nominal_radius, "mm", "nominal-radius"),
-    )
-
-
-def _cmd_contact(args):
-    from wheelrail.normal import hertz_from_radii
-    from wheelrail.units import parse_length, parse_load
-
-    load = parse_load(args.load)
-    if args.wheel_radius is not None or args.rail_crown_radius is not None:
-        if args.method != "hertz":
-            raise WheelRailError("--wheel-radius/--rail-crown-radius give a pure Hertz case: use --method hertz")
-        if args.wheel_radius is None or args.rail_crown_radius is None:
-            raise WheelRailError("a pure Hertz case needs both --wheel-radius and --rail-crown-radius [m]")
-        nc = hertz_from_radii(
-            load,
-            parse_length(args.wheel_radius, "m", "wheel-radius"),
-            parse_length(args.rail_crown_radius, "m", "rail-crown-radius"),
-            parse_length(args.wheel_profile_radius, "m", "wheel-profile-radius"),
+    g = p.add_argument_group("model")
+    if models:
+        g.add_argument(
+            "--model", choices=TANGENTIAL_MODELS.names(), default=None, help="tangential model (default ecf)"
         )
-    else:
-        nc = _contact_for(args, load)
-    summary = nc.summary()
-    if args.plot:
-        from wheelrail.plotting.contact import plot_contact
-
-        _writable(args.plot)
-        plot_contact(nc, args.plot, nx=args.nx, ny=args.ny)
-    if args.json:
-        print(json.dumps(summary, indent=2))
-    else:
-        _print_contact(summary, nc)
-    return 0
+    g.add_argument(
+        "--params",
+        default=None,
+        help="parameter set: name or .toml file (ecf: wet, wet-isothermal, dry; polach: wet, dry; default wet)",
+    )
+    g.add_argument("--nx", type=_int("nx"), default=None, help="cells per strip (default 100)")
+    g.add_argument("--ny", type=_int("ny"), default=None, help="strips (default 25)")
+    g.add_argument("--max-iterations", type=_int("max-iterations"), default=None, help="ECF iteration cap per cell")
 
 
 def _writable(path):
@@ -140,8 +156,62 @@ def _writable(path):
         raise WheelRailError(f"cannot write {path}: directory {parent} does not exist")
 
 
-def _print_contact(s, nc):
-    print(f"normal contact ({s['method']}), wheel load {s['load_N'] / 1e3:.3f} kN")
+def _progress(label, every=1):
+    if not sys.stderr.isatty():
+        return None
+
+    def cb(i, n):
+        if i % every and i != n:
+            return
+        w = 30
+        k = int(w * i / n)
+        sys.stderr.write(f"\r{label} [{'#' * k}{'.' * (w - k)}] {i}/{n}")
+        if i == n:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return cb
+
+
+# ---- commands ----------------------------------------------------------------------------------------------
+def _cmd_contact(args):
+    from wheelrail.inputs import contact_from_fields
+
+    if args.wheel_radius is not None or args.rail_crown_radius is not None:
+        nc = _hertz_from_radii(args)
+    else:
+        nc = contact_from_fields(_fields(args, "contact")).solve()
+    summary = nc.summary()
+    if args.plot:
+        from wheelrail.plotting.contact import plot_contact
+
+        _writable(args.plot)
+        plot_contact(nc, args.plot, nx=args.plot_nx, ny=args.plot_ny)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        _print_contact(summary)
+    return 0
+
+
+def _hertz_from_radii(args):
+    from wheelrail.normal import hertz_from_radii
+    from wheelrail.units import parse_length, parse_load
+
+    if args.method not in (None, "hertz"):
+        raise WheelRailError("--wheel-radius/--rail-crown-radius give a pure Hertz case: use --method hertz")
+    if args.wheel_radius is None or args.rail_crown_radius is None:
+        raise WheelRailError("a pure Hertz case needs both --wheel-radius and --rail-crown-radius [m]")
+    return hertz_from_radii(
+        parse_load(args.load if args.load is not None else _default("load")),
+        parse_length(args.wheel_radius, "m", "wheel-radius"),
+        parse_length(args.rail_crown_radius, "m", "rail-crown-radius"),
+        parse_length(args.wheel_profile_radius, "m", "wheel-profile-radius"),
+    )
+
+
+def _print_contact(s):
+    print(f"normal contact ({s['method']}), wheel load {s['normal_load_N'] / 1e3:.3f} kN")
     print(f"  approach            {s['approach_m'] * 1e6:10.3f} µm")
     print(f"  contact area        {s['area_m2'] * 1e6:10.2f} mm²   ({s['n_patches']} patch(es))")
     print(f"  length L x width W  {s['length_m'] * 1e3:6.3f} x {s['width_m'] * 1e3:.3f} mm (main patch)")
@@ -155,179 +225,92 @@ def _print_contact(s, nc):
         for k, p in enumerate(s["patches"]):
             print(
                 f"  patch {k + 1}: s = {p['y_min_m'] * 1e3:.2f}..{p['y_max_m'] * 1e3:.2f} mm, "
-                f"load {p['load_N'] / 1e3:.3f} kN, p_max {p['p_max_Pa'] / 1e6:.0f} MPa"
+                f"load {p['normal_load_N'] / 1e3:.3f} kN, p_max {p['p_max_Pa'] / 1e6:.0f} MPa"
             )
 
 
-def _contact_for(args, load):
-    """Normal contact from the profile options or from explicit semi-axes."""
-    from wheelrail.normal import solve_contact
-    from wheelrail.tangential.curves import ellipse_contact
-
-    if getattr(args, "semi_axes", None):
-        try:
-            a, b = (float(v) * 1e-3 for v in args.semi_axes.split(","))
-        except ValueError:
-            raise WheelRailError(f"--semi-axes {args.semi_axes!r}: give a,b in mm, e.g. 6.304,12.607") from None
-        return ellipse_contact(a, b, load)
-    return solve_contact(
-        load,
-        args.wheel,
-        args.rail,
-        dy=args.dy * 1e-3,
-        method=args.method,
-        roll=args.roll * 1e-3,
-        track=_track(args),
-        smooth=args.smooth,
-        epsilon=getattr(args, "epsilon", 0.55),
-    )
-
-
-def _progress(label):
-    if not sys.stderr.isatty():
-        return None
-
-    def cb(i, n):
-        w = 30
-        k = int(w * i / n)
-        sys.stderr.write(f"\r{label} [{'#' * k}{'.' * (w - k)}] {i}/{n}")
-        if i == n:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-    return cb
+def _warn_unconverged(n_bad, n, where):
+    if n_bad:
+        print(
+            f"wheelrail: warning: the ECF temperature iteration did not converge at {n_bad} of {n} {where} "
+            "(see 'converged')",
+            file=sys.stderr,
+        )
 
 
 def _cmd_curve(args):
-    from wheelrail.tangential.curves import creep_curve
-    from wheelrail.units import parse_load, parse_range
+    from wheelrail.inputs import contact_from_fields, model_from_fields
+    from wheelrail.simulation import creep_curve, curve_to_csv, curve_to_json
+    from wheelrail.units import parse_range
 
-    load = parse_load(args.load)
-    xi_pct = parse_range(args.creepage, "creepage")
-    if min(xi_pct) < 0 or max(xi_pct) >= 100:
-        raise WheelRailError(f"creepage {args.creepage!r} %: values must lie in [0, 100) %")
-    if not args.speed > 0:
-        raise WheelRailError(f"speed {args.speed!r} km/h must be positive")
     for path in (args.out, args.plot):
         if path:
             _writable(path)
-    falling = None
-    if args.falling:
-        try:
-            falling = tuple(float(v) for v in args.falling.split(","))
-            if len(falling) != 2:
-                raise ValueError
-        except ValueError:
-            raise WheelRailError(f"--falling {args.falling!r}: give A,B (e.g. 0.4,0.6 with B in s/m)") from None
-    contact = _contact_for(args, load)
-    options = None
-    if args.max_iterations is not None:
-        from dataclasses import replace
-
-        from wheelrail.parameters import ParameterSet
-        from wheelrail.tangential.ecf import ECFOptions
-
-        base = ECFOptions(**ParameterSet(args.params or "wet", "ecf").options) if args.model == "ecf" else None
-        options = replace(base, max_iterations=args.max_iterations) if base else None
-    curve = creep_curve(
-        args.model,
-        [x / 100 for x in xi_pct],
+    params = None
+    if args.mu is not None or args.falling is not None:
+        params = _friction(args)
+    model = model_from_fields(_fields(args, "model"), params=params)
+    contact = contact_from_fields(_fields(args, "contact"))
+    creepages = [x / 100 for x in parse_range(args.creepage, "creepage")]
+    ds = creep_curve(
+        model,
+        creepages,
         args.speed / 3.6,
-        contact=contact,
-        params=args.params,
-        start_temperature=args.temperature,
-        nx=args.nx,
-        ny=args.ny,
-        mu=args.mu,
-        falling=falling,
-        options=options,
+        contact,
+        entry_temperature=args.temperature,
         progress=_progress("curve"),
     )
     if args.out:
-        curve.to_csv(args.out)
+        curve_to_csv(ds, args.out)
     if args.plot:
         from wheelrail.plotting.curves import plot_creep_curve
 
-        plot_creep_curve(curve, args.plot)
-    n_bad = int((~curve.converged).sum())
-    if n_bad:
-        print(
-            f"wheelrail: warning: the ECF temperature iteration did not converge at {n_bad} of "
-            f"{len(curve.creepage)} creepages (see 'converged')",
-            file=sys.stderr,
-        )
+        plot_creep_curve(ds, args.plot)
+    conv = ds.converged.values.astype(bool)
+    _warn_unconverged(int((~conv).sum()), conv.size, "creepages")
     if args.json:
-        print(json.dumps(curve.to_dict()))
+        print(json.dumps(curve_to_json(ds)))
     else:
-        i = int(curve.mu.argmax())
+        i = int(ds.mu.argmax())
         print(
-            f"{curve.model} creep curve, {len(curve.creepage)} points, {args.speed:g} km/h, "
-            f"load {load / 1e3:.2f} kN: max mu {curve.mu[i]:.4f} at {curve.creepage[i] * 100:.2f} %"
+            f"{ds.attrs['model']} creep curve, {ds.sizes['creepage']} points, {args.speed:g} km/h, "
+            f"load {ds.attrs['normal_load'] / 1e3:.2f} kN: max mu {float(ds.mu[i]):.4f} at "
+            f"{float(ds.creepage[i]) * 100:.2f} %"
         )
     return 0
 
 
-def _step_progress(label):
-    cb = _progress(label)
-    if cb is None:
-        return None
-    return lambda i, n: cb(i, n) if (i % 20 == 0 or i == n) else None
+def _friction(args):
+    if args.model != "fastsim":
+        raise WheelRailError("--mu and --falling set FASTSIM's friction law: use them with --model fastsim")
+    values = {"mu0": args.mu if args.mu is not None else 0.3}
+    if args.falling:
+        try:
+            A, B = (float(v) for v in args.falling.split(","))
+        except ValueError:
+            raise WheelRailError(f"--falling {args.falling!r}: give A,B (e.g. 0.4,0.6 with B in s/m)") from None
+        values.update(A=A, B=B)
+    return values
 
 
 def _cmd_braking(args):
-    from wheelrail.braking import BrakingScenario, BrakingSimulation, programme_from_name
-    from wheelrail.units import parse_load
+    from dataclasses import replace
 
-    if not (0 < args.max_creepage < 100):
-        raise WheelRailError(f"--max-creepage {args.max_creepage!r} %: must lie in (0, 100) %")
-    if not args.speed > 0:
-        raise WheelRailError(f"--speed {args.speed!r} km/h must be positive")
-    limit = None if args.limit is None else args.limit / 100
-    if limit is not None and not 0 < limit < 1:
-        raise WheelRailError(f"--limit {args.limit!r} %: must lie in (0, 100) %")
-    prog = programme_from_name(
-        args.programme, args.max_creepage / 100, args.duration, limit=limit, limit_mode=args.limit_mode
-    )
-    from wheelrail.parameters import ParameterSet
+    from wheelrail.inputs import setup_from_fields
+    from wheelrail.simulation import BrakingSimulation
 
-    ParameterSet(args.params, "ecf")  # fail early on an unknown set
-    opts = {}
-    if args.max_iterations is not None:
-        opts["max_iterations"] = args.max_iterations
-    sc = BrakingScenario(
-        initial_speed=args.speed / 3.6,
-        deceleration=args.deceleration,
-        wheel_load=parse_load(args.load),
-        ambient_temperature=args.temperature,
-        programme=prog,
-        time_step=args.dt,
-        params=args.params,
-        wheel=args.wheel,
-        rail=args.rail,
-        dy=args.dy * 1e-3,
-        normal_method=args.method,
-        nx=args.nx,
-        ny=args.ny,
-        thermal_memory=args.thermal_memory,
-        ecf_options=opts,
-        name=f"{args.speed:g} km/h, {args.programme}, {args.params}",
-    )
+    sc, ct, md = setup_from_fields(_fields(args, "scenario", "contact", "model"))
+    sc = replace(sc, name=f"{sc.initial_speed * 3.6:g} km/h, {sc.programme.describe()}, {md.params or 'wet'}")
     if args.out:
-        _prepare_dir(args.out)
-    res = BrakingSimulation(sc).run(progress=_step_progress("braking"))
+        from wheelrail._io import ensure_directory
+
+        ensure_directory(args.out)
+    res = BrakingSimulation(sc, ct, md).run(progress=_progress("braking", every=20))
     summary = res.summary()
     if args.out:
-        from pathlib import Path
-
-        from wheelrail.plotting import braking as fig
-
         res.save(args.out, stem="braking")
-        figs = Path(args.out)
-        fig.save(fig.fig_speed(res), figs, "fig07_speed")
-        fig.save(fig.fig_adhesion(res), figs, "fig08_adhesion")
-        fig.save(fig.fig_maps(res, "tau_map", "Fig. 9"), figs, "fig09_stress_maps")
-        fig.save(fig.fig_maps(res, "T_map", "Fig. 10"), figs, "fig10_temperature_maps")
-        (figs / "summary.json").write_text(json.dumps(summary, indent=2))
+        if args.figures:
+            res.save_figures(args.out, tuple(args.figures.split(",")))
     bad = 1 - summary["converged_fraction"]
     if bad > 0:
         print(
@@ -340,10 +323,11 @@ def _cmd_braking(args):
     else:
         print(f"braking run {sc.name}: {summary['steps']} steps in {summary['runtime_s']:.2f} s")
         for k, p in summary["points"].items():
+            tm = "—" if p["T_max_C"] is None else f"{p['T_max_C']:6.1f}"
+            ta = "—" if p["tau_max_MPa"] is None else f"{p['tau_max_MPa']:6.1f}"
             print(
-                f"  {k}: t {p['t_s']:6.2f} s  xi {p['creepage_pct']:6.2f} %  mu {p['mu']:.4f}  "
-                f"T_max {p['T_max_C']:6.1f} °C  tau_max {p['tau_max_MPa']:6.1f} MPa  "
-                f"{'stable' if p['stable'] else 'unstable'}"
+                f"  {k}: t {p['time_s']:6.2f} s  xi {p['creepage_pct']:6.2f} %  mu {p['mu']:.4f}  "
+                f"T_max {tm} °C  tau_max {ta} MPa  {'stable' if p['stable'] else 'unstable'}"
             )
         for k, why in summary["missing_points"].items():
             print(f"  {k}: not found ({why})")
@@ -352,19 +336,13 @@ def _cmd_braking(args):
     return 0
 
 
-def _prepare_dir(path):
-    from wheelrail._io import ensure_directory
-
-    ensure_directory(path)
-
-
 def _cmd_paper(args):
+    from wheelrail._io import ensure_directory
     from wheelrail.paper import run_paper
 
-    _prepare_dir(args.out)
-    cb = _progress("paper")
+    ensure_directory(args.out)
     prog = None
-    if cb is not None:
+    if sys.stderr.isatty():
 
         def prog(case, i, n):
             if i % 50 == 0 or i == n:
@@ -389,11 +367,30 @@ def _status_line(st):
     return f"sweep {st['name']}: {st['done']} done, {st['failed']} failed, {st['pending']} pending of {st['total']}"
 
 
+def _sweep_progress(info, stream=None):
+    """Progress line: cases done/failed, rate, ETA and the dashboard address (on a terminal it is redrawn in
+    place; otherwise a line is written at every tenth of the cases)."""
+    stream = stream or sys.stderr
+    eta = "?" if not math.isfinite(info["eta"]) else f"{info['eta']:.0f} s"
+    dash = f"  dashboard {info['dashboard']}" if info.get("dashboard") else ""
+    line = f"cases done {info['done']}/{info['total']}, failed {info['failed']}, {info['rate']:.2f}/s, ETA {eta}{dash}"
+    finished = info["done"] + info["failed"]
+    if stream.isatty():
+        stream.write("\r" + line + "   ")
+        if finished == info["total"]:
+            stream.write("\n")
+    else:
+        step = max(1, info["total"] // 10)
+        if finished % step == 0 or finished == info["total"]:
+            stream.write(line + "\n")
+    stream.flush()
+
+
 def _cmd_sweep(args):
-    from wheelrail import sweep as sw
+    from wheelrail import studies
 
     if args.status:
-        st = sw.sweep_status(args.status)
+        st = studies.sweep_status(args.status)
         if args.json:
             print(json.dumps(st, indent=2))
         else:
@@ -405,20 +402,19 @@ def _cmd_sweep(args):
         raise WheelRailError("give a SPEC.toml to run, or --status DIR")
     if not args.out:
         raise WheelRailError("--out DIR is required for a sweep")
-    if args.workers < 0:
-        raise WheelRailError(f"--workers {args.workers}: must be ≥ 0 (0 runs without Dask)")
-    spec = sw.SweepSpec.load(args.spec)
-    ds = sw.sweep(
-        spec,
+    ds = studies.sweep(
+        args.spec,
         args.out,
         workers=args.workers,
         scheduler=args.scheduler,
-        progress=sw.print_progress,
+        progress=_sweep_progress,
         retry_failed=args.retry_failed,
     )
-    st = sw.sweep_status(args.out)
+    st = studies.sweep_status(args.out)
     if args.plot:
-        sw.plot_sweep(ds, args.metric, args.x, args.y, args.plot)
+        from wheelrail.plotting.sweep import plot_sweep
+
+        plot_sweep(ds, args.metric, args.x, args.y, args.plot)
     if args.json:
         print(json.dumps(st, indent=2))
     else:
@@ -435,7 +431,10 @@ def _cmd_profiles(args):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``wheelrail`` argument parser."""
     from wheelrail import __version__
+    from wheelrail.simulation import PROGRAMMES
+    from wheelrail.simulation.scenario import LIMIT_MODES
 
     parser = _Parser(prog="wheelrail", description="Wheel–rail rolling contact and adhesion, transient and hot.")
     parser.add_argument("--version", action="version", version=f"wheelrail {__version__}")
@@ -445,27 +444,19 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("contact", help="normal contact (Hertz, KP, KPEC) on profiles or radii")
-    p.add_argument("--load", default="14t-axle", help="wheel load: 68670 [N], 68.67kN, 7t or 14t-axle (default)")
-    p.add_argument("--method", choices=["hertz", "kp", "kpec"], default="kp", help="normal-contact method")
-    p.add_argument("--epsilon", type=_num("epsilon"), default=0.55, help="KP virtual-penetration factor [-]")
     _add_profile_options(p)
     h = p.add_argument_group("pure Hertz case from radii (no profiles)")
     h.add_argument("--wheel-radius", default=None, help="wheel rolling radius [m]")
     h.add_argument("--wheel-profile-radius", default="inf", help="transverse wheel radius [m] (default inf: cone)")
     h.add_argument("--rail-crown-radius", default=None, help="transverse rail-head radius [m]")
-    p.add_argument("--nx", type=_int("nx", 2), default=60, help="grid cells per strip for the plot")
-    p.add_argument("--ny", type=_int("ny", 1), default=25, help="strips for the plot")
+    p.add_argument("--nx", dest="plot_nx", type=_int("nx"), default=60, help="grid cells per strip for the plot")
+    p.add_argument("--ny", dest="plot_ny", type=_int("ny"), default=25, help="strips for the plot")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.add_argument("--plot", default=None, help="write a figure of profiles, patch and pressure (PNG/PDF)")
     p.set_defaults(func=_cmd_contact)
 
-    p = sub.add_parser("curve", help="steady creep curve of FASTSIM, Polach or ECF")
-    p.add_argument("--model", choices=["ecf", "fastsim", "polach"], default="ecf", help="tangential model")
-    p.add_argument(
-        "--params", default=None, help="parameter set (ecf: wet, wet-isothermal, dry; polach: wet, dry); default wet"
-    )
+    p = sub.add_parser("curve", help="steady creep curve of any tangential model")
     p.add_argument("--speed", type=_num("speed"), default=300.0, help="vehicle speed [km/h] (default 300)")
-    p.add_argument("--load", default="14t-axle", help="wheel load: N, kN, t or t-axle (default 14t-axle)")
     p.add_argument("--creepage", default="0:30:0.1", help="creepages [%%]: start:stop:step or a comma list")
     p.add_argument(
         "--temperature",
@@ -473,44 +464,49 @@ def build_parser() -> argparse.ArgumentParser:
         default=25.0,
         help="temperature of the surfaces entering the contact [°C] (default 25)",
     )
-    p.add_argument("--mu", type=_num("mu"), default=0.3, help="FASTSIM friction coefficient (mu0 with --falling)")
+    p.add_argument("--mu", type=_num("mu"), default=None, help="FASTSIM friction coefficient mu0 [-] (default 0.3)")
     p.add_argument("--falling", default=None, help="FASTSIM falling friction A,B (B in s/m), Polach's form")
-    p.add_argument("--method", choices=["hertz", "kp", "kpec"], default="kp", help="normal-contact method")
     p.add_argument("--semi-axes", default=None, help="explicit Hertz ellipse a,b [mm] instead of profiles")
     _add_profile_options(p)
-    _add_grid_options(p)
+    _add_model_options(p)
     p.add_argument("--out", default=None, help="write the curve as CSV")
     p.add_argument("--plot", default=None, help="write a figure (PNG/PDF)")
     p.add_argument(
         "--json",
         action="store_true",
-        help="print JSON arrays: creepage [%%], mu, Fx_N, T_max_C, tau_max_MPa, converged",
+        help="print JSON arrays: creepage_pct, mu, Fx_N, Fy_N, Mz_Nm, T_max_C, tau_max_MPa, converged",
     )
     p.set_defaults(func=_cmd_curve)
 
     p = sub.add_parser("braking", help="transient braking run (the paper's main job)")
-    p.add_argument("--speed", type=_num("speed"), default=300.0, help="initial speed [km/h] (default 300)")
-    p.add_argument("--max-creepage", type=_num("max-creepage"), default=30.0, help="maximum creepage [%%]")
-    p.add_argument(
+    g = p.add_argument_group("scenario")
+    g.add_argument("--speed", type=_num("speed"), default=None, help="initial speed [km/h] (default 300)")
+    g.add_argument("--max-creepage", type=_num("max-creepage"), default=None, help="maximum creepage [%%] (default 30)")
+    g.add_argument(
         "--programme",
-        default="sine",
-        help="creepage programme: sine (default), cosine, eq23, or a CSV file (t_s, creepage_pct)",
+        default=None,
+        help=f"creepage programme: {', '.join(PROGRAMMES)} or a CSV file (time [s], creepage [%%]); default sine",
     )
-    p.add_argument("--limit", type=_num("limit"), default=None, help="cap of the eq23 programme [%%] (Figs. 14-15)")
-    p.add_argument("--limit-mode", choices=["cap", "scale"], default="cap", help="cap (dwell) or rescale")
-    p.add_argument("--duration", type=_num("duration"), default=10.0, help="programme duration [s] (default 10)")
-    p.add_argument("--deceleration", type=_num("deceleration"), default=0.75, help="[m/s^2] (default 0.75)")
-    p.add_argument("--dt", type=_num("dt"), default=0.01, help="time step [s] (default 0.01)")
-    p.add_argument("--load", default="14t-axle", help="wheel load: N, kN, t or t-axle (default 14t-axle)")
-    p.add_argument("--temperature", type=_num("temperature"), default=25.0, help="ambient temperature [°C]")
-    p.add_argument("--params", default="wet", help="ECF parameter set: wet, wet-isothermal, dry (default wet)")
-    p.add_argument("--method", choices=["kp", "kpec", "hertz"], default="kp", help="normal-contact method")
-    p.add_argument("--thermal-memory", action="store_true", help="slow tread temperature of the wheel (option)")
-    p.add_argument("--wheel", default="S1002", help="wheel profile (built-in name or file)")
-    p.add_argument("--rail", default="UIC60", help="rail profile (built-in name or file)")
-    p.add_argument("--dy", type=_num("dy"), default=0.0, help="lateral shift [mm]")
-    _add_grid_options(p)
-    p.add_argument("--out", default=None, help="directory for the dataset, CSV, figures and summary.json")
+    g.add_argument("--limit", type=_num("limit"), default=None, help="cap of the eq23 programme [%%] (Figs. 14-15)")
+    g.add_argument("--limit-mode", choices=list(LIMIT_MODES), default=None, help="cap (dwell, default) or rescale")
+    g.add_argument("--duration", type=_num("duration"), default=None, help="programme duration [s] (default 10)")
+    g.add_argument("--deceleration", type=_num("deceleration"), default=None, help="[m/s^2] (default 0.75)")
+    g.add_argument("--dt", type=_num("dt"), default=None, help="time step [s] (default 0.01)")
+    g.add_argument(
+        "--temperature", type=_num("temperature"), default=None, help="ambient temperature [°C] (default 25)"
+    )
+    _add_profile_options(p)
+    _add_model_options(p)
+    p.add_argument(
+        "--thermal-memory", action="store_true", default=None, help="slow tread temperature of the wheel (option)"
+    )
+    p.add_argument("--out", default=None, help="directory for the dataset, CSV, Table 1 and summary JSON")
+    p.add_argument(
+        "--figures",
+        default=None,
+        metavar="FORMATS",
+        help="also write Figs. 7-10 into --out, e.g. png or png,pdf (default: no figures)",
+    )
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_cmd_braking)
 
@@ -523,7 +519,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sweep", help="parameter study of braking runs on Dask, resumable")
     p.add_argument("spec", nargs="?", default=None, help="sweep specification (TOML)")
     p.add_argument("--out", default=None, help="result directory (finished cases in it are skipped)")
-    p.add_argument("--workers", type=int, default=2, help="local Dask worker processes (0: no Dask; default 2)")
+    p.add_argument(
+        "--workers", type=_int("workers"), default=2, help="local Dask worker processes (0: no Dask; default 2)"
+    )
     p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://HOST:PORT")
     p.add_argument("--status", default=None, metavar="DIR", help="show done/failed/pending cases of DIR")
     p.add_argument("--retry-failed", action="store_true", help="run the cases recorded as failed again")

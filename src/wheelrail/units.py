@@ -1,23 +1,19 @@
-"""Parsing of quantities with units at the command-line boundary (the package itself works in SI)."""
+"""Parsing of quantities written with units (the CLI, sweep specs): loads, lengths, slopes and ranges. The
+package itself works in SI; :mod:`wheelrail.inputs` uses these parsers at its one boundary."""
 
 from __future__ import annotations
 
 import math
 import re
 
+from wheelrail.constants import GRAVITY
 from wheelrail.errors import InputError
 
-__all__ = ["parse_load", "parse_range", "STANDARD_GRAVITY_RAIL", "axle_load_to_wheel_load"]
+__all__ = ["parse_load", "parse_range", "parse_length", "parse_slope"]
 
-#: gravitational acceleration used to turn tonnes into newtons (the reference paper: 14 t → 68.67 kN per wheel)
-STANDARD_GRAVITY_RAIL = 9.81
+STANDARD_GRAVITY_RAIL = GRAVITY
 
 _LOAD = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|nan|inf|-inf)\s*([a-zA-Z\-]*)\s*$")
-
-
-def axle_load_to_wheel_load(axle_tonnes: float) -> float:
-    """Static wheel load of an axle load in tonnes: m·g/2 with g = 9.81 m/s². [N]"""
-    return axle_tonnes * 1000.0 * STANDARD_GRAVITY_RAIL / 2.0
 
 
 def parse_load(text) -> float:

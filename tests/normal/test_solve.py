@@ -6,7 +6,7 @@ import pytest
 from wheelrail.errors import InputError
 from wheelrail.geometry import place_wheel_on_rail
 from wheelrail.normal import normal_methods, solve_contact, solve_normal
-from wheelrail.units import axle_load_to_wheel_load
+from wheelrail.constants import axle_load_to_wheel_load
 
 N14 = axle_load_to_wheel_load(14.0)
 
@@ -73,7 +73,7 @@ def test_summary_has_the_documented_keys(geo):
     s = solve_normal(geo, N14, "kp").summary()
     for key in [
         "method",
-        "load_N",
+        "normal_load_N",
         "approach_m",
         "area_m2",
         "length_m",

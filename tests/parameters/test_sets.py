@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from wheelrail.errors import InputError
-from wheelrail.parameters import SCHEMA, ParameterSet, parameter_sets
+from wheelrail.parameters import ParameterSet, parameter_sets
 from wheelrail.parameters.laws import ThirdBodyLaw
 
 
@@ -17,8 +17,9 @@ def test_every_set_loads_and_names_its_source(model):
         assert prov["source"]
         if prov["status"] == "calibration":
             assert prov["calibrated_to"]
-        for key in ps.coefficients:
-            assert key in SCHEMA[model]
+        for key in ps.coefficients:  # every value has a unit and a range, and says where it comes from
+            info = ps.info(key)
+            assert info["unit"] and info["source"]
 
 
 def test_unknown_set_lists_valid():
@@ -28,6 +29,7 @@ def test_unknown_set_lists_valid():
 
 def test_wet_sets_share_the_law_and_differ_in_temperature_dependence():
     wet, iso = ParameterSet("wet"), ParameterSet("wet-isothermal")
+    assert iso.data["extends"] == "wet"  # one set of numbers, not a copy
     assert wet.coefficients == iso.coefficients
     assert wet.options["temperature_dependence"] is True
     assert iso.options["temperature_dependence"] is False
@@ -79,3 +81,37 @@ def test_bad_law():
         ThirdBodyLaw("cubic", {})
     with pytest.raises(InputError):
         ThirdBodyLaw("quadratic", {"tau_c1": [1, 2]})
+
+
+def test_set_files_are_checked(tmp_path):
+    base = tmp_path / "mine.toml"
+    base.write_text('extends = "wet"\ndescription = "x"\n[coefficients]\nLe = 0.5\n')
+    ps = ParameterSet(str(base))
+    assert ps.coefficients["Le"] == 0.5 and ps.coefficients["Lp"] == ParameterSet("wet").coefficients["Lp"]
+    bad = tmp_path / "bad.toml"
+    bad.write_text('extends = "wet"\n[coefficients]\nLe = 5000.0\n')
+    with pytest.raises(InputError, match="outside its range"):
+        ParameterSet(str(bad))
+    unknown = tmp_path / "unknown.toml"
+    unknown.write_text('extends = "wet"\n[coefficients]\ntau = 1.0\n')
+    with pytest.raises(InputError, match="unknown coefficient 'tau'"):
+        ParameterSet(str(unknown))
+    loop = tmp_path / "loop.toml"
+    loop.write_text(f'extends = "{loop}"\n')
+    with pytest.raises(InputError, match="circle"):
+        ParameterSet(str(loop))
+
+
+def test_quadratic_sets_have_their_own_schema(tmp_path):
+    f = tmp_path / "quad.toml"
+    f.write_text(
+        'description = "q"\nstatus = "calibration"\nsource = "test"\ncalibrated_to = "nothing"\nlaw = "quadratic"\n'
+        "[coefficients]\n"
+        + "\n".join(f"{q} = [1.0, 0.1, 0.0, 0.0, 0.0, 0.0]" for q in ("tau_c1", "tau_c2", "Le", "Lp"))
+        + "\n"
+    )
+    law = ParameterSet(str(f)).law()
+    assert law.kind == "quadratic"
+    f.write_text(f.read_text().replace("Lp = [1.0, 0.1, 0.0, 0.0, 0.0, 0.0]", "Lp = [1.0]"))
+    with pytest.raises(InputError, match="Lp"):
+        ParameterSet(str(f))

@@ -26,3 +26,4 @@ def kp_contact():
 
 def leading_order(a):
     return np.asarray(a)[:, ::-1]
+

@@ -3,12 +3,15 @@ import math
 import numpy as np
 import pytest
 
+from wheelrail.analysis import loading_points
 from wheelrail.errors import InputError
-from wheelrail.features import loading_points
 from wheelrail.parameters import ParameterSet
 from wheelrail.parameters.laws import ThirdBodyLaw
-from wheelrail.tangential.curves import creep_curve
+from wheelrail.simulation import creep_curve
+from wheelrail.tangential import RollingState
 from wheelrail.tangential.ecf import ECFOptions, ecf
+
+from _helpers import run_ecf
 
 V0 = 300 / 3.6
 
@@ -23,7 +26,7 @@ def _const_law(k1, k2, le, lp):
 
 
 def test_elastic_limit_slope(eurosprinter):
-    # tau_c -> infinity: mu = (G a b c11 / N) * L/(L + Le) * xi_V  (spec ecf §5)
+    # tau_c -> infinity: mu = (G a b c11 / N) * L/(L + Le) * xi_K  (docs/model.md Eq. 5.5)
     h, patch = eurosprinter
     g = patch.grid(200, 80)
     L = patch.flexibilities.L1
@@ -31,11 +34,11 @@ def test_elastic_limit_slope(eurosprinter):
     xi = 0.002
     vw = V0 * (1 - xi)
     xi_v = (V0 - vw) / (0.5 * (V0 + vw))
-    r = ecf(g, L, law, V0, vw)
+    r = run_ecf(g, L, law, V0, vw)
     c11 = patch.kalker.c11
     expected = 82e9 * h.a * h.b * c11 / g.load * L / (L + 0.5e-12) * xi_v
     assert r.mu == pytest.approx(expected, rel=2e-3)
-    assert r.plastic_fraction == 0.0
+    assert r.slip_fraction == 0.0
     assert r.dissipated_power == 0.0
     assert np.all(r.temperature == 25.0)
 
@@ -45,8 +48,8 @@ def test_fully_plastic_limit(eurosprinter):
     _, patch = eurosprinter
     g = patch.grid(100, 40)
     law = _const_law(0.0999, 0.1, 1e-4, 1e-4)
-    r = ecf(g, patch.flexibilities.L1, law, V0, V0 * 0.7)
-    assert r.force == pytest.approx(float(np.sum(0.1 * g.pressure * g.area)), rel=1e-3)
+    r = run_ecf(g, patch.flexibilities.L1, law, V0, V0 * 0.7)
+    assert r.force_x == pytest.approx(float(np.sum(0.1 * g.pressure * g.area)), rel=1e-3)
     assert r.mu == pytest.approx(0.1, rel=1e-3)
 
 
@@ -82,12 +85,12 @@ def test_energy_balance(kp_contact, xi):
     g = p.grid(100, 25)
     L = p.flexibilities.L1
     vw = V0 * (1 - xi)
-    r = ecf(g, L, law, V0, vw)
+    r = run_ecf(g, L, law, V0, vw)
     V = 0.5 * (V0 + vw)
-    tau_te = r.tau[:, 0]  # grid order: x ascending, the trailing edge first
+    tau_te = r.tau_x[:, 0]  # grid order: x ascending, the trailing edge first
     le = law.evaluate(g.pressure[:, 0], r.temperature[:, 0])[2]
     outflow = float(np.sum(0.5 * tau_te**2 * (L + le) * V * g.dy))
-    work = r.force * r.sliding_speed
+    work = r.force_x * (V0 - vw)
     assert r.dissipated_power < work
     assert (r.dissipated_power + outflow) / work == pytest.approx(1.0, abs=0.01)
 
@@ -97,8 +100,8 @@ def test_numpy_reference_agrees(kp_contact):
     g = p.grid(60, 15)
     law = ParameterSet("wet").law()
     for xi in (0.006, 0.03, 0.3):
-        a = ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi))
-        b = ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi), options=ECFOptions(engine="numpy"))
+        a = run_ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi))
+        b = run_ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi), options=ECFOptions(engine="numpy"))
         assert b.mu == pytest.approx(a.mu, rel=1e-9)
         assert b.temperature_max == pytest.approx(a.temperature_max, rel=1e-9)
         assert b.n_unconverged == a.n_unconverged
@@ -109,8 +112,8 @@ def test_plain_callable_law_runs_on_numpy(kp_contact):
     p = kp_contact.main
     law = ParameterSet("wet").law()
     g = p.grid(40, 10)
-    a = ecf(g, p.flexibilities.L1, law, V0, V0 * 0.98)
-    b = ecf(g, p.flexibilities.L1, lambda pr, T: law.evaluate(pr, T), V0, V0 * 0.98)
+    a = run_ecf(g, p.flexibilities.L1, law, V0, V0 * 0.98)
+    b = run_ecf(g, p.flexibilities.L1, lambda pr, T: law.evaluate(pr, T), V0, V0 * 0.98)
     assert b.mu == pytest.approx(a.mu, rel=1e-9)
 
 
@@ -120,8 +123,8 @@ def test_grid_convergence(kp_contact, xi):
     p = kp_contact.main
     law = ParameterSet("wet").law()
     L = p.flexibilities.L1
-    a = ecf(p.grid(100, 25), L, law, V0, V0 * (1 - xi))
-    b = ecf(p.grid(200, 50), L, law, V0, V0 * (1 - xi))
+    a = run_ecf(p.grid(100, 25), L, law, V0, V0 * (1 - xi))
+    b = run_ecf(p.grid(200, 50), L, law, V0, V0 * (1 - xi))
     assert b.mu == pytest.approx(a.mu, rel=5e-3)
     assert b.temperature_max == pytest.approx(a.temperature_max, rel=2e-2)
 
@@ -130,18 +133,18 @@ def test_sign_follows_creepage(kp_contact):
     p = kp_contact.main
     g = p.grid(50, 15)
     law = ParameterSet("wet").law()
-    a = ecf(g, p.flexibilities.L1, law, V0, V0 * 0.97)
-    b = ecf(g, p.flexibilities.L1, law, V0 * 0.97, V0)  # traction: the wheel is faster
-    assert a.force > 0 > b.force
+    a = run_ecf(g, p.flexibilities.L1, law, V0, V0 * 0.97)
+    b = run_ecf(g, p.flexibilities.L1, law, V0 * 0.97, V0)  # traction: the wheel is faster
+    assert a.force_x > 0 > b.force_x
 
 
 def test_provoked_non_convergence_is_flagged(kp_contact):
     p = kp_contact.main
     law = ParameterSet("wet").law()
-    r = ecf(p.grid(50, 15), p.flexibilities.L1, law, V0, V0 * 0.9, options=ECFOptions(max_iterations=1))
+    r = run_ecf(p.grid(50, 15), p.flexibilities.L1, law, V0, V0 * 0.9, options=ECFOptions(max_iterations=1))
     assert not r.converged
     assert r.n_unconverged > 0
-    ok = ecf(p.grid(50, 15), p.flexibilities.L1, law, V0, V0 * 0.9)
+    ok = run_ecf(p.grid(50, 15), p.flexibilities.L1, law, V0, V0 * 0.9)
     assert ok.converged
 
 
@@ -150,11 +153,17 @@ def test_bad_inputs(kp_contact):
     law = ParameterSet("wet").law()
     g = p.grid(20, 5)
     with pytest.raises(InputError):
-        ecf(g, p.flexibilities.L1, law, -1.0, 10.0)
+        run_ecf(g, p.flexibilities.L1, law, -1.0, 10.0)
     with pytest.raises(InputError):
-        ecf(g, math.nan, law, 10.0, 9.0)
+        run_ecf(g, math.nan, law, 10.0, 9.0)
     with pytest.raises(InputError):
         ECFOptions(plastic_branch="guess")
+    with pytest.raises(InputError, match="RollingState"):
+        ecf(g, p.flexibilities, (83.3, 80.0), law)
+    with pytest.raises(InputError, match="longitudinal"):
+        ecf(g, p.flexibilities, RollingState(83.3, 80.0, lateral_creepage=0.01), law)
+    with pytest.raises(InputError, match="unknown ECF option"):
+        ECFOptions.from_dict({"tolerence": 1.0})
 
 
 WET_XI = np.concatenate([np.arange(0.1, 1.01, 0.1), np.arange(1.2, 6.01, 0.2), [8, 10, 15, 20, 25, 30]]) / 100
@@ -162,34 +171,34 @@ WET_XI = np.concatenate([np.arange(0.1, 1.01, 0.1), np.arange(1.2, 6.01, 0.2), [
 
 @pytest.fixture(scope="module")
 def wet_curve(kp_contact):
-    return creep_curve("ecf", WET_XI, V0, contact=kp_contact, params="wet")
+    return creep_curve("ecf", WET_XI, V0, kp_contact, params="wet")
 
 
 def test_wet_set_reproduces_fig8_features(wet_curve):
     # the wet set's calibration target (reference paper Fig. 8, 300 km/h, 14 t, 25 C, KP patch):
     # A 0.04 at 0.6 %, B 0.035 near 2 %, C 0.07 near 4 %, 0.03 at 30 %; within +-0.005 in mu,
     # +-0.2 % (A) and +-1 % (B, C) in creepage
-    pts = loading_points(wet_curve.creepage, wet_curve.mu)
-    xi, mu = wet_curve.creepage, wet_curve.mu
+    xi, mu = wet_curve.creepage.values, wet_curve.mu.values
+    pts = loading_points(xi, mu)
     assert None not in pts.values()
     assert mu[pts["A"]] == pytest.approx(0.040, abs=0.005) and xi[pts["A"]] == pytest.approx(0.006, abs=0.002)
     assert mu[pts["B"]] == pytest.approx(0.035, abs=0.005) and xi[pts["B"]] == pytest.approx(0.02, abs=0.01)
     assert mu[pts["C"]] == pytest.approx(0.070, abs=0.005) and xi[pts["C"]] == pytest.approx(0.04, abs=0.01)
     assert mu[-1] == pytest.approx(0.030, abs=0.005)
-    assert np.all(wet_curve.converged)
+    assert np.all(wet_curve.converged == 1)
 
 
 def test_isothermal_set_has_no_negative_slope_on_loading(kp_contact):
     # the paper's Fig. 11: with the pressure dependence only, the curve never falls
-    c = creep_curve("ecf", WET_XI, V0, contact=kp_contact, params="wet-isothermal")
-    assert np.all(np.diff(c.mu) >= -1e-9)
-    assert np.all(np.isfinite(c.temperature_max))  # temperature is still computed
+    c = creep_curve("ecf", WET_XI, V0, kp_contact, params="wet-isothermal")
+    assert np.all(np.diff(c.mu.values) >= -1e-9)
+    assert np.all(np.isfinite(c.T_max.values))  # temperature is still computed
 
 
 def test_peaks_fall_with_speed(kp_contact):
     # higher speed -> more heat at the same creepage -> thermal softening earlier: lower peaks (paper Fig. 12)
     peaks = []
     for kmh in (200, 300, 400):
-        c = creep_curve("ecf", WET_XI, kmh / 3.6, contact=kp_contact, params="wet")
-        peaks.append(c.mu.max())
+        c = creep_curve("ecf", WET_XI, kmh / 3.6, kp_contact, params="wet")
+        peaks.append(float(c.mu.max()))
     assert peaks[0] > peaks[1] > peaks[2]

@@ -6,7 +6,9 @@ import pytest
 
 from wheelrail.kalker import linear_stiffness
 from wheelrail.normal import ContactGrid
-from wheelrail.tangential.fastsim import fastsim, parabolic_bound
+from _helpers import run_fastsim
+
+from wheelrail.tangential.fastsim import parabolic_bound
 
 
 def test_eurosprinter_ellipse(eurosprinter):
@@ -21,17 +23,17 @@ def test_small_creepage_slope_equals_kalker_linear_theory(eurosprinter):
     # FASTSIM with L1 = 8a/(3 c11 G): F = G a b c11 xi exactly in the continuum (flexibility weighting exact
     # for pure longitudinal creepage)
     h, patch = eurosprinter
-    res = fastsim(patch.grid(100, 60), patch.flexibilities, creepage=1e-6, mu=0.33)
+    res = run_fastsim(patch.grid(100, 60), patch.flexibilities, creepage=1e-6, mu=0.33)
     f11 = linear_stiffness(h.a, h.b, 82e9, 0.28)["f11"]
-    assert res.fx == pytest.approx(f11 * 1e-6, rel=2e-3)
+    assert res.force_x == pytest.approx(f11 * 1e-6, rel=2e-3)
 
 
 def test_saturation_at_mu_n(eurosprinter):
     _, patch = eurosprinter
     g = patch.grid(60, 40)
-    res = fastsim(g, patch.flexibilities, creepage=0.05, mu=0.33)
-    assert res.fx == pytest.approx(0.33 * g.load, rel=1e-12)
-    assert np.all(res.slip_mask[g.pressure > 0][5:])  # essentially full slip
+    res = run_fastsim(g, patch.flexibilities, creepage=0.05, mu=0.33)
+    assert res.force_x == pytest.approx(0.33 * g.load, rel=1e-12)
+    assert np.all(~res.elastic[g.pressure > 0][5:])  # essentially full slip
 
 
 def _contact_grid_like(patch, h, mx=48, my=44, scale=1.1):
@@ -77,13 +79,13 @@ def test_eurosprinter_fastsim_curve(eurosprinter, reference_dir):
     cgrid = _contact_grid_like(patch, h)
     for r in rows:
         xi, ref = float(r["cksi"]), -float(r["fx"])
-        on_contact_grid = fastsim(cgrid, patch.flexibilities, creepage=xi, mu=0.33, bound="elliptic")
-        assert on_contact_grid.fx == pytest.approx(ref, rel=0.01)
-        converged = fastsim(fine, patch.flexibilities, creepage=xi, mu=0.33, bound="parabolic", ellipse=(h.a, h.b))
+        on_contact_grid = run_fastsim(cgrid, patch.flexibilities, creepage=xi, mu=0.33, bound="elliptic")
+        assert on_contact_grid.force_x == pytest.approx(ref, rel=0.01)
+        converged = run_fastsim(fine, patch.flexibilities, creepage=xi, mu=0.33, bound="parabolic", ellipse=(h.a, h.b))
         if xi >= 0.0036:
-            assert converged.fx == pytest.approx(ref, rel=0.01)
+            assert converged.force_x == pytest.approx(ref, rel=0.01)
         else:
-            assert -0.035 < converged.fx / ref - 1 < 0.0
+            assert -0.035 < converged.force_x / ref - 1 < 0.0
 
 
 def test_parabolic_bound_carries_the_load(eurosprinter):
@@ -102,30 +104,30 @@ def test_numpy_reference_agrees(eurosprinter):
         dict(creepage=0.0005, lateral_creepage=-0.0004, spin=0.3),
         dict(creepage=0.002, falling=(0.4, 0.6)),
     ]:
-        a = fastsim(g, patch.flexibilities, mu=0.3, speed=30.0, **kw)
-        b = fastsim(g, patch.flexibilities, mu=0.3, speed=30.0, engine="numpy", **kw)
-        assert a.fx == pytest.approx(b.fx, rel=1e-9)
-        assert a.fy == pytest.approx(b.fy, rel=1e-9, abs=1e-9)
-        assert a.mz == pytest.approx(b.mz, rel=1e-9, abs=1e-12)
+        a = run_fastsim(g, patch.flexibilities, mu=0.3, speed=30.0, **kw)
+        b = run_fastsim(g, patch.flexibilities, mu=0.3, speed=30.0, engine="numpy", **kw)
+        assert a.force_x == pytest.approx(b.force_x, rel=1e-9)
+        assert a.force_y == pytest.approx(b.force_y, rel=1e-9, abs=1e-9)
+        assert a.moment_z == pytest.approx(b.moment_z, rel=1e-9, abs=1e-12)
 
 
 def test_odd_symmetry_and_falling_friction(eurosprinter):
     _, patch = eurosprinter
     g = patch.grid(50, 30)
     fl = patch.flexibilities
-    a = fastsim(g, fl, creepage=0.002, mu=0.3)
-    b = fastsim(g, fl, creepage=-0.002, mu=0.3)
-    assert b.fx == pytest.approx(-a.fx, rel=1e-12)
+    a = run_fastsim(g, fl, creepage=0.002, mu=0.3)
+    b = run_fastsim(g, fl, creepage=-0.002, mu=0.3)
+    assert b.force_x == pytest.approx(-a.force_x, rel=1e-12)
     # falling friction lowers the force at large creepage, more at higher speed (larger slip speed)
-    slow = fastsim(g, fl, creepage=0.05, mu=0.36, falling=(0.38, 0.7), speed=10.0)
-    fast = fastsim(g, fl, creepage=0.05, mu=0.36, falling=(0.38, 0.7), speed=50.0)
-    coulomb = fastsim(g, fl, creepage=0.05, mu=0.36, speed=10.0)
-    assert fast.fx < slow.fx < coulomb.fx
-    assert fast.fx > 0.38 * 0.36 * g.load
+    slow = run_fastsim(g, fl, creepage=0.05, mu=0.36, falling=(0.38, 0.7), speed=10.0)
+    fast = run_fastsim(g, fl, creepage=0.05, mu=0.36, falling=(0.38, 0.7), speed=50.0)
+    coulomb = run_fastsim(g, fl, creepage=0.05, mu=0.36, speed=10.0)
+    assert fast.force_x < slow.force_x < coulomb.force_x
+    assert fast.force_x > 0.38 * 0.36 * g.load
 
 
 def test_spin_gives_lateral_force_and_moment(eurosprinter):
     _, patch = eurosprinter
-    res = fastsim(patch.grid(60, 40), patch.flexibilities, spin=0.5, mu=0.3)
-    assert abs(res.fy) > 0
-    assert res.fx == pytest.approx(0.0, abs=1e-6 * abs(res.fy))
+    res = run_fastsim(patch.grid(60, 40), patch.flexibilities, spin=0.5, mu=0.3)
+    assert abs(res.force_y) > 0
+    assert res.force_x == pytest.approx(0.0, abs=1e-6 * abs(res.force_y))

@@ -49,6 +49,7 @@ class ContactGrid:
     x_lead: np.ndarray
     half_length: np.ndarray
     pressure: np.ndarray
+    patch: object = field(default=None, repr=False)
 
     @cached_property
     def area(self) -> np.ndarray:
@@ -238,4 +239,4 @@ class Patch:
             )
         pressure = amp[:, None] * mean
         x = 0.5 * (edges[:, 1:] + edges[:, :-1])
-        return ContactGrid(y=yc, dy=dy, x=x, dx=dx, x_lead=xc + xl, half_length=xl, pressure=pressure)
+        return ContactGrid(y=yc, dy=dy, x=x, dx=dx, x_lead=xc + xl, half_length=xl, pressure=pressure, patch=self)

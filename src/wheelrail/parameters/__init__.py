@@ -1,9 +1,12 @@
 """Named parameter sets with provenance (like PyBaMM's), stored as TOML data files.
 
-``ParameterSet("wet")`` loads ``sets/ecf/wet.toml``; ``ParameterSet("wet", model="polach")`` the Polach set.
-Every file says where its numbers come from: ``status`` is ``calibration`` (fitted by wheelrail, the target is
-named in ``calibrated_to``), ``literature`` (values as commonly quoted, with the citation and whether they were
-checked) or ``published``. Keys are checked against a schema with units and ranges.
+``ParameterSet("wet")`` loads ``sets/ecf/wet.toml``; ``ParameterSet("wet", model="polach")`` the Polach set; a
+path to a ``.toml`` file loads that file. Every set says where its numbers come from: ``status`` is
+``calibration`` (fitted by wheelrail; the target is named in ``calibrated_to``), ``literature`` (values as
+commonly quoted, with the citation and whether they were checked) or ``published``. A set may start from another
+with ``extends = "wet"`` and override single values. Coefficients are checked against the schema of the set's law
+kind (units and ranges); the set's citations are registered with :func:`wheelrail.citations.cite` when it is
+loaded.
 """
 
 from __future__ import annotations
@@ -11,28 +14,17 @@ from __future__ import annotations
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
+from pathlib import Path
 
+from wheelrail.citations import cite
 from wheelrail.errors import InputError
+from wheelrail.parameters.laws import DEFAULT_P_RANGE, DEFAULT_T_RANGE, LAW_SCHEMAS, ThirdBodyLaw, check_coefficients
 
-__all__ = ["ParameterSet", "parameter_sets", "SCHEMA"]
+__all__ = ["ParameterSet", "parameter_sets", "SCHEMAS", "ThirdBodyLaw"]
 
-#: name -> (unit, low, high) of every coefficient a parameter file may carry
-SCHEMA = {
-    "ecf": {
-        "a1_wet": ("-", 0.0, 1.0),
-        "a2_wet": ("-", 0.0, 1.0),
-        "a1_dry": ("-", 0.0, 1.5),
-        "a2_dry": ("-", 0.0, 1.5),
-        "theta_wet": ("degC", 0.1, 5000.0),
-        "theta_dry": ("degC", 0.1, 5000.0),
-        "T_transition": ("degC", -50.0, 1000.0),
-        "dT_transition": ("degC", 0.01, 500.0),
-        "T_ref": ("degC", -50.0, 500.0),
-        "Le": ("um/MPa", 0.0, 1000.0),
-        "Lp": ("um/MPa", 1e-6, 1e5),
-        "Le_p": ("um/MPa/MPa", -10.0, 10.0),
-        "Lp_p": ("um/MPa/MPa", -100.0, 100.0),
-    },
+#: model -> schema of its coefficients (name -> (unit, low, high)); ECF sets take the schema of their law kind
+SCHEMAS = {
+    "ecf": LAW_SCHEMAS,
     "polach": {
         "mu0": ("-", 0.0, 1.5),
         "A": ("-", 0.0, 1.0),
@@ -41,25 +33,57 @@ SCHEMA = {
         "kS": ("-", 0.0, 1.0),
     },
 }
-_OPTION_KEYS = {"temperature_dependence", "plastic_branch", "heat_partition", "dissipation"}
 _STATUS = {"calibration", "literature", "published"}
+_TABLES = ("coefficients", "options", "provenance")
 
 
 def _sets_dir(model):
     return resources.files("wheelrail.parameters") / "sets" / model
 
 
-def parameter_sets(model: str = "ecf") -> dict:
-    """Names and descriptions of the parameter sets of a model."""
+def _names(model) -> list[str]:
     try:
-        entries = sorted((p for p in _sets_dir(model).iterdir() if p.name.endswith(".toml")), key=lambda p: p.name[:-5])
+        return sorted(p.name[:-5] for p in _sets_dir(model).iterdir() if p.name.endswith(".toml"))
     except (FileNotFoundError, NotADirectoryError):
-        return {}
-    out = {}
-    for p in entries:
-        data = tomllib.loads(p.read_text())
-        out[p.name[:-5]] = data.get("description", "")
-    return out
+        return []
+
+
+def parameter_sets(model: str = "ecf") -> dict[str, str]:
+    """Names and descriptions of the built-in parameter sets of a model."""
+    return {n: _load(n, model, ()).get("description", "") for n in _names(model)}
+
+
+def _read(name, model):
+    p = Path(name) if str(name).endswith(".toml") else None
+    if p is not None:
+        if not p.is_file():
+            raise InputError(f"parameter file {name} does not exist")
+        text, where = p.read_text(encoding="utf-8"), str(p)
+    else:
+        if name not in _names(model):
+            raise InputError(f"unknown {model} parameter set {name!r}; valid: {', '.join(_names(model))}")
+        text, where = (_sets_dir(model) / f"{name}.toml").read_text(encoding="utf-8"), f"{model}/{name}"
+    try:
+        return tomllib.loads(text), where
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"parameter set {where}: not valid TOML ({exc})") from None
+
+
+def _load(name, model, chain) -> dict:
+    data, where = _read(name, model)
+    base = data.get("extends")
+    if base is None:
+        return data
+    if base in chain or base == name:
+        raise InputError(f"parameter set {where}: 'extends' runs in a circle ({' -> '.join((*chain, name, base))})")
+    merged = dict(_load(base, model, (*chain, name)))
+    for key, value in data.items():
+        if key in _TABLES:
+            merged[key] = {**merged.get(key, {}), **value}
+        elif key != "extends":
+            merged[key] = value
+    merged["extends"] = base
+    return merged
 
 
 @dataclass(frozen=True)
@@ -69,8 +93,14 @@ class ParameterSet:
     Parameters
     ----------
     name : str
-        Set name, e.g. ``"wet"``, ``"wet-isothermal"``, ``"dry"``.
+        Set name, e.g. ``"wet"``, ``"wet-isothermal"``, ``"dry"``, or a path to a ``.toml`` file.
     model : {"ecf", "polach"}
+
+    Examples
+    --------
+    >>> ps = ParameterSet("wet-isothermal")
+    >>> ps.data["extends"], ps.options["temperature_dependence"]
+    ('wet', False)
     """
 
     name: str
@@ -78,15 +108,13 @@ class ParameterSet:
     data: dict = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self):
-        if self.model not in SCHEMA:
-            raise InputError(f"unknown model {self.model!r} for parameter sets; valid: {', '.join(SCHEMA)}")
-        available = parameter_sets(self.model)
-        if self.name not in available:
-            raise InputError(f"unknown {self.model} parameter set {self.name!r}; valid: {', '.join(available)}")
-        text = (_sets_dir(self.model) / f"{self.name}.toml").read_text()
-        data = tomllib.loads(text)
-        _validate(data, self.model, self.name)
+        if self.model not in SCHEMAS:
+            raise InputError(f"unknown model {self.model!r} for parameter sets; valid: {', '.join(SCHEMAS)}")
+        data = _load(str(self.name), self.model, ())
+        _validate(data, self.model, str(self.name))
         object.__setattr__(self, "data", data)
+        keys = data.get("citations", ())
+        cite(*keys)
 
     @property
     def description(self) -> str:
@@ -94,8 +122,8 @@ class ParameterSet:
 
     @property
     def provenance(self) -> dict:
-        """status, source, calibrated_to, citations and per-value sources."""
-        keys = ("status", "source", "calibrated_to", "calibration_script", "citations", "checked")
+        """status, source, calibrated_to, citations, extends and per-value sources."""
+        keys = ("status", "source", "calibrated_to", "calibration_script", "citations", "checked", "extends")
         out = {k: self.data[k] for k in keys if k in self.data}
         out["values"] = self.data.get("provenance", {})
         return out
@@ -109,17 +137,31 @@ class ParameterSet:
         """Model options stored with the set (ECF: temperature_dependence, plastic_branch, …)."""
         return dict(self.data.get("options", {}))
 
-    def law(self):
-        """The third-body law of an ECF set."""
-        from wheelrail.parameters.laws import ThirdBodyLaw
+    def info(self, key: str) -> dict:
+        """Unit, range, value and source of one coefficient."""
+        schema = self._schema()
+        if key not in schema:
+            raise InputError(f"parameter set {self.name!r} has no coefficient {key!r}; valid: {', '.join(schema)}")
+        unit, lo, hi = schema[key]
+        return {
+            "value": self.data["coefficients"].get(key),
+            "unit": unit,
+            "range": (lo, hi),
+            "source": self.data.get("provenance", {}).get(key, self.data.get("source", "")),
+        }
 
+    def _schema(self) -> dict:
+        return SCHEMAS["ecf"][self.data["law"]] if self.model == "ecf" else SCHEMAS[self.model]
+
+    def law(self) -> ThirdBodyLaw:
+        """The third-body law of an ECF set."""
         if self.model != "ecf":
             raise InputError(f"parameter set {self.name!r} is a {self.model} set, not an ECF law")
         return ThirdBodyLaw(
             kind=self.data["law"],
             coefficients=self.coefficients,
-            p_range=tuple(self.data.get("p_range_MPa", (0.0, 3000.0))),
-            T_range=tuple(self.data.get("T_range_C", (-50.0, 1200.0))),
+            p_range=tuple(self.data.get("p_range_MPa", DEFAULT_P_RANGE)),
+            T_range=tuple(self.data.get("T_range_C", DEFAULT_T_RANGE)),
         )
 
 
@@ -132,13 +174,18 @@ def _validate(data, model, name):
         raise InputError(f"{where}: status must be one of {', '.join(sorted(_STATUS))}")
     if data["status"] == "calibration" and "calibrated_to" not in data:
         raise InputError(f"{where}: a calibration must say what it was calibrated to ('calibrated_to')")
-    schema = SCHEMA[model]
+    if model == "ecf":
+        if "law" not in data:
+            raise InputError(f"{where}: missing 'law' (one of {', '.join(LAW_SCHEMAS)})")
+        check_coefficients(data["law"], data["coefficients"], where)
+        return
+    schema = SCHEMAS[model]
     for key, value in data["coefficients"].items():
         if key not in schema:
             raise InputError(f"{where}: unknown coefficient {key!r}; valid: {', '.join(schema)}")
         unit, lo, hi = schema[key]
-        if not (isinstance(value, (int, float)) and lo <= value <= hi):
+        if isinstance(value, bool) or not (isinstance(value, (int, float)) and lo <= value <= hi):
             raise InputError(f"{where}: {key} = {value!r} {unit} outside its range [{lo}, {hi}]")
-    for key in data.get("options", {}):
-        if key not in _OPTION_KEYS:
-            raise InputError(f"{where}: unknown option {key!r}; valid: {', '.join(sorted(_OPTION_KEYS))}")
+    missing = [k for k in schema if k not in data["coefficients"]]
+    if missing:
+        raise InputError(f"{where}: missing coefficient(s) {', '.join(missing)}")

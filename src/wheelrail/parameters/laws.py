@@ -1,103 +1,142 @@
 """Third-body-layer (3BL) parameter laws: τc1, τc2, Le, Lp as functions of pressure and temperature.
 
 The reference paper's Eqs. 6–7 give each of τc1, τc2 (Eq. 6) and Le, Lp (Eq. 7) as a function of the local
-pressure p and the 3BL temperature T with six constants; the functional forms and constants were lost (spec ecf
-§8.1–8.2). wheelrail therefore offers several families, chosen by name. Each law evaluates vectorised in numpy
-(:meth:`ThirdBodyLaw.evaluate`) and exposes a numeric code for the compiled kernels (:meth:`kernel_spec`).
+pressure p and the layer temperature T with six constants; the functional forms and constants were not
+published with it (docs/model.md §5.4). wheelrail therefore offers several families, chosen by name. Each law
+evaluates vectorised in numpy (:meth:`ThirdBodyLaw.evaluate`) and gives a code and a flat coefficient vector
+for the compiled kernels (:meth:`ThirdBodyLaw.kernel_spec`, slots in :mod:`wheelrail.parameters.layout`).
 
 Units of the constants: p in MPa, T in °C, stresses in MPa, compliances Le, Lp in µm/MPa (= 1e-12 m/Pa).
 
 Laws
 ----
-``quadratic`` (F1, 6 constants per quantity, spec §8.1)
+``quadratic`` (6 constants per quantity)
     X = c0 + c1 p + c2 T + c3 p² + c4 p T + c5 T², inputs clamped to the calibrated (p, T) box.
-``exponential`` (F2)
-    X = (c0 + c1 p + c2 p²) · exp(−(c3 + c4 p + c5 p²)(T − T_ref)).
-``transition`` (wet → dry, spec §8.5 structure)
+``exponential``
+    X = (c0 + c1 p + c2 p²) · exp(−(c3 + c4 p + c5 p²)(T − T_ref)) (optional 7th constant T_ref, default 25 °C).
+``transition`` (wet → dry)
     τc_i/p = (1 − s) a_i,w e^{−(T−T_r)⁺/θ_w} + s a_i,d e^{−(T−T_r)⁺/θ_d}, s = 1/(1 + e^{−(T − T_tr)/ΔT_tr});
-    Le, Lp constant. It expresses a water film that is weak and softens quickly, and a drier, stronger layer
-    that takes over when the flash temperature drives the water off.
+    Le = Le0 + Le_p p, Lp = Lp0 + Lp_p p. A water film that is weak and softens quickly gives way to a drier,
+    stronger layer when the flash temperature drives the water off.
 
 Every law enforces τc1 ≥ 1 kPa, τc2 ≥ 1.001 τc1, Le ≥ 0 and Lp ≥ 1e-16 m/Pa.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from wheelrail.errors import InputError
+from wheelrail.parameters import layout as lay
 
-__all__ = ["ThirdBodyLaw", "LAWS", "make_law"]
+__all__ = ["ThirdBodyLaw", "LAW_SCHEMAS", "law_kinds"]
 
 MPA = 1e6
 UM_PER_MPA = 1e-12
-QUANTITIES = ("tau_c1", "tau_c2", "Le", "Lp")
-LAW_IDS = {"quadratic": 0, "exponential": 1, "transition": 2}
-#: coefficient slots per law in the flat kernel vector
-N_COEF = 40
+QUANTITIES = lay.QUANTITIES
+DEFAULT_P_RANGE = (0.0, 3000.0)
+DEFAULT_T_RANGE = (-50.0, 1200.0)
 
-_TRANSITION_KEYS = (
-    "a1_wet",
-    "a2_wet",
-    "a1_dry",
-    "a2_dry",
-    "theta_wet",
-    "theta_dry",
-    "T_transition",
-    "dT_transition",
-    "T_ref",
-    "Le",
-    "Lp",
-    "Le_p",
-    "Lp_p",
-)
+#: per law kind: coefficient name -> (unit, low, high); the polynomial kinds take a list per quantity
+LAW_SCHEMAS = {
+    "transition": {
+        "a1_wet": ("-", 0.0, 1.0),
+        "a2_wet": ("-", 0.0, 1.0),
+        "a1_dry": ("-", 0.0, 1.5),
+        "a2_dry": ("-", 0.0, 1.5),
+        "theta_wet": ("degC", 0.1, 5000.0),
+        "theta_dry": ("degC", 0.1, 5000.0),
+        "T_transition": ("degC", -50.0, 1000.0),
+        "dT_transition": ("degC", 0.01, 500.0),
+        "T_ref": ("degC", -50.0, 500.0),
+        "Le": ("um/MPa", 0.0, 1000.0),
+        "Lp": ("um/MPa", 1e-6, 1e5),
+        "Le_p": ("um/MPa/MPa", -10.0, 10.0),
+        "Lp_p": ("um/MPa/MPa", -100.0, 100.0),
+    },
+    "quadratic": {q: ("list of 6", -1e6, 1e6) for q in QUANTITIES},
+    "exponential": {q: ("list of 6 or 7", -1e6, 1e6) for q in QUANTITIES},
+}
+_OPTIONAL = {"transition": {"Le_p", "Lp_p"}, "quadratic": set(), "exponential": set()}
+_LENGTHS = {"quadratic": (6,), "exponential": (6, 7)}
+
+
+def law_kinds() -> dict[str, str]:
+    """Names and one-line descriptions of the third-body law families."""
+    return {
+        "quadratic": "X = c0 + c1 p + c2 T + c3 p^2 + c4 p T + c5 T^2 per quantity",
+        "exponential": "X = (c0 + c1 p + c2 p^2) exp(-(c3 + c4 p + c5 p^2)(T - T_ref)) per quantity",
+        "transition": "water film giving way to a dry layer above T_transition; tau_c proportional to p",
+    }
+
+
+def check_coefficients(kind: str, coefficients: dict, where: str = "third-body law") -> None:
+    """Refuse unknown, missing or out-of-range coefficients of a law kind (one schema per kind)."""
+    if kind not in LAW_SCHEMAS:
+        raise InputError(f"{where}: unknown third-body law {kind!r}; valid: {', '.join(LAW_SCHEMAS)}")
+    schema = LAW_SCHEMAS[kind]
+    for key in coefficients:
+        if key not in schema:
+            raise InputError(f"{where}: unknown coefficient {key!r} of a {kind} law; valid: {', '.join(schema)}")
+    missing = [k for k in schema if k not in coefficients and k not in _OPTIONAL[kind]]
+    if missing:
+        raise InputError(f"{where}: the {kind} law is missing {', '.join(missing)}")
+    for key, value in coefficients.items():
+        unit, lo, hi = schema[key]
+        if kind in _LENGTHS:
+            ok = (
+                isinstance(value, (list, tuple))
+                and len(value) in _LENGTHS[kind]
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool) and lo <= v <= hi for v in value)
+            )
+            if not ok:
+                raise InputError(f"{where}: {key} must be a {unit} finite numbers, got {value!r}")
+        elif isinstance(value, bool) or not (isinstance(value, (int, float)) and lo <= value <= hi):
+            raise InputError(f"{where}: {key} = {value!r} {unit} outside its range [{lo}, {hi}]")
 
 
 def _floor(tc1, tc2, le, lp):
-    tc1 = np.maximum(tc1, 1e3)
-    tc2 = np.maximum(tc2, 1.001 * tc1)
-    return tc1, tc2, np.maximum(le, 0.0), np.maximum(lp, 1e-16)
+    tc1 = np.maximum(tc1, lay.TAU_FLOOR)
+    tc2 = np.maximum(tc2, lay.TAU_RATIO_FLOOR * tc1)
+    return tc1, tc2, np.maximum(le, 0.0), np.maximum(lp, lay.LP_FLOOR)
 
 
 @dataclass(frozen=True)
 class ThirdBodyLaw:
-    """A named parameter law of the third-body layer.
+    """A parameter law of the third-body layer.
 
     Parameters
     ----------
     kind : {"quadratic", "exponential", "transition"}
     coefficients : dict
         ``quadratic``/``exponential``: one list of six constants per quantity ``tau_c1``, ``tau_c2``, ``Le``,
-        ``Lp`` (``exponential`` may add a seventh, T_ref [°C], default 25). ``transition``: the keys
-        a1_wet, a2_wet, a1_dry, a2_dry [-], theta_wet, theta_dry, T_transition, dT_transition, T_ref [°C],
-        Le, Lp [µm/MPa] and optional Le_p, Lp_p [µm/MPa per MPa].
+        ``Lp`` (``exponential`` may add a seventh, T_ref [°C], default 25). ``transition``: a1_wet, a2_wet,
+        a1_dry, a2_dry [-], theta_wet, theta_dry, T_transition, dT_transition, T_ref [°C], Le, Lp [µm/MPa] and
+        optional Le_p, Lp_p [µm/MPa per MPa].
     p_range : (float, float)
         Pressure range of the calibration; inputs are clamped to it. [MPa]
     T_range : (float, float)
         Temperature range of the calibration; inputs are clamped to it. [°C]
+
+    Examples
+    --------
+    >>> law = ThirdBodyLaw("transition", {"a1_wet": 0.04, "a2_wet": 0.05, "a1_dry": 0.1, "a2_dry": 0.2,
+    ...     "theta_wet": 20, "theta_dry": 60, "T_transition": 40, "dT_transition": 2, "T_ref": 25,
+    ...     "Le": 0.8, "Lp": 3.0})
+    >>> tc1, tc2, le, lp = law(500e6, 25.0)
+    >>> round(float(tc1) / 1e6, 3), round(float(le) * 1e12, 3)
+    (20.017, 0.8)
     """
 
     kind: str
     coefficients: dict
-    p_range: tuple = (0.0, 3000.0)
-    T_range: tuple = (-50.0, 1200.0)
-    extra: dict = field(default_factory=dict, compare=False)
+    p_range: tuple = DEFAULT_P_RANGE
+    T_range: tuple = DEFAULT_T_RANGE
 
     def __post_init__(self):
-        if self.kind not in LAW_IDS:
-            raise InputError(f"unknown third-body law {self.kind!r}; valid: {', '.join(LAW_IDS)}")
-        if self.kind in ("quadratic", "exponential"):
-            for q in QUANTITIES:
-                c = self.coefficients.get(q)
-                n_ok = (6,) if self.kind == "quadratic" else (6, 7)
-                if c is None or len(c) not in n_ok:
-                    raise InputError(f"{self.kind} law needs {n_ok[0]} constants for {q}")
-        else:
-            missing = [k for k in _TRANSITION_KEYS[:11] if k not in self.coefficients]
-            if missing:
-                raise InputError(f"transition law is missing {', '.join(missing)}")
+        check_coefficients(self.kind, self.coefficients)
 
     def evaluate(self, pressure, temperature):
         """τc1, τc2 [Pa], Le, Lp [m/Pa] at pressure [Pa] and temperature [°C] (vectorised)."""
@@ -133,8 +172,8 @@ class ThirdBodyLaw:
     def __call__(self, pressure, temperature):
         return self.evaluate(pressure, temperature)
 
-    def kernel_spec(self):
-        """(law id, flat float64 coefficient vector) for the compiled kernels (computed once per law)."""
+    def kernel_spec(self) -> tuple[int, np.ndarray]:
+        """(law code, flat float64 coefficient vector) for the compiled kernels (computed once per law)."""
         spec = self.__dict__.get("_kernel_spec")
         if spec is None:
             spec = self._build_kernel_spec()
@@ -142,33 +181,17 @@ class ThirdBodyLaw:
         return spec
 
     def _build_kernel_spec(self):
-        v = np.zeros(N_COEF)
-        v[0:2] = self.p_range
-        v[2:4] = self.T_range
+        v = np.zeros(lay.N_COEF)
+        v[lay.P_LOW], v[lay.P_HIGH] = self.p_range
+        v[lay.T_LOW], v[lay.T_HIGH] = self.T_range
         c = self.coefficients
         if self.kind in ("quadratic", "exponential"):
-            for i, q in enumerate(QUANTITIES):
+            for slot, q in zip((lay.TAU_C1, lay.TAU_C2, lay.LE, lay.LP), QUANTITIES):
                 a = list(c[q]) + ([] if self.kind == "quadratic" or len(c[q]) == 7 else [25.0])
-                v[4 + 8 * i : 4 + 8 * i + len(a)] = a
+                v[slot : slot + len(a)] = a
+            code = lay.LawKind.QUADRATIC if self.kind == "quadratic" else lay.LawKind.EXPONENTIAL
         else:
-            for i, k in enumerate(_TRANSITION_KEYS):
-                v[4 + i] = c.get(k, 0.0)
-        return LAW_IDS[self.kind], v
-
-
-LAWS = tuple(LAW_IDS)
-
-
-def make_law(spec: dict) -> ThirdBodyLaw:
-    """Build a law from a parameter-set table ``{"kind": ..., "coefficients": {...}, "p_range": ..., ...}``."""
-    try:
-        kind = spec["kind"]
-        coeffs = spec["coefficients"]
-    except (KeyError, TypeError):
-        raise InputError("a third-body law needs 'kind' and 'coefficients'") from None
-    return ThirdBodyLaw(
-        kind=kind,
-        coefficients=dict(coeffs),
-        p_range=tuple(spec.get("p_range_MPa", (0.0, 3000.0))),
-        T_range=tuple(spec.get("T_range_C", (-50.0, 1200.0))),
-    )
+            for i, k in enumerate(lay.TRANSITION_KEYS):
+                v[lay.FIRST + i] = c.get(k, 0.0)
+            code = lay.LawKind.TRANSITION
+        return int(code), v

@@ -1,43 +1,30 @@
-"""Figures of braking runs, numbered as the reference paper's (PNG + PDF, labelled axes with units)."""
+"""Figures of braking runs, numbered as the reference paper's (labelled axes with units; maps rasterised in
+vector formats)."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-from wheelrail.plotting.contact import _mpl, plot_strip_map
+from wheelrail.plotting._figure import new_figure, save
+from wheelrail.plotting.contact import plot_strip_map
 
 __all__ = ["fig_speed", "fig_adhesion", "fig_maps", "fig_curves", "save"]
 
 _COLORS = {True: "tab:green", False: "tab:red"}
 
 
-def save(fig, directory, stem):
-    """Write ``stem.png`` and ``stem.pdf``; returns the paths."""
-    d = Path(directory)
-    paths = []
-    for ext in ("png", "pdf"):
-        p = d / f"{stem}.{ext}"
-        fig.savefig(p, dpi=130)
-        paths.append(p)
-    _mpl().close(fig)
-    return paths
-
-
 def fig_speed(result, title="Fig. 7"):
     """(a) deceleration and (b) speed over time."""
-    plt = _mpl()
     ds = result.dataset
     t = ds.time.values
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
+    fig, (a, b) = new_figure(1, 2, figsize=(10, 3.8))
     a.plot(t, np.full_like(t, result.scenario.deceleration), "k-")
     a.set_xlabel("time t [s]")
     a.set_ylabel("deceleration [m/s²]")
     a.set_ylim(0, 1.2 * max(result.scenario.deceleration, 0.1))
     a.set_title("(a) train deceleration")
-    b.plot(t, ds.speed.values * 3.6, "k-", label="vehicle v0")
-    b.plot(t, ds.wheel_speed.values * 3.6, "b--", lw=1, label="wheel vw")
+    b.plot(t, ds.vehicle_speed.values * 3.6, "k-", label="vehicle v")
+    b.plot(t, ds.wheel_speed.values * 3.6, "b--", lw=1, label="wheel v_w")
     b.set_xlabel("time t [s]")
     b.set_ylabel("speed [km/h]")
     b.legend(fontsize=8)
@@ -56,10 +43,9 @@ def _segments(ax, result, xi, mu):
 
 def fig_adhesion(result, title="Fig. 8"):
     """(a) creepage and adhesion over time; (b) adhesion over creepage with A–E and the phases."""
-    plt = _mpl()
     ds = result.dataset
     t, xi, mu = ds.time.values, ds.creepage.values, ds.mu.values
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    fig, (a, b) = new_figure(1, 2, figsize=(11, 4.2))
     a.plot(t, xi * 100, "k-", label="creepage ξ")
     a.set_xlabel("time t [s]")
     a.set_ylabel("longitudinal creepage ξ [%]")
@@ -87,14 +73,13 @@ def fig_adhesion(result, title="Fig. 8"):
 
 def fig_maps(result, variable="tau_map", title="Fig. 9"):
     """Maps of τ (``tau_map``, elastic cells marked) or T (``T_map``) at the points A–E."""
-    plt = _mpl()
     ds = result.dataset
     if "point" not in ds.coords:
-        fig, ax = plt.subplots()
+        fig, ax = new_figure()
         ax.text(0.5, 0.5, "no points A–E in this run", ha="center")
         return fig
     names = list(ds.point.values)
-    fig, axes = plt.subplots(1, len(names), figsize=(3.1 * len(names), 4.2), constrained_layout=True, squeeze=False)
+    fig, axes = new_figure(1, len(names), figsize=(3.1 * len(names), 4.2), squeeze=False)
     from types import SimpleNamespace
 
     grid = SimpleNamespace(
@@ -131,8 +116,7 @@ def fig_maps(result, variable="tau_map", title="Fig. 9"):
 
 def fig_curves(results, labels, title):
     """Adhesion characteristic curves of several runs on one axis (Figs. 11, 12)."""
-    plt = _mpl()
-    fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    fig, ax = new_figure(figsize=(7, 4.5))
     for r, lab in zip(results, labels):
         ds = r.dataset
         (line,) = ax.plot(ds.creepage.values * 100, ds.mu.values, "-", lw=1.6, label=lab)

@@ -4,16 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_contact"]
+from wheelrail.plotting._figure import new_figure
 
-
-def _mpl():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+__all__ = ["plot_contact", "plot_strip_map"]
 
 
 def plot_strip_map(ax, grid, values, y_offset=0.0, cmap="viridis", vmin=None, vmax=None, scale=1e3):
@@ -29,7 +22,7 @@ def plot_strip_map(ax, grid, values, y_offset=0.0, cmap="viridis", vmin=None, vm
             x1 = (grid.x[j, i] + 0.5 * grid.dx[j]) * scale
             polys.append([(y0, x0), (y1, x0), (y1, x1), (y0, x1)])
             cols.append(values[j, i])
-    pc = PolyCollection(polys, array=np.asarray(cols), cmap=cmap, edgecolors="none")
+    pc = PolyCollection(polys, array=np.asarray(cols), cmap=cmap, edgecolors="none", rasterized=True)
     if vmin is not None or vmax is not None:
         pc.set_clim(vmin, vmax)
     ax.add_collection(pc)
@@ -51,11 +44,10 @@ def plot_contact(result, path=None, nx: int = 60, ny: int = 25):
     -------
     matplotlib.figure.Figure
     """
-    plt = _mpl()
     from matplotlib.patches import Ellipse
 
     geo = result.geometry
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
+    fig, axes = new_figure(1, 2, figsize=(11, 4.5))
     ax = axes[0]
     if geo is not None:
         sel = np.abs(geo.y_track - geo.y_contact) < 0.045

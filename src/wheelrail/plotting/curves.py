@@ -4,34 +4,36 @@ from __future__ import annotations
 
 import numpy as np
 
-from wheelrail.plotting.contact import _mpl
+from wheelrail.plotting._figure import new_figure
 
 __all__ = ["plot_creep_curve"]
 
 
 def plot_creep_curve(curves, path=None, title=None):
-    """Plot one or several :class:`wheelrail.tangential.CreepCurve` (μ left axis, T_max right axis if known).
+    """Plot one or several creep-curve Datasets (:func:`wheelrail.creep_curve`): μ on the left axis, T_max on
+    the right axis where the model has a temperature.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    plt = _mpl()
     if not isinstance(curves, (list, tuple)):
         curves = [curves]
-    fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
+    fig, ax = new_figure(figsize=(7.5, 4.5))
     ax2 = None
     for c in curves:
-        label = f"{c.model}" + (f" ({c.params})" if c.params else "") + f", {c.speed * 3.6:.0f} km/h"
-        (line,) = ax.plot(c.creepage * 100, c.mu, "-", lw=1.8, label=label)
-        bad = ~np.asarray(c.converged)
+        xi, mu, tmax = c.creepage.values * 100, c.mu.values, c.T_max.values
+        ps = c.attrs.get("parameter_set")
+        label = f"{c.attrs['model']}" + (f" ({ps})" if ps else "") + f", {c.attrs['vehicle_speed'] * 3.6:.0f} km/h"
+        (line,) = ax.plot(xi, mu, "-", lw=1.8, label=label)
+        bad = ~c.converged.values.astype(bool)
         if bad.any():
-            ax.plot(c.creepage[bad] * 100, c.mu[bad], "x", color="r", label="not converged")
-        if np.any(np.isfinite(c.temperature_max)):
+            ax.plot(xi[bad], mu[bad], "x", color="r", label="not converged")
+        if np.any(np.isfinite(tmax)):
             if ax2 is None:
                 ax2 = ax.twinx()
                 ax2.set_ylabel("maximum temperature T_max [°C]")
-            ax2.plot(c.creepage * 100, c.temperature_max, ":", color=line.get_color(), lw=1.2)
+            ax2.plot(xi, tmax, ":", color=line.get_color(), lw=1.2)
     ax.set_xlabel("longitudinal creepage ξ [%]")
     ax.set_ylabel("adhesion coefficient μ = F_x/N [-]")
     ax.set_xlim(left=0)

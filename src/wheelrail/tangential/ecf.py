@@ -1,35 +1,42 @@
 """The Extended Creep Force (ECF) model: elastic wheel and rail in series with an elasto-plastic third-body layer
-whose strength depends on pressure and temperature, with flash temperature (reference paper §2.2).
+whose strength depends on pressure and temperature, with flash temperature (docs/model.md §5–§7).
 
 Each strip of the contact patch is a row of bristles entering at the leading edge. A bristle's total
-displacement u is kinematic (Eqs. 9–11); wheel and rail (flexibility L, Kalker) and the 3BL (Le) act as springs in
-series: τ = u/(L + Le) up to τc1, then Voce hardening towards τc2 (Eqs. 12–15). The plastic 3BL work heats the
-surfaces (Eq. 16, kq), split between wheel and rail (Eqs. 17, α), and the 1-D flash temperature (Eqs. 18–19)
-feeds back into τc1, τc2, Le, Lp (Eqs. 6–7). Temperature and stress are iterated to a fixed point cell by cell,
-marching from the leading edge (spec ecf §11). Non-convergence is counted and reported.
+displacement u is kinematic (model §5.2); wheel and rail (flexibility L, Kalker) and the 3BL (Le) act as springs
+in series: τ = u/(L + Le) up to τc1, then Voce hardening towards τc2 (§5.3). The plastic 3BL work heats the
+surfaces (§6.1), split between wheel and rail (§6.2), and the 1-D flash temperature (§6.3) feeds back into τc1,
+τc2, Le, Lp (§5.4). Temperature and stress are iterated to a fixed point cell by cell, marching from the leading
+edge (§7). Non-convergence is counted and reported.
 
 References
 ----------
 .. [1] A. Meierhofer, *A new wheel–rail creep force model based on elasto-plastic third body layers*, PhD thesis,
    TU Graz, 2015.
-.. [2] The reference paper, §2.2; equations reconstructed in ``shared/model/ecf-and-temperature.md`` §§5–12.
+.. [2] The reference paper (wet braking at 300 km/h with the transient ECF model and flash temperature), §2.2.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, fields
 
 import numpy as np
 
+from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
 from wheelrail.materials import STEEL, Material
-from wheelrail.thermal.flash import kernel_constant, kernel_weights
+from wheelrail.tangential._codes import NEWTON_MAXIT, NEWTON_RTOL, SERIES_ATOL, SERIES_MAXIT, PlasticBranch
+from wheelrail.tangential.result import TangentialResult
+from wheelrail.tangential.state import RollingState
+from wheelrail.thermal.flash import HEAT_PARTITIONS, kernel_constant, kernel_weights
 
-__all__ = ["ECFOptions", "ECFResult", "ecf", "steady_displacement", "PLASTIC_BRANCHES"]
+__all__ = ["ECFOptions", "ecf", "steady_displacement", "PLASTIC_BRANCHES"]
 
-PLASTIC_BRANCHES = {"incremental": 2, "series": 0, "paper": 1}
+PLASTIC_BRANCHES = {
+    "incremental": "incremental plasticity with the plastic displacement as state (default; grid-convergent)",
+    "series": "deformation (total-displacement) Voce form, wheel/rail in series, continuous at tau_c1",
+    "paper": "deformation form with wheel/rail neglected in the plastic range (the paper's text)",
+}
 
 
 @dataclass(frozen=True)
@@ -39,16 +46,16 @@ class ECFOptions:
     Parameters
     ----------
     plastic_branch : {"incremental", "series", "paper"}
-        ``"incremental"`` (default): incremental plasticity with the plastic displacement u_p as state (spec ecf
-        §7.4): elastic predictor τ = (u − u_p)/(L + Le), Voce yield stress τ_y = τc2 − Δτ exp(−u_p/(Δτ Lp)) at the
-        current p and T, u_p never decreasing. It stays consistent when the temperature falls along a strip
-        (the layer re-hardens and unloads elastically) and converges under grid refinement.
-        ``"series"``: the deformation (total-displacement) Voce form b of spec §7.2, u3 = u − Lτ, continuous at
-        τc1; path-independent, so a strength that recovers along the strip is not unloaded elastically.
+        ``"incremental"`` (default): incremental plasticity with the plastic displacement u_p as state
+        (docs/model.md §5.3): elastic predictor τ = (u − u_p)/(L + Le), Voce yield stress
+        τ_y = τc2 − Δτ exp(−u_p/(Δτ Lp)) at the current p and T, u_p never decreasing. It stays consistent when
+        the temperature falls along a strip (the layer re-hardens and unloads elastically) and converges under
+        grid refinement. ``"series"``: the deformation (total-displacement) Voce form, u3 = u − Lτ, continuous
+        at τc1; path-independent, so a strength that recovers along the strip is not unloaded elastically.
         ``"paper"``: the deformation form with wheel and rail neglected in the plastic range (u3 ≈ u), as the
         reference paper's text says; the stress jumps at τc1.
     temperature_dependence : bool
-        Evaluate τc1, τc2, Le, Lp at the local temperature (default) or at the start temperature (pressure only,
+        Evaluate τc1, τc2, Le, Lp at the local temperature (default) or at the entry temperature (pressure only,
         the paper's Fig. 11). The temperature is computed either way.
     heat_partition : {"speed", "effusivity", "half"}
         See :func:`wheelrail.thermal.heat_partition`.
@@ -62,12 +69,14 @@ class ECFOptions:
         Cap on the evaluations per cell. [-]
     thermal_lag_time : float
         Relaxation time τ_th of the layer temperature behind the surface flash temperature: the 3BL law sees
-        T3 with dT3/dt = (T − T3)/τ_th along the bristle path, i.e. over the length ℓ = V τ_th (a thin layer of
-        thickness h3 and diffusivity κ3 needs about h3²/κ3 to follow the surface). 0 gives T3 = T, the paper's
-        literal model, which is ill-posed when the strength softens strongly with T (plastic bursts on the
-        scale of the grid; see docs/tangential.md). [s]
+        T3 with dT3/dt = (T − T3)/τ_th along the bristle path, i.e. over the length ℓ = V τ_th. 0 gives T3 = T,
+        the paper's literal model, which is ill-posed when the strength softens strongly with T (docs/model.md
+        §7.3). [s]
     engine : {"numba", "numpy"}
-        Compiled kernel (default) or the pure-numpy reference implementation.
+        Compiled kernel (default) or the pure-numpy reference implementation. A law that is a plain callable
+        (no :meth:`kernel_spec`) always runs on the numpy engine.
+    wheel_material, rail_material : Material
+        Thermal properties of the two bodies.
     """
 
     plastic_branch: str = "incremental"
@@ -79,224 +88,142 @@ class ECFOptions:
     max_iterations: int = 100
     thermal_lag_time: float = 6e-6
     engine: str = "numba"
+    wheel_material: Material = STEEL
+    rail_material: Material = STEEL
 
     def __post_init__(self):
-        if self.plastic_branch not in PLASTIC_BRANCHES:
-            raise InputError(f"unknown plastic_branch {self.plastic_branch!r}; valid: {', '.join(PLASTIC_BRANCHES)}")
-        if self.engine not in ("numba", "numpy"):
-            raise InputError(f"unknown engine {self.engine!r}; valid: numba, numpy")
-        if not 0.0 <= self.dissipation <= 1.0:
-            raise InputError(f"dissipation kq={self.dissipation!r} must lie in [0, 1]")
-        if not (isinstance(self.max_iterations, int) and self.max_iterations >= 1):
-            raise InputError("max_iterations must be a whole number ≥ 1")
-        if not self.tolerance > 0:
-            raise InputError("tolerance must be positive [K]")
-        if not (self.thermal_lag_time >= 0 and math.isfinite(self.thermal_lag_time)):
-            raise InputError("thermal_lag_time must be finite and ≥ 0 [s]")
+        check.choice("plastic_branch", self.plastic_branch, PLASTIC_BRANCHES)
+        check.choice("engine", self.engine, ("numba", "numpy"))
+        check.choice("heat_partition", self.heat_partition, HEAT_PARTITIONS)
+        if not isinstance(self.temperature_dependence, (bool, np.bool_)):
+            raise InputError(f"temperature_dependence={self.temperature_dependence!r} must be true or false")
+        check.in_range("dissipation", self.dissipation, 0.0, 1.0, "-")
+        check.positive("own_weight", self.own_weight, "-")
+        check.positive("tolerance", self.tolerance, "K")
+        check.whole("max_iterations", self.max_iterations, 1)
+        check.non_negative("thermal_lag_time", self.thermal_lag_time, "s")
+
+    @classmethod
+    def from_dict(cls, values: dict) -> ECFOptions:
+        """Options from a mapping (a parameter set's ``[options]``); unknown keys are refused by name."""
+        valid = [f.name for f in fields(cls)]
+        unknown = [k for k in values if k not in valid]
+        if unknown:
+            raise InputError(f"unknown ECF option(s) {', '.join(unknown)}; valid: {', '.join(valid)}")
+        return cls(**values)
+
+    def as_dict(self) -> dict:
+        """JSON-ready options (materials as their property dicts)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        for key in ("wheel_material", "rail_material"):
+            m = out[key]
+            out[key] = {f.name: getattr(m, f.name) for f in fields(m)}
+        return out
 
 
-@dataclass(frozen=True)
-class ECFResult:
-    """Result of one ECF evaluation (SI; maps in grid order, shape (ny, nx)).
-
-    Attributes
-    ----------
-    force : float
-        Longitudinal creep force F_x, with the sign of the sliding velocity v0 − vw. [N]
-    mu : float
-        Adhesion coefficient F_x / N (N = Σ p ΔA of the grid). [-]
-    tau, temperature, plastic_displacement, heat_flux : ndarray
-        τ [Pa], T [°C], u_p [m], q [W/m²] per cell.
-    elastic : ndarray of bool
-        Cells in the elastic range of the 3BL (τ ≤ τc1).
-    iterations : ndarray of int
-        Fixed-point iterations per cell.
-    n_unconverged : int
-        Cells whose fixed point did not converge.
-    """
-
-    force: float
-    mu: float
-    normal_load: float
-    tau: np.ndarray
-    temperature: np.ndarray
-    plastic_displacement: np.ndarray
-    heat_flux: np.ndarray
-    elastic: np.ndarray
-    iterations: np.ndarray
-    n_unconverged: int
-    sliding_speed: float
-    grid: object = field(repr=False, default=None)
-
-    @property
-    def converged(self) -> bool:
-        """All cells converged."""
-        return self.n_unconverged == 0
-
-    @property
-    def tau_max(self) -> float:
-        """Largest |τ|. [Pa]"""
-        return float(np.max(np.abs(self.tau))) if self.tau.size else 0.0
-
-    @property
-    def temperature_max(self) -> float:
-        """Largest temperature. [°C]"""
-        return float(np.max(self.temperature)) if self.temperature.size else math.nan
-
-    @property
-    def plastic_fraction(self) -> float:
-        """Area fraction of loaded cells in the plastic range. [-]"""
-        area = self.grid.area if self.grid is not None else np.ones_like(self.tau)
-        loaded = self.grid.pressure > 0 if self.grid is not None else np.ones(self.tau.shape, bool)
-        tot = float(np.sum(area * loaded))
-        return float(np.sum(area * (loaded & ~self.elastic)) / tot) if tot > 0 else 0.0
-
-    @property
-    def dissipated_power(self) -> float:
-        """Σ q ΔA, the frictional power turned into heat. [W]"""
-        return float(np.sum(self.heat_flux * self.grid.area)) if self.grid is not None else math.nan
-
-
-def steady_displacement(grid, creepage_rolling: float) -> np.ndarray:
-    """Bristle displacement of a steady passage, u = ξ_V (x_lead − x), grid order. [m]
-
-    Parameters
-    ----------
-    grid : ContactGrid
-    creepage_rolling : float
-        Sliding speed over rolling speed, ξ_V = (v0 − vw)/V with V = (v0 + vw)/2. [-]
-    """
-    return creepage_rolling * grid.distance_from_leading_edge
-
-
-def _check_speed(name, v):
-    if not (isinstance(v, (int, float, np.floating)) and math.isfinite(v) and v > 0):
-        raise InputError(f"{name}={v!r} must be a finite positive speed [m/s]")
+def steady_displacement(grid, state: RollingState) -> np.ndarray:
+    """Bristle displacement of a steady passage, u = (w/V)(x_lead − x), grid order (docs/model.md §5.2). [m]"""
+    return (state.sliding_speed / state.rolling_speed) * grid.distance_from_leading_edge
 
 
 def ecf(
     grid,
-    flexibility: float,
-    law,
-    vehicle_speed: float,
-    wheel_speed: float,
-    start_temperature: float = 25.0,
-    displacement=None,
+    flexibilities,
+    state: RollingState,
+    parameters,
     options: ECFOptions | None = None,
-    wheel: Material = STEEL,
-    rail: Material = STEEL,
-) -> ECFResult:
+    *,
+    entry_temperature: float = 25.0,
+    displacement=None,
+) -> TangentialResult:
     """Evaluate the ECF model with flash temperature on one contact patch.
 
     Parameters
     ----------
     grid : wheelrail.normal.ContactGrid
         Strip-adapted grid with pressure (from ``patch.grid(nx, ny)``).
-    flexibility : float
-        Wheel + rail flexibility L (FASTSIM L1 of the equivalent ellipse, Eq. 21). [m/Pa]
-    law : wheelrail.parameters.laws.ThirdBodyLaw or callable
+    flexibilities : wheelrail.kalker.Flexibilities
+        Wheel + rail flexibility; ECF uses L1 (FASTSIM L1 of the equivalent ellipse, docs/model.md §3.3). [m/Pa]
+    state : RollingState
+        Vehicle and wheel speed; pure longitudinal creepage.
+    parameters : wheelrail.parameters.laws.ThirdBodyLaw or callable
         τc1, τc2, Le, Lp as functions of (p [Pa], T [°C]); a plain callable runs on the numpy engine.
-    vehicle_speed : float
-        v0, speed of the rail surface relative to the contact. [m/s]
-    wheel_speed : float
-        vw, circumferential speed of the wheel. Braking: vw < v0. [m/s]
-    start_temperature : float
+    options : ECFOptions, optional
+    entry_temperature : float
         Temperature of both surfaces entering the contact. [°C]
     displacement : ndarray, optional
-        Bristle displacements (grid order) for transient use; default the steady passage. [m]
-    options : ECFOptions, optional
-    wheel, rail : Material
+        Bristle displacements (grid order) for transient kinematics; default the steady passage. [m]
 
     Returns
     -------
-    ECFResult
+    TangentialResult
+        ``extra["plastic_displacement"]`` holds u_p [m].
 
     Notes
     -----
-    Elastic: τ = u/(L + Le) while τ ≤ τc1. Plastic (``series``): u = Lτ + Δu − Lp Δτ ln((τc2 − τ)/Δτ) with
-    Δu = τc1 Le, Δτ = τc2 − τc1 (Voce, spec §7.2 form b). Heat: q = kq τ Δu_p V/Δx with u_p non-decreasing
-    along the strip. Temperature: T = T_start + K Σ_j q_j [√(s − s_{j−1}) − √(s − s_j)],
-    K = 2/(√π(β_w√v_w + β_r√v_0)) (spec §10.3).
+    Elastic: τ = u/(L + Le) while τ ≤ τc1 (docs/model.md Eq. 5.3). Heat: q = kq τ Δu_p V/Δx with u_p
+    non-decreasing along the strip (Eq. 6.1). Temperature: T = T_entry + K Σ_j q_j [√(s − s_{j−1}) − √(s − s_j)]
+    with K = 2/(√π(β_w√v_w + β_r√v)) (Eq. 6.4).
     """
     cite("Meierhofer2015", "ReferencePaper", "ErtzKnothe2002")
     opts = options or ECFOptions()
-    _check_speed("vehicle_speed", vehicle_speed)
-    _check_speed("wheel_speed", wheel_speed)
-    if not (flexibility > 0 and math.isfinite(flexibility)):
-        raise InputError(f"flexibility L={flexibility!r} must be positive [m/Pa]")
-    if not math.isfinite(start_temperature):
-        raise InputError("start_temperature must be finite [°C]")
-    v0, vw = float(vehicle_speed), float(wheel_speed)
-    w = v0 - vw
-    V = 0.5 * (v0 + vw)
+    if not isinstance(state, RollingState):
+        raise InputError("ecf needs a RollingState (vehicle and wheel speed)")
+    if not state.is_pure_longitudinal:
+        raise InputError("the ECF model handles longitudinal creepage only (lateral creepage and spin are 0)")
+    L = check.positive("flexibility L1", flexibilities.L1, "m/Pa")
+    T_entry = check.temperature("entry_temperature", entry_temperature)
+    w = state.sliding_speed
+    V = state.rolling_speed
     sign = 1.0 if w >= 0 else -1.0
     if displacement is None:
-        u = steady_displacement(grid, abs(w) / V)
+        u = np.abs(steady_displacement(grid, state))
     else:
         u = np.abs(np.asarray(displacement, float))
         if u.shape != grid.shape:
             raise InputError(f"displacement has shape {u.shape}, the grid {grid.shape}")
-    K = kernel_constant(vw, v0, wheel, rail, opts.heat_partition)
-    # kernel order: leading edge first
-    uf = np.ascontiguousarray(u[:, ::-1])
+    K = kernel_constant(
+        state.wheel_speed, state.vehicle_speed, opts.wheel_material, opts.rail_material, opts.heat_partition
+    )
+    uf = np.ascontiguousarray(u[:, ::-1])  # kernel order: leading edge first
     pf = grid.pressure_from_leading_edge
-    engine = opts.engine
-    has_spec = hasattr(law, "kernel_spec")
-    if not has_spec:
-        engine = "numpy"
-    if engine == "numba":
-        from wheelrail.tangential._kernels import ecf_kernel
+    law = parameters
+    if opts.engine == "numba" and hasattr(law, "kernel_spec"):
+        from wheelrail.tangential._kernels import EcfScalars, ecf_kernel
 
-        law_id, coef = law.kernel_spec()
-        shape = uf.shape
-        tau, T, up, q = (np.empty(shape) for _ in range(4))
-        el = np.empty(shape, dtype=np.bool_)
-        its = np.empty(shape, dtype=np.int64)
-        nonconv = ecf_kernel(
-            uf,
-            pf,
-            np.ascontiguousarray(grid.dx, float),
-            float(flexibility),
-            float(opts.dissipation),
-            K,
-            float(start_temperature),
-            V,
-            law_id,
-            coef,
-            bool(opts.temperature_dependence),
-            float(start_temperature),
-            PLASTIC_BRANCHES[opts.plastic_branch],
-            float(opts.own_weight),
-            float(opts.tolerance),
-            int(opts.max_iterations),
-            V * float(opts.thermal_lag_time),
-            tau,
-            T,
-            up,
-            q,
-            el,
-            its,
+        code, coef = law.kernel_spec()
+        scalars = EcfScalars(
+            L=L,
+            kq=float(opts.dissipation),
+            K=float(K),
+            T_entry=T_entry,
+            V=float(V),
+            law=code,
+            temp_dep=bool(opts.temperature_dependence),
+            branch=int(PlasticBranch[opts.plastic_branch.upper()]),
+            own_weight=float(opts.own_weight),
+            tol=float(opts.tolerance),
+            maxit=int(opts.max_iterations),
+            lag=float(V * opts.thermal_lag_time),
         )
+        tau, T, up, q, el, its, nonconv = ecf_kernel(uf, pf, np.ascontiguousarray(grid.dx, float), coef, scalars)
     else:
-        tau, T, up, q, el, its, nonconv = _ecf_numpy(
-            uf, pf, grid.dx, float(flexibility), opts, K, float(start_temperature), V, law
-        )
+        tau, T, up, q, el, its, nonconv = _ecf_numpy(uf, pf, grid.dx, L, opts, K, T_entry, V, law)
     back = (slice(None), slice(None, None, -1))
     tau, T, up, q, el, its = (a[back] for a in (tau, T, up, q, el, its))
-    load = grid.load
     force = sign * float(np.sum(tau * grid.area))
-    return ECFResult(
-        force=force,
-        mu=force / load if load > 0 else 0.0,
-        normal_load=load,
-        tau=sign * tau,
+    return TangentialResult(
+        model="ecf",
+        force_x=force,
+        normal_load=grid.load,
+        tau_x=sign * tau,
         temperature=T,
-        plastic_displacement=up,
-        heat_flux=q,
         elastic=el,
+        heat_flux=q,
+        dissipated_power=float(np.sum(q * grid.area)),
         iterations=its,
         n_unconverged=int(nonconv),
-        sliding_speed=w,
+        extra={"plastic_displacement": up},
         grid=grid,
     )
 
@@ -313,11 +240,11 @@ def _stress_numpy(u, L, t1, t2, le, lp, branch):
     else:
         cc = (L * t2 + du - u) / dt
         z = np.minimum(0.0, (cc - L) / lp)
-        for _ in range(60):
+        for _ in range(SERIES_MAXIT):
             ez = np.exp(z)
             dz = (L * ez + lp * z - cc) / (L * ez + lp)
             z = z - dz
-            if np.all(np.abs(dz) < 1e-13):
+            if np.all(np.abs(dz) < SERIES_ATOL):
                 break
         tp = t2 - dt * np.exp(np.minimum(z, 0.0))
     return np.where(elastic, tau, tp), elastic
@@ -331,12 +258,12 @@ def _stress_incremental_numpy(u, up_old, L, t1, t2, le, lp):
     ttr = (u - up_old) / cl
     elastic = ttr <= ty
     x = up_old.copy()
-    for _ in range(80):
+    for _ in range(NEWTON_MAXIT):
         e = dt * np.exp(-x / a)
         f = (u - x) / cl - t2 + e
         step = f / (1.0 / cl + e / a)
         x = np.where(elastic, x, x + step)
-        if np.all(np.abs(np.where(elastic, 0.0, step)) <= 1e-12 * (np.abs(x) + 1e-9)):
+        if np.all(np.abs(np.where(elastic, 0.0, step)) <= NEWTON_RTOL * (np.abs(x) + 1e-9)):
             break
     return np.where(elastic, ttr, (u - x) / cl), elastic, np.where(elastic, up_old, x)
 

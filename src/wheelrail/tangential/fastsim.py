@@ -14,51 +14,18 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
+from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
+from wheelrail.tangential.friction import FrictionLaw
+from wheelrail.tangential.result import TangentialResult
+from wheelrail.tangential.state import RollingState
 
-__all__ = ["fastsim", "FastsimResult", "parabolic_bound"]
-
-
-@dataclass(frozen=True)
-class FastsimResult:
-    """FASTSIM result (maps in grid order, shape (ny, nx)).
-
-    Attributes
-    ----------
-    fx, fy : float
-        Creep forces, with the sign of the creepages (the force the rail exerts against the wheel's slip). [N]
-    mz : float
-        Spin moment Σ (x τ_y − y τ_x) ΔA. [N m]
-    tau_x, tau_y : ndarray
-        Tractions. [Pa]
-    slip_x, slip_y : ndarray
-        Local slip velocity. [m/s]
-    """
-
-    fx: float
-    fy: float
-    mz: float
-    tau_x: np.ndarray
-    tau_y: np.ndarray
-    slip_x: np.ndarray
-    slip_y: np.ndarray
-    normal_load: float
-    grid: object = field(repr=False, default=None)
-
-    @property
-    def mu(self) -> float:
-        """Fx / N. [-]"""
-        return self.fx / self.normal_load
-
-    @property
-    def slip_mask(self) -> np.ndarray:
-        """Cells in slip."""
-        return (self.slip_x != 0) | (self.slip_y != 0)
+__all__ = ["fastsim", "FastsimOptions", "FASTSIM_BOUNDS", "parabolic_bound"]
 
 
 def parabolic_bound(grid, ellipse=None):
@@ -82,19 +49,51 @@ def parabolic_bound(grid, ellipse=None):
     return amp[:, None] * np.where(xl[:, None] > 0, shape, 0.0)
 
 
+FASTSIM_BOUNDS = {
+    "elliptic": "traction bound mu p with the grid's own pressure",
+    "parabolic": "Kalker's parabolic traction bound (as CONTACT's FASTSIM)",
+}
+
+
+@dataclass(frozen=True)
+class FastsimOptions:
+    """Options of FASTSIM.
+
+    Parameters
+    ----------
+    bound : {"elliptic", "parabolic"}
+        Traction bound μ p with the grid's pressure, or Kalker's parabolic pressure (as CONTACT's FASTSIM).
+    ellipse : (a, b), optional
+        Ellipse for the parabolic bound (2-D parabola); without it each strip carries a parabola in x. [m]
+    engine : {"numba", "numpy"}
+    """
+
+    bound: str = "elliptic"
+    ellipse: tuple | None = None
+    engine: str = "numba"
+
+    def __post_init__(self):
+        check.choice("traction bound", self.bound, FASTSIM_BOUNDS)
+        check.choice("engine", self.engine, ("numba", "numpy"))
+
+    @classmethod
+    def from_dict(cls, values: dict) -> FastsimOptions:
+        unknown = sorted(set(values) - {"bound", "ellipse", "engine"})
+        if unknown:
+            raise InputError(f"unknown FASTSIM option(s) {', '.join(unknown)}; valid: bound, ellipse, engine")
+        return cls(**values)
+
+
 def fastsim(
     grid,
     flexibilities,
-    creepage: float = 0.0,
-    lateral_creepage: float = 0.0,
-    spin: float = 0.0,
-    mu: float = 0.3,
-    falling: tuple | None = None,
-    speed: float = 1.0,
-    bound: str = "elliptic",
-    ellipse=None,
-    engine: str = "numba",
-) -> FastsimResult:
+    state: RollingState,
+    parameters: FrictionLaw | None = None,
+    options: FastsimOptions | None = None,
+    *,
+    entry_temperature: float | None = None,
+    displacement=None,
+) -> TangentialResult:
     """Run FASTSIM on a strip grid.
 
     Parameters
@@ -102,86 +101,89 @@ def fastsim(
     grid : wheelrail.normal.ContactGrid
     flexibilities : wheelrail.kalker.Flexibilities
         L1, L2, L3. [m/Pa]
-    creepage, lateral_creepage : float
-        Kalker's creepages ξ, η (slip velocity over rolling speed). [-]
-    spin : float
-        Spin creepage φ. [1/m]
-    mu : float
-        Friction coefficient (or μ0 of the falling law). [-]
-    falling : (A, B), optional
-        Polach's falling friction μ(w) = μ [(1 − A) e^(−B w) + A] with the local slip speed w. [-], [s/m]
-    speed : float
-        Rolling speed V (for slip speeds and the falling law). [m/s]
-    bound : {"elliptic", "parabolic"}
-        Traction bound μ p with the grid's pressure, or Kalker's parabolic pressure (as CONTACT's FASTSIM).
-    ellipse : (a, b), optional
-        Ellipse for the parabolic bound (2-D parabola); without it each strip carries a parabola in x. [m]
-    engine : {"numba", "numpy"}
+    state : RollingState
+        FASTSIM uses Kalker's creepage ξ_K = w/V, the lateral creepage η, the spin φ and the rolling speed V
+        (slip speeds and the falling law).
+    parameters : FrictionLaw, optional
+        Friction coefficient μ0, constant (default 0.3) or falling with the local slip speed.
+    options : FastsimOptions, optional
+    entry_temperature : float, optional
+        Not used (FASTSIM has no temperature); accepted for the common signature. [°C]
+    displacement : None
+        FASTSIM is steady; a transient displacement is refused.
 
     Returns
     -------
-    FastsimResult
+    TangentialResult
+        ``elastic`` marks the cells in adhesion; ``extra["slip_x"]``, ``extra["slip_y"]`` the local slip
+        velocity [m/s].
+
+    Examples
+    --------
+    >>> from wheelrail.normal import ellipse_contact
+    >>> p = ellipse_contact(6e-3, 6e-3, 50e3).main
+    >>> r = fastsim(p.grid(40, 40), p.flexibilities, RollingState.from_kalker_creepage(30.0, 0.05))
+    >>> round(r.mu, 3)  # full sliding: mu = mu0
+    0.3
     """
-    for name, v in (("creepage", creepage), ("lateral_creepage", lateral_creepage), ("spin", spin)):
-        if not math.isfinite(v):
-            raise InputError(f"{name}={v!r} must be finite")
-    if not (mu > 0 and math.isfinite(mu)):
-        raise InputError(f"friction coefficient mu={mu!r} must be positive")
-    if not speed > 0:
-        raise InputError("speed must be positive [m/s]")
-    if bound not in ("elliptic", "parabolic"):
-        raise InputError(f"unknown traction bound {bound!r}; valid: elliptic, parabolic")
+    if not isinstance(state, RollingState):
+        raise InputError("fastsim needs a RollingState (vehicle and wheel speed)")
+    if displacement is not None:
+        raise InputError("FASTSIM is a steady model: it takes no transient bristle displacement")
+    law = parameters or FrictionLaw()
+    opts = options or FastsimOptions()
     cite("Kalker1982")
-    if falling is not None:
+    if law.falling:
         cite("Polach2005")
-    A, B = (1.0, 0.0) if falling is None else (float(falling[0]), float(falling[1]))
-    p = grid.pressure if bound == "elliptic" else parabolic_bound(grid, ellipse)
+    p = grid.pressure if opts.bound == "elliptic" else parabolic_bound(grid, opts.ellipse)
     rev = (slice(None), slice(None, None, -1))
     xf = np.ascontiguousarray(grid.x[rev])
     pf = np.ascontiguousarray(p[rev])
-    L1, L2, L3 = flexibilities.L1, flexibilities.L2, flexibilities.L3
-    shape = xf.shape
-    px, py, sx, sy = (np.zeros(shape) for _ in range(4))
-    args = (
-        xf,
-        np.asarray(grid.x_lead, float),
-        np.asarray(grid.y, float),
-        np.asarray(grid.dx, float),
-        pf,
-        float(creepage),
-        float(lateral_creepage),
-        float(spin),
-        L1,
-        L2,
-        L3,
-        float(mu),
-        A,
-        B,
-        float(speed),
-        falling is not None,
+    fl = flexibilities
+    args = (xf, np.asarray(grid.x_lead, float), np.asarray(grid.y, float), np.asarray(grid.dx, float), pf)
+    scal = (
+        float(state.kalker_creepage),
+        float(state.lateral_creepage),
+        float(state.spin),
+        float(fl.L1),
+        float(fl.L2),
+        float(fl.L3),
+        float(law.mu0),
+        float(law.A),
+        float(law.B),
+        float(state.rolling_speed),
+        bool(law.falling),
     )
-    if engine == "numba":
-        from wheelrail.tangential._kernels import fastsim_kernel
+    if opts.engine == "numba":
+        from wheelrail.tangential._kernels import FastsimScalars, fastsim_kernel
 
-        fastsim_kernel(*args, px, py, sx, sy)
-    elif engine == "numpy":
-        _fastsim_numpy(*args, px, py, sx, sy)
+        px, py, sx, sy = fastsim_kernel(*args, FastsimScalars(*scal))
     else:
-        raise InputError(f"unknown engine {engine!r}; valid: numba, numpy")
+        px, py, sx, sy = _fastsim_numpy(*args, *scal)
     px, py, sx, sy = (a[rev] for a in (px, py, sx, sy))
     area = grid.area
     yy = grid.y[:, None]
-    fx = float(np.sum(px * area))
-    fy = float(np.sum(py * area))
-    mz = float(np.sum((grid.x * py - yy * px) * area))
-    return FastsimResult(
-        fx=fx, fy=fy, mz=mz, tau_x=px, tau_y=py, slip_x=sx, slip_y=sy, normal_load=grid.load, grid=grid
+    slipping = (sx != 0) | (sy != 0)
+    return TangentialResult(
+        model="fastsim",
+        force_x=float(np.sum(px * area)),
+        force_y=float(np.sum(py * area)),
+        moment_z=float(np.sum((grid.x * py - yy * px) * area)),
+        normal_load=grid.load,
+        tau_x=px,
+        tau_y=py,
+        elastic=~slipping,
+        heat_flux=px * sx + py * sy,
+        dissipated_power=float(np.sum((px * sx + py * sy) * area)),
+        extra={"slip_x": sx, "slip_y": sy},
+        grid=grid,
     )
 
 
-def _fastsim_numpy(x, xlead, y, dx, p, xi, eta, phi, L1, L2, L3, mu0, A, B, V, falling, px, py, sx, sy):
+def _fastsim_numpy(x, xlead, y, dx, p, xi, eta, phi, L1, L2, L3, mu0, A, B, V, falling):
     """Pure-numpy reference of the FASTSIM kernel (vectorised over strips)."""
     ny, nx = x.shape
+    px, py, sx, sy = (np.zeros((ny, nx)) for _ in range(4))
     tx = np.zeros(ny)
     ty = np.zeros(ny)
     xprev = xlead.copy()
@@ -216,3 +218,4 @@ def _fastsim_numpy(x, xlead, y, dx, p, xi, eta, phi, L1, L2, L3, mu0, A, B, V, f
             ty = np.where(slip, ny_, ty)
         px[:, k] = tx
         py[:, k] = ty
+    return px, py, sx, sy

@@ -9,37 +9,53 @@ References
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
+from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
+from wheelrail.tangential.friction import falling_friction
+from wheelrail.tangential.result import TangentialResult
+from wheelrail.tangential.state import RollingState
 
-__all__ = ["falling_friction", "polach_force_coefficient"]
+__all__ = ["PolachParameters", "polach", "polach_force_coefficient", "falling_friction"]
 
 
-def falling_friction(slip_speed, mu0: float, A: float, B: float):
-    """Friction coefficient falling with the slip speed: μ = μ0 [(1 − A) e^(−B w) + A].
+@dataclass(frozen=True)
+class PolachParameters:
+    """Coefficients of Polach's method.
 
     Parameters
     ----------
-    slip_speed : float or array_like
-        Magnitude of the slip (sliding) speed w. [m/s]
-    mu0 : float
-        Friction coefficient at zero slip. [-]
-    A : float
-        Ratio of the friction at infinite slip to μ0. [-]
-    B : float
-        Exponential decrease rate. [s/m]
-
-    Returns
-    -------
-    float or ndarray
-        μ(w). [-]
+    mu0, A, B : float
+        Falling friction μ = μ0 [(1 − A) e^(−B w) + A]. [-], [-], [s/m]
+    kA, kS : float
+        Reduction factors of the initial slope in the adhesion and slip areas. [-]
     """
-    w = np.abs(np.asarray(slip_speed, float))
-    out = mu0 * ((1.0 - A) * np.exp(-B * w) + A)
-    return out[()] if out.ndim == 0 else out
+
+    mu0: float
+    A: float
+    B: float
+    kA: float
+    kS: float
+
+    def __post_init__(self):
+        check.positive("mu0", self.mu0, "-")
+        check.in_range("A", self.A, 0.0, 1.0, "-")
+        check.non_negative("B", self.B, "s/m")
+        check.in_range("kA", self.kA, 0.0, 1.0, "-", low_open=True)
+        check.in_range("kS", self.kS, 0.0, 1.0, "-", low_open=True)
+
+    @classmethod
+    def from_values(cls, values: dict) -> PolachParameters:
+        keys = ("mu0", "A", "B", "kA", "kS")
+        unknown = sorted(set(values) - set(keys))
+        missing = [k for k in keys if k not in values]
+        if unknown or missing:
+            raise InputError(f"Polach needs exactly {', '.join(keys)} (unknown: {unknown}, missing: {missing})")
+        return cls(**{k: values[k] for k in keys})
 
 
 def polach_force_coefficient(
@@ -92,8 +108,8 @@ def polach_force_coefficient(
 
     (Polach [1]_, Eqs. 7, 13–14).
     """
-    if not (load > 0 and speed > 0):
-        raise InputError("Polach: load and speed must be positive")
+    check.positive("Polach load", load, "N")
+    check.positive("Polach speed", speed, "m/s")
     cite("Polach2005")
     s = np.asarray(creepage, float)
     mu = falling_friction(np.abs(s) * speed, mu0, A, B)
@@ -101,3 +117,76 @@ def polach_force_coefficient(
     f = 2.0 * mu / math.pi * (kA * eps / (1.0 + (kA * eps) ** 2) + np.arctan(kS * eps))
     out = np.sign(s) * f
     return out[()] if out.ndim == 0 else out
+
+
+def polach(
+    grid,
+    flexibilities,
+    state: RollingState,
+    parameters: PolachParameters,
+    options=None,
+    *,
+    entry_temperature: float | None = None,
+    displacement=None,
+) -> TangentialResult:
+    """Polach's method on one patch, in the common signature of the tangential models.
+
+    Parameters
+    ----------
+    grid : wheelrail.normal.ContactGrid
+        Gives the normal load N = Σ p ΔA and (through ``grid.patch``) the equivalent ellipse a, b, Kalker's c11
+        and the shear modulus.
+    flexibilities : wheelrail.kalker.Flexibilities
+        Not used (Polach's method takes Kalker's c11); accepted for the common signature.
+    state : RollingState
+        Polach's creepage is ξ = w/v with the slip speed w = |ξ| v (Polach refers the creepage to the vehicle
+        speed, as the glossary does).
+    parameters : PolachParameters
+    options : None
+        Polach's method has no options.
+    entry_temperature : float, optional
+        Not used (no temperature). [°C]
+    displacement : None
+        Polach's method is steady; a transient displacement is refused.
+
+    Returns
+    -------
+    TangentialResult
+        Forces only (no maps); the dissipated power is |F_x w|.
+    """
+    if not isinstance(state, RollingState):
+        raise InputError("polach needs a RollingState (vehicle and wheel speed)")
+    if not state.is_pure_longitudinal:
+        raise InputError("wheelrail's Polach method handles longitudinal creepage only")
+    if displacement is not None:
+        raise InputError("Polach's method is steady: it takes no transient bristle displacement")
+    if not isinstance(parameters, PolachParameters):
+        raise InputError("polach needs PolachParameters (mu0, A, B, kA, kS)")
+    patch = getattr(grid, "patch", None)
+    if patch is None:
+        raise InputError("Polach's method needs a grid made by Patch.grid (it reads the patch's ellipse)")
+    a, b = patch.equivalent_ellipse
+    load = grid.load
+    c = parameters
+    f = (
+        float(
+            polach_force_coefficient(
+                state.creepage,
+                state.vehicle_speed,
+                load,
+                a,
+                b,
+                patch.kalker.c11,
+                patch.shear_modulus,
+                c.mu0,
+                c.A,
+                c.B,
+                c.kA,
+                c.kS,
+            )
+        )
+        * load
+    )
+    return TangentialResult(
+        model="polach", force_x=f, normal_load=load, dissipated_power=abs(f * state.sliding_speed), grid=grid
+    )

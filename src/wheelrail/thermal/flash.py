@@ -14,7 +14,7 @@ gives one kernel in the distance s:
 .. math:: \\Delta T(s) = \\frac{2}{\\sqrt{\\pi}(\\beta_w\\sqrt{v_w} + \\beta_r\\sqrt{v_r})}
           \\sum_j q_j\\left[\\sqrt{s - s_{j-1}} - \\sqrt{s - s_j}\\right]
 
-for q piecewise constant on cells (s_{j−1}, s_j] (spec ecf §10.2–10.3).
+for q piecewise constant on cells (s_{j−1}, s_j] (docs/model.md §6).
 
 References
 ----------
@@ -33,7 +33,22 @@ import numpy as np
 from wheelrail.errors import InputError
 from wheelrail.materials import STEEL, Material
 
-__all__ = ["heat_partition", "kernel_constant", "kernel_weights", "flash_temperature", "constant_flux_temperature"]
+__all__ = [
+    "HEAT_PARTITIONS",
+    "heat_partition",
+    "entry_temperature",
+    "kernel_constant",
+    "kernel_weights",
+    "flash_temperature",
+    "constant_flux_temperature",
+]
+
+#: heat-partition rules, name -> description
+HEAT_PARTITIONS = {
+    "speed": "equal surface temperatures: alpha = b_w sqrt(v_w) / (b_w sqrt(v_w) + b_r sqrt(v)) (default)",
+    "effusivity": "alpha = b_w / (b_w + b_r) (CONTACT's choice)",
+    "half": "alpha = 1/2",
+}
 
 
 def _speeds(wheel_speed, rail_speed):
@@ -55,7 +70,7 @@ def heat_partition(wheel_speed, rail_speed, wheel: Material = STEEL, rail: Mater
         Speed of the rail surface relative to the contact (vehicle speed), v_0. [m/s]
     wheel, rail : Material
     mode : {"speed", "effusivity", "half"}
-        ``"speed"`` (default): α = β_w√v_w/(β_w√v_w + β_r√v_0), equal surface temperatures (spec ecf §10.3,
+        ``"speed"`` (default): α = β_w√v_w/(β_w√v_w + β_r√v_0), equal surface temperatures (docs/model.md §6.2;
         the reference paper lists λ, κ, v_w and v_0 as the variables of its α); ``"effusivity"``: α = β_w/(β_w +
         β_r), CONTACT's choice; ``"half"``: α = ½.
 
@@ -82,10 +97,39 @@ def heat_partition(wheel_speed, rail_speed, wheel: Material = STEEL, rail: Mater
     return a[()] if np.ndim(a) == 0 else a
 
 
+def entry_temperature(wheel_temperature, rail_temperature, partition):
+    """Temperature at which both surfaces enter the contact when they arrive at different temperatures.
+
+    The 1-D kernel assumes one surface temperature for wheel and rail (docs/model.md §6.2); when the wheel's tread
+    is warmer than the rail (thermal memory), the two are mixed with the heat partition α, the weight each body
+    has in the common surface temperature: T_entry = α T_w + (1 − α) T_r.
+
+    Parameters
+    ----------
+    wheel_temperature, rail_temperature : float or array_like
+        Temperatures of the wheel tread and of the rail ahead of the contact. [°C]
+    partition : float or array_like
+        α, the wheel's share of the heat (:func:`heat_partition`). [-]
+
+    Returns
+    -------
+    float or ndarray
+        T_entry. [°C]
+
+    Examples
+    --------
+    >>> entry_temperature(45.0, 25.0, 0.5)
+    35.0
+    """
+    a = np.asarray(partition, float)
+    out = a * np.asarray(wheel_temperature, float) + (1.0 - a) * np.asarray(rail_temperature, float)
+    return float(out) if out.ndim == 0 else out
+
+
 def kernel_constant(
     wheel_speed, rail_speed, wheel: Material = STEEL, rail: Material = STEEL, mode: str = "speed"
 ) -> float:
-    """K such that ΔT = K Σ_j q_j [√(s − s_{j−1}) − √(s − s_j)]. [K m^(3/2) / W ... i.e. K/(W/m²·√m)]
+    """K such that ΔT = K Σ_j q_j [√(s − s_{j−1}) − √(s − s_j)]. [K m^(3/2)/W]
 
     Parameters
     ----------
@@ -121,7 +165,7 @@ def kernel_weights(n: int, dx: float, own_weight: float = 1.0) -> np.ndarray:
         Cell length. [m]
     own_weight : float
         Factor on a cell's own contribution √(Δx/2): 1 is the exact piecewise-constant kernel, 2 reproduces
-        CONTACT's weighting (spec ecf §13.1). [-]
+        CONTACT's weighting (docs/model.md §6.3). [-]
 
     Returns
     -------
@@ -142,7 +186,7 @@ def flash_temperature(
     dx,
     wheel_speed,
     rail_speed,
-    start_temperature=0.0,
+    entry_temperature=0.0,
     wheel: Material = STEEL,
     rail: Material = STEEL,
     own_weight: float = 1.0,
@@ -158,7 +202,7 @@ def flash_temperature(
         Cell length of each strip. [m]
     wheel_speed, rail_speed : float
         v_w, v_0. [m/s]
-    start_temperature : float
+    entry_temperature : float
         Temperature of the surfaces entering the contact. [°C]
     wheel, rail : Material
         Thermal properties of the two bodies.
@@ -186,13 +230,11 @@ def flash_temperature(
     n = q.shape[-1]
     K = kernel_constant(wheel_speed, rail_speed, wheel, rail, mode)
     dx = np.broadcast_to(np.asarray(dx, float), q.shape[:-1])
-    out = np.empty_like(q)
     unit = kernel_weights(n, 1.0, own_weight)
     flat_q = q.reshape(-1, n)
     flat_dx = dx.reshape(-1)
     res = (flat_q @ unit.T) * np.sqrt(flat_dx)[:, None]
-    out = start_temperature + K * res.reshape(q.shape)
-    return out
+    return entry_temperature + K * res.reshape(q.shape)
 
 
 def constant_flux_temperature(

@@ -3,8 +3,9 @@ import math
 import numpy as np
 import pytest
 
-from wheelrail.braking.kinematics import WheelThermalMemory, transient_displacement
 from wheelrail.materials import STEEL
+from wheelrail.tangential.kinematics import SlidingHistory, transient_displacement
+from wheelrail.thermal import WheelThermalMemory
 
 
 def test_steady_when_step_exceeds_transit():
@@ -42,3 +43,22 @@ def test_wheel_memory_constant_flux():
         m.add(0.01 * k, P)
     q = P / (2 * math.pi * 0.46 * 0.02)
     assert m.temperature(1.0) == pytest.approx(25 + 2 * q * 1.0 / (math.sqrt(math.pi) * STEEL.effusivity), rel=1e-12)
+
+
+def test_history_gives_none_when_steady_and_the_transient_otherwise():
+    from wheelrail.normal import ellipse_contact
+
+    g = ellipse_contact(6e-3, 6e-3, 50e3).main.grid(20, 5)
+    V = 80.0
+    h = SlidingHistory()
+    h.append(0.0, 1.0)
+    h.append(0.01, 2.0)
+    assert h.displacement(g, V) is None  # 10 ms steps, 0.15 ms transit
+    fine = SlidingHistory()
+    for k, w in enumerate([1.0] * 5 + [3.0] * 2):
+        fine.append(k * 1e-5, w)
+    u = fine.displacement(g, V)
+    ref = transient_displacement(g.distance_from_leading_edge, V, [k * 1e-5 for k in range(7)], [1.0] * 5 + [3.0] * 2)
+    assert np.array_equal(u, ref)
+    early = fine.displacement(g, V, upto=4)  # before the jump: the steady passage at 1 m/s counts as transient
+    assert np.allclose(early, 1.0 * g.distance_from_leading_edge / V)

@@ -1,6 +1,6 @@
 import numpy as np
 
-from wheelrail.braking.phases import classify_segments, find_points
+from wheelrail.analysis import classify_segments, find_points
 
 
 def _synthetic():

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from wheelrail.braking import (
+from wheelrail.simulation import (
     BrakingScenario,
     CallableProgramme,
     RiseHoldFallProgramme,
@@ -12,14 +12,15 @@ from wheelrail.braking import (
     programme_from_name,
 )
 from wheelrail.errors import InputError
+from wheelrail.simulation import ContactSetup, ModelSetup
 
 
 def test_speed_profile_fig7():
-    sc = BrakingScenario.paper(300)
-    # 300 km/h, 0.75 m/s^2 for 10 s ends at 273 km/h (spec README)
-    assert sc.speed(10.0) * 3.6 == pytest.approx(273.0, abs=1e-9)
+    sc = BrakingScenario()
+    # the paper's Fig. 7: 300 km/h, 0.75 m/s^2 for 10 s ends at 273 km/h
+    assert sc.vehicle_speed(10.0) * 3.6 == pytest.approx(273.0, abs=1e-9)
     assert len(sc.times) == 1001
-    assert sc.wheel_load == pytest.approx(68670.0)
+    assert ContactSetup().normal_load == pytest.approx(68670.0)  # 14 t axle, g = 9.81
 
 
 @pytest.mark.parametrize("form", ["sine", "cosine"])
@@ -74,13 +75,42 @@ def test_callable_programme():
     [
         (dict(deceleration=9.0), "stops the train"),
         (dict(initial_speed=-1.0), "initial_speed"),
-        (dict(wheel_load=0.0), "wheel_load"),
+        (dict(initial_speed=np.float32(80.0), time_step=20.0), "time step"),
         (dict(time_step=20.0), "time step"),
+        (dict(ambient_temperature=-300.0), "absolute zero"),
     ],
 )
 def test_bad_scenarios(kw, needle):
     with pytest.raises(InputError, match=needle):
         BrakingScenario(**kw)
+
+
+@pytest.mark.parametrize(
+    "cls,kw,needle",
+    [
+        (ContactSetup, dict(normal_load=0.0), "normal load"),
+        (ContactSetup, dict(normal_load=True), "real number"),
+        (ContactSetup, dict(method="analyn"), "valid: hertz, kp, kpec"),
+        (ModelSetup, dict(model="contact"), "valid: ecf, fastsim, polach"),
+        (ModelSetup, dict(nx=1), "nx"),
+        (ModelSetup, dict(thermal_memory="yes"), "true or false"),
+    ],
+)
+def test_bad_setups(cls, kw, needle):
+    with pytest.raises(InputError, match=needle):
+        cls(**kw)
+
+
+def test_numpy_scalars_are_accepted_everywhere():
+    # one validation rule: any real numpy scalar passes (the review found np.int64/np.float32 refused or silently
+    # degraded at different doors)
+    sc = BrakingScenario(initial_speed=np.float32(80.0), deceleration=np.int64(1), time_step=np.float64(0.1))
+    ct = ContactSetup(normal_load=np.int64(68670))
+    assert sc.initial_speed == pytest.approx(80.0) and ct.normal_load == 68670.0
+    nc = ct.solve()
+    assert nc.hertz is not None  # the Hertz reference is kept for any real scalar
+    md = ModelSetup(nx=np.int64(30), ny=np.int32(8))
+    assert (md.nx, md.ny) == (30, 8)
 
 
 def test_bad_programmes(tmp_path):
@@ -89,6 +119,6 @@ def test_bad_programmes(tmp_path):
     with pytest.raises(InputError):
         programme_from_name("zigzag")
     f = tmp_path / "bad.csv"
-    f.write_text("t_s,creepage_pct\n0,0\n1,abc\n")
+    f.write_text("time [s],creepage [%]\n0,0\n1,abc\n")
     with pytest.raises(InputError, match="bad.csv:3"):
         TabulatedProgramme.from_csv(f)

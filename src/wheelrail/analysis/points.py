@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wheelrail.features import loading_points
+from wheelrail.analysis.extrema import loading_points
 
 __all__ = ["find_points", "classify_segments", "POINT_NAMES"]
 

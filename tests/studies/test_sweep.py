@@ -11,7 +11,7 @@ import pytest
 import xarray as xr
 
 from wheelrail.errors import InputError
-from wheelrail.sweep import SweepSpec, case_id, open_sweep, sweep, sweep_status
+from wheelrail.studies import SweepSpec, case_id, open_sweep, sweep, sweep_status
 
 SMALL = {
     "name": "t",
@@ -70,7 +70,7 @@ def test_serial_run_resume_and_determinism(tmp_path):
 
 def test_failing_case_is_recorded_and_others_finish(tmp_path):
     spec = {
-        "base": {"duration_s": 1.0, "time_step_s": 0.1, "nx": 30, "ny": 8, "deceleration_m_s2": 3.0},
+        "base": {"duration_s": 1.0, "time_step_s": 0.1, "nx": 30, "ny": 8, "deceleration_mps2": 3.0},
         "vary": {"speed_kmh": [5.0, 300.0]},
     }  # 5 km/h at 3 m/s^2 stops the train before 1 s
     ds = sweep(spec, tmp_path, workers=0)

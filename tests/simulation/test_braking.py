@@ -4,12 +4,20 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from wheelrail.braking import BrakingScenario, BrakingSimulation, SineProgramme
+import wheelrail as wr
+from wheelrail.inputs import setup_from_fields
+from wheelrail.simulation import BrakingScenario, BrakingSimulation, ModelSetup, SineProgramme
 
 
 @pytest.fixture(scope="module")
 def paper_run():
-    return BrakingSimulation(BrakingScenario.paper(300)).run()
+    # the front door runs the paper's case with the defaults of scenario, contact and model
+    return wr.BrakingSimulation().run()
+
+
+def paper(**fields):
+    """A run of the paper's case with some fields changed (user units)."""
+    return BrakingSimulation(*setup_from_fields({"speed_kmh": 300.0, **fields}))
 
 
 def test_paper_case_points(paper_run):
@@ -33,6 +41,7 @@ def test_dataset_units_and_bounded_memory(paper_run, tmp_path):
     ds = paper_run.dataset
     assert ds.sizes["time"] == 1001
     assert ds.mu.attrs["units"] == "1" and ds.T_max.attrs["units"] == "degC" and ds.tau_map.attrs["units"] == "Pa"
+    assert ds.vehicle_speed.attrs["units"] == "m/s" and ds.T_entry.attrs["units"] == "degC"
     assert ds.tau_map.dims == ("point", "strip", "cell") and ds.sizes["point"] == 5  # maps only at A-E
     paths = paper_run.save(tmp_path)
     back = xr.open_dataset(paths["netcdf"], engine="scipy")
@@ -40,7 +49,7 @@ def test_dataset_units_and_bounded_memory(paper_run, tmp_path):
     assert back.T_map.attrs["units"] == "degC"
     back.close()
     header = paths["csv"].read_text().splitlines()[0]
-    assert header.startswith("time [s],speed [m/s],wheel_speed [m/s],creepage [1],mu [1]")
+    assert header.startswith("time [s],vehicle_speed [m/s],wheel_speed [m/s],creepage [1],mu [1],Fx [N]")
     summary = json.loads(paths["summary"].read_text())
     assert set(summary["points"]) == set("ABCDE")
     assert "| A |" in paths["table1_md"].read_text()
@@ -59,14 +68,14 @@ def test_maps_match_the_time_series(paper_run):
     assert frac[0] > 0.1 and frac[1] > 0.01 and np.all(frac[2:] < 0.02)
 
 
-def _short(**kw):
-    base = dict(programme=SineProgramme(0.06, 2.0), time_step=0.02, nx=60, ny=15)
+def _short(nx=60, ny=15, thermal_memory=False, **kw):
+    base = dict(programme=SineProgramme(0.06, 2.0), time_step=0.02)
     base.update(kw)
-    return BrakingScenario(**base)
+    return BrakingSimulation(BrakingScenario(**base), model=ModelSetup(nx=nx, ny=ny, thermal_memory=thermal_memory))
 
 
 def test_retraces_without_memory_at_constant_speed():
-    r = BrakingSimulation(_short(deceleration=0.0)).run()
+    r = (_short(deceleration=0.0)).run()
     mu = r.dataset.mu.values
     assert np.allclose(mu, mu[::-1], rtol=1e-10, atol=1e-12)
 
@@ -74,9 +83,9 @@ def test_retraces_without_memory_at_constant_speed():
 def test_memory_changes_unloading_in_the_physical_direction():
     # with the wheel's slow tread temperature the surfaces enter hotter on unloading; the wet layer turns dry
     # earlier, so at small creepage the unloading branch lies above the loading branch
-    off = BrakingSimulation(_short(deceleration=0.0)).run()
-    on = BrakingSimulation(_short(deceleration=0.0, thermal_memory=True)).run()
-    ts = on.dataset.T_start.values
+    off = (_short(deceleration=0.0)).run()
+    on = (_short(deceleration=0.0, thermal_memory=True)).run()
+    ts = on.dataset.T_entry.values
     i_load, i_unload = 10, 90  # xi(0.2 s) = xi(1.8 s)
     assert ts[i_unload] > ts[i_load] + 1.0  # the tread has stored heat by the time the creepage falls again
     assert off.dataset.creepage[i_load] == pytest.approx(float(off.dataset.creepage[i_unload]))
@@ -85,17 +94,17 @@ def test_memory_changes_unloading_in_the_physical_direction():
 
 
 def test_time_step_and_grid_convergence():
-    a = BrakingSimulation(_short(thermal_memory=True)).run().dataset
-    b = BrakingSimulation(_short(thermal_memory=True, time_step=0.01)).run().dataset
+    a = (_short(thermal_memory=True)).run().dataset
+    b = (_short(thermal_memory=True, time_step=0.01)).run().dataset
     common = b.sel(time=a.time, method="nearest")
     assert np.max(np.abs(common.mu.values - a.mu.values)) < 0.005 * np.max(a.mu.values)
-    c = BrakingSimulation(_short(nx=200, ny=50)).run().dataset
-    d = BrakingSimulation(_short(nx=100, ny=25)).run().dataset
+    c = (_short(nx=200, ny=50)).run().dataset
+    d = (_short(nx=100, ny=25)).run().dataset
     assert np.max(np.abs(c.mu.values - d.mu.values)) < 0.005 * np.max(d.mu.values)
 
 
 def test_isothermal_has_no_negative_slope_on_loading():
-    r = BrakingSimulation(BrakingScenario.paper(300, params="wet-isothermal", time_step=0.05)).run()
+    r = paper(params="wet-isothermal", time_step_s=0.05).run()
     mu = r.dataset.mu.values
     d = r.points["D"]
     assert np.all(np.diff(mu[: d + 1]) >= -1e-12)
@@ -104,7 +113,7 @@ def test_isothermal_has_no_negative_slope_on_loading():
 def test_peaks_fall_with_initial_speed():
     peaks = []
     for v in (200, 300, 400):
-        r = BrakingSimulation(BrakingScenario.paper(v, time_step=0.05)).run()
+        r = paper(speed_kmh=float(v), time_step_s=0.05).run()
         s = r.summary()["points"]
         peaks.append((s["A"]["mu"], s["C"]["mu"], s["E"]["mu"]))
     for k in range(3):
@@ -115,9 +124,7 @@ def test_dwell_at_two_percent_rises_only_with_memory():
     # the paper's Fig. 15: μ rises from C to D while the creepage dwells at its 2 % cap; only a slow state (the
     # wheel's thermal memory) can do that, the quasi-static default stays flat (report.md says so)
     def dwell(memory):
-        r = BrakingSimulation(
-            BrakingScenario.paper(300, programme="eq23", limit=0.02, thermal_memory=memory, time_step=0.05)
-        ).run()
+        r = paper(programme="eq23", limit_pct=2.0, thermal_memory=memory, time_step_s=0.05).run()
         xi, mu = r.dataset.creepage.values, r.dataset.mu.values
         first = int(np.flatnonzero(xi >= xi.max() - 1e-12)[0])
         return mu[first], mu[r.points["D"]]

@@ -1,18 +1,21 @@
-"""Braking scenarios (like PyBaMM's Experiment): speed, load, temperature, profiles, parameter set and a
-creepage programme, built from typed constructors. All quantities are SI; the CLI converts km/h, % and °C."""
+"""Braking scenarios (like PyBaMM's Experiment): what is done to the wheelset — initial speed, deceleration,
+ambient temperature, time step and a creepage programme built from typed constructors. All quantities are SI;
+user units are converted in :mod:`wheelrail.inputs`. How the contact and the model are set up is apart
+(:mod:`wheelrail.simulation.setup`)."""
 
 from __future__ import annotations
 
 import csv
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from wheelrail import _validate as check
 from wheelrail._io import read_text
 from wheelrail.errors import InputError
-from wheelrail.units import axle_load_to_wheel_load
 
 __all__ = [
     "Programme",
@@ -41,9 +44,8 @@ class Programme:
         return type(self).__name__
 
 
-def _check_max(max_creepage):
-    if not (isinstance(max_creepage, (int, float)) and 0 < max_creepage < 1):
-        raise InputError(f"maximum creepage {max_creepage!r} must lie in (0, 100) %")
+def _check_max(max_creepage, name="maximum creepage"):
+    return check.fraction(name, max_creepage)
 
 
 @dataclass(frozen=True)
@@ -67,10 +69,8 @@ class SineProgramme(Programme):
 
     def __post_init__(self):
         _check_max(self.max_creepage)
-        if not self.duration > 0:
-            raise InputError("programme duration must be positive [s]")
-        if self.form not in ("sine", "cosine"):
-            raise InputError(f"unknown sine-programme form {self.form!r}; valid: sine, cosine")
+        check.positive("programme duration", self.duration, "s")
+        check.choice("sine-programme form", self.form, ("sine", "cosine"))
 
     def creepage(self, t):
         t = np.clip(np.asarray(t, float), 0.0, self.duration)
@@ -112,12 +112,14 @@ class RiseHoldFallProgramme(Programme):
 
     def __post_init__(self):
         _check_max(self.max_creepage)
-        if not (self.rise > 0 and self.fall > 0 and self.rise + self.fall <= self.duration):
-            raise InputError("rise and fall must be positive and fit in the duration [s]")
+        check.positive("programme duration", self.duration, "s")
+        rise = check.positive("rise", self.rise, "s")
+        fall = check.positive("fall", self.fall, "s")
+        if rise + fall > self.duration:
+            raise InputError("rise and fall must fit in the duration [s]")
         if self.limit is not None:
-            _check_max(self.limit)
-        if self.limit_mode not in ("cap", "scale"):
-            raise InputError(f"unknown limit mode {self.limit_mode!r}; valid: cap, scale")
+            _check_max(self.limit, "creepage limit")
+        check.choice("limit mode", self.limit_mode, ("cap", "scale"))
 
     def creepage(self, t):
         t = np.clip(np.asarray(t, float), 0.0, self.duration)
@@ -166,7 +168,8 @@ class TabulatedProgramme(Programme):
 
     @classmethod
     def from_csv(cls, path) -> TabulatedProgramme:
-        """Read a CSV with columns ``t_s`` and ``creepage_pct`` (or two unnamed columns: s, %)."""
+        """Read a CSV with columns ``time [s]`` and ``creepage [%]`` (also ``t_s, creepage_pct``; a header
+        ``creepage [-]`` reads fractions; two unnamed columns are s and %)."""
         path = Path(path)
         text = read_text(path, "programme file")
         rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
@@ -174,6 +177,8 @@ class TabulatedProgramme(Programme):
             header = [h.strip().lower() for h in rows[0]]
             rows = rows[1:]
             scale = 0.01 if any("pct" in h or "%" in h for h in header[1:2]) else 1.0
+            if len(header) < 2:
+                raise InputError(f"{path}: the header needs two columns, time [s] and creepage [%]")
         else:
             scale = 0.01
         t, x = [], []
@@ -182,13 +187,13 @@ class TabulatedProgramme(Programme):
                 t.append(float(r[0]))
                 x.append(float(r[1]) * scale)
             except (ValueError, IndexError):
-                raise InputError(f"{path}:{i}: expected 't_s, creepage_pct', got {','.join(r)!r}") from None
+                raise InputError(f"{path}:{i}: expected 'time [s], creepage [%]', got {','.join(r)!r}") from None
         return cls(tuple(t), tuple(x))
 
     def to_csv(self, path) -> None:
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["t_s", "creepage_pct"])
+            w.writerow(["time [s]", "creepage [%]"])
             for t, x in zip(self.times, self.creepages):
                 w.writerow([repr(float(t)), repr(float(x) * 100)])
 
@@ -208,7 +213,7 @@ def _is_number(s):
 class CallableProgramme(Programme):
     """A programme from a Python callable t [s] ↦ ξ [-] (vectorised or scalar)."""
 
-    function: object
+    function: Callable[[float], float]
     duration: float = 10.0
 
     def creepage(self, t):
@@ -225,6 +230,7 @@ PROGRAMMES = {
     "cosine": "xi_max (1 - cos(2 pi t/T))/2",
     "eq23": "rise-hold-fall stand-in for Eq. 23 (Fig. 13a)",
 }
+LIMIT_MODES = {"cap": "clip the programme at the limit (it dwells there)", "scale": "rescale it to peak there"}
 
 
 def programme_from_name(
@@ -241,105 +247,78 @@ def programme_from_name(
     if Path(name).suffix.lower() in (".csv", ".txt") and Path(name).exists():
         return TabulatedProgramme.from_csv(name)
     raise InputError(
-        f"unknown creepage programme {name!r}; valid: {', '.join(PROGRAMMES)} or a CSV file (t_s, creepage_pct)"
+        f"unknown creepage programme {name!r}; valid: {', '.join(PROGRAMMES)} or a CSV file (time [s], creepage [%])"
     )
 
 
 @dataclass(frozen=True)
 class BrakingScenario:
-    """A braking run.
+    """What is done to the wheelset in a braking run (operating conditions only, SI).
+
+    The defaults are the reference paper's case: 300 km/h, 0.75 m/s², 25 °C, the trigonometric programme to
+    30 % over 10 s, Δt = 10 ms.
 
     Parameters
     ----------
     initial_speed : float
-        v0 at t = 0. [m/s]
+        Vehicle speed v0 at t = 0. [m/s]
     deceleration : float
         Constant train deceleration a (v = v0 − a t, the paper's Fig. 7). [m/s²]
-    wheel_load : float
-        [N]
     ambient_temperature : float
         Temperature of wheel and rail away from the contact. [°C]
     programme : Programme
         Creepage ξ(t); its duration is the run's.
     time_step : float
         [s]
-    params : str
-        ECF parameter set.
-    wheel, rail : str
-        Profiles (built-in names or files).
-    dy : float
-        Lateral shift. [m]
-    normal_method : {"kp", "kpec", "hertz"}
-    nx, ny : int
-        ECF grid.
-    thermal_memory : bool
-        Slow tread temperature of the wheel (spec ecf §10.6); the rail is always fresh.
-    ecf_options : dict
-        Overrides of the parameter set's ECF options.
+    name : str
+        A label for reports.
     """
 
     initial_speed: float = 300 / 3.6
     deceleration: float = 0.75
-    wheel_load: float = field(default_factory=lambda: axle_load_to_wheel_load(14.0))
     ambient_temperature: float = 25.0
     programme: Programme = field(default_factory=SineProgramme)
     time_step: float = 0.01
-    params: str = "wet"
-    wheel: str = "S1002"
-    rail: str = "UIC60"
-    dy: float = 0.0
-    normal_method: str = "kp"
-    nx: int = 100
-    ny: int = 25
-    thermal_memory: bool = False
-    ecf_options: dict = field(default_factory=dict)
     name: str = ""
 
     def __post_init__(self):
-        for key, lo in (("initial_speed", 0.0), ("deceleration", -1e9), ("wheel_load", 0.0), ("time_step", 0.0)):
-            v = getattr(self, key)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > lo):
-                raise InputError(f"{key}={v!r} must be finite and > {lo:g}")
-        if not math.isfinite(self.ambient_temperature) or self.ambient_temperature < -273.15:
-            raise InputError(f"ambient temperature {self.ambient_temperature!r} °C is not physical")
+        v0 = check.positive("initial_speed", self.initial_speed, "m/s")
+        a = check.real("deceleration", self.deceleration, "m/s²")
+        check.temperature("ambient_temperature", self.ambient_temperature)
+        dt = check.positive("time_step", self.time_step, "s")
         if not isinstance(self.programme, Programme):
             raise InputError("programme must be a Programme (SineProgramme, RiseHoldFallProgramme, ...)")
         T = self.duration
-        end_speed = self.initial_speed - self.deceleration * T
-        if end_speed <= 0:
+        if v0 - a * T <= 0:
             raise InputError(
-                f"a deceleration of {self.deceleration:g} m/s² stops the train after "
-                f"{self.initial_speed / self.deceleration:.2f} s, before the run ends at {T:g} s"
+                f"a deceleration of {a:g} m/s² stops the train after {v0 / a:.2f} s, before the run ends at {T:g} s"
             )
-        if self.time_step > T:
-            raise InputError(f"time step {self.time_step:g} s exceeds the duration {T:g} s")
-        if not (isinstance(self.nx, int) and self.nx >= 2 and isinstance(self.ny, int) and self.ny >= 1):
-            raise InputError("grid: nx ≥ 2 and ny ≥ 1 whole numbers")
+        if dt > T:
+            raise InputError(f"time step {dt:g} s exceeds the duration {T:g} s")
 
     @property
     def duration(self) -> float:
+        """The programme's duration. [s]"""
         return float(self.programme.duration)
 
     @property
     def times(self) -> np.ndarray:
+        """The step ends 0, Δt, …, T. [s]"""
         n = int(round(self.duration / self.time_step))
         return np.linspace(0.0, n * self.time_step, n + 1)
 
-    def speed(self, t):
+    def vehicle_speed(self, t):
         """Vehicle speed v(t) = v0 − a t. [m/s]"""
         return self.initial_speed - self.deceleration * np.asarray(t, float)
 
-    @classmethod
-    def paper(
-        cls,
-        speed_kmh: float = 300.0,
-        max_creepage: float = 0.30,
-        programme: str = "sine",
-        params: str = "wet",
-        limit=None,
-        **kw,
-    ) -> BrakingScenario:
-        """The reference paper's case: 14 t axle, 25 °C, 0.75 m/s², 10 s, Δy = 0, KP on S1002/UIC60."""
-        prog = programme_from_name(programme, max_creepage, 10.0, limit=limit)
-        name = kw.pop("name", f"{speed_kmh:g} km/h, {programme}, {params}")
-        return cls(initial_speed=speed_kmh / 3.6, programme=prog, params=params, name=name, **kw)
+    def describe(self) -> dict:
+        """JSON-ready description (SI)."""
+        return {
+            "name": self.name,
+            "initial_speed_mps": self.initial_speed,
+            "deceleration_mps2": self.deceleration,
+            "ambient_temperature_C": self.ambient_temperature,
+            "duration_s": self.duration,
+            "time_step_s": self.time_step,
+            "programme": self.programme.describe(),
+        }

@@ -1,9 +1,9 @@
-"""Calibrate ECF parameter sets (scipy.optimize) and print them as TOML.
+"""Calibration of ECF parameter sets to creep-curve features (scipy.optimize); prints them as TOML.
 
 Usage::
 
-    python -m wheelrail.parameters.calibrate wet   # refit the wet set to the paper's Fig. 8 features
-    python -m wheelrail.parameters.calibrate dry   # refit the dry set to typical dry-rail creep curves
+    python -m wheelrail.calibration wet   # refit the wet set to the paper's Fig. 8 features
+    python -m wheelrail.calibration dry   # refit the dry set to typical dry-rail creep curves
 
 The wet target is the reference paper's Fig. 8 at 300 km/h, 14 t axle load, 25 °C, KP patch on S1002/UIC60
 (Δy = 0), 100 × 25 grid: first peak A μ ≈ 0.04 at ξ ≈ 0.6 %, dip B ≈ 0.035 near 2 %, second peak C ≈ 0.07 near
@@ -18,9 +18,14 @@ import sys
 
 import numpy as np
 
+from wheelrail.analysis.extrema import loading_points
+from wheelrail.parameters.laws import ThirdBodyLaw
+from wheelrail.simulation.curves import creep_curve
+from wheelrail.simulation.setup import ContactSetup, ModelSetup
+
 WET_TARGET = {"A": (0.006, 0.040), "B": (0.02, 0.035), "C": (0.04, 0.070), "D": (0.30, 0.030)}
-#: dry target at 100 km/h (typical dry-rail creep curves, spec ecf §13.2: peak μ 0.3–0.45 at ξ 0.5–3 %, falling
-#: with creepage, faster at higher speed): peak 0.36 at 2 %, 0.30 at 10 %
+#: dry target at 100 km/h (typical dry-rail creep curves, docs/model.md §8: peak μ 0.3–0.45 at ξ 0.5–3 %,
+#: falling with creepage, faster at higher speed): peak 0.36 at 2 %, 0.30 at 10 %
 DRY_TARGET = {"peak": (0.02, 0.36), "at10": (0.10, 0.30)}
 DRY_XI = np.array([0.1, 0.2, 0.3, 0.5, 0.7, 1, 1.25, 1.5, 1.75, 2, 2.5, 3, 4, 5, 7, 10]) / 100
 DRY_KEYS = ("a1", "r2", "theta", "Le", "Lp")
@@ -43,8 +48,6 @@ WET_KEYS = (
 
 def wet_features(curve_xi, curve_mu):
     """A, B, C as (ξ, μ) and D = μ at the largest creepage; missing points are None."""
-    from wheelrail.features import loading_points
-
     pts = loading_points(curve_xi, curve_mu)
     out = {k: (None if i is None else (float(curve_xi[i]), float(curve_mu[i]))) for k, i in pts.items()}
     out["D"] = (float(curve_xi[-1]), float(curve_mu[-1]))
@@ -61,17 +64,22 @@ def coefficients_from_fit(fit: dict) -> dict:
 
 
 def _law(coeffs):
-    from wheelrail.parameters.laws import ThirdBodyLaw
-
     return ThirdBodyLaw("transition", coefficients_from_fit(coeffs) if "r2_wet" in coeffs else dict(coeffs))
 
 
-def wet_objective(x, contact, speed, verbose=False):
-    from wheelrail.tangential.curves import creep_curve
+def _curve(law, creepages, speed, contact):
+    ds = creep_curve(ModelSetup("ecf", params=law, options=_WET_OPTIONS), creepages, speed, contact)
+    return ds.creepage.values, ds.mu.values
 
+
+#: the wet set's options (the calibration runs with them)
+_WET_OPTIONS = {"temperature_dependence": True, "plastic_branch": "incremental", "heat_partition": "speed"}
+
+
+def wet_objective(x, contact, speed, verbose=False):
     coeffs = dict(zip(WET_KEYS, np.exp(x)))
-    cur = creep_curve("ecf", WET_XI, speed, contact=contact, law=_law(coeffs))
-    f = wet_features(cur.creepage, cur.mu)
+    xi, mu = _curve(_law(coeffs), WET_XI, speed, contact)
+    f = wet_features(xi, mu)
     err = 0.0
     for key, (xt, mt) in WET_TARGET.items():
         pt = f.get(key)
@@ -84,25 +92,29 @@ def wet_objective(x, contact, speed, verbose=False):
     return err
 
 
-def calibrate_wet(start=None, maxiter=600):
-    """Nelder–Mead fit of the ``transition`` law to :data:`WET_TARGET`; returns (coefficients, result)."""
+#: start of the wet fit (the previous calibration's variables)
+WET_START = dict(zip(WET_KEYS, (0.0457, 0.045, 0.1017, 0.697, 17.2, 58.6, 38.5, 1.55, 0.81, 2.71)))
+#: start of the dry fit
+DRY_START = dict(zip(DRY_KEYS, (0.30, 0.33, 600.0, 0.1, 0.5)))
+
+
+def _fit(objective, start: dict, keys, speed, maxiter):
+    """Nelder–Mead on the logarithms of the variables, on the paper's contact (KP, S1002/UIC60, 14 t axle)."""
     from scipy.optimize import minimize
 
-    from wheelrail.normal import solve_contact
-
-    contact = solve_contact(68670.0)
-    x0 = (
-        np.log([start[k] for k in WET_KEYS])
-        if start
-        else np.log([0.0457, 0.045, 0.1017, 0.697, 17.2, 58.6, 38.5, 1.55, 0.81, 2.71])
-    )
-    res = minimize(
-        wet_objective,
-        x0,
-        args=(contact, 300 / 3.6),
+    contact = ContactSetup().solve()
+    return minimize(
+        objective,
+        np.log([start[k] for k in keys]),
+        args=(contact, speed),
         method="Nelder-Mead",
         options={"maxiter": maxiter, "xatol": 1e-4, "fatol": 1e-3},
     )
+
+
+def calibrate_wet(start=None, maxiter=600):
+    """Nelder–Mead fit of the ``transition`` law to :data:`WET_TARGET`; returns (coefficients, result)."""
+    res = _fit(wet_objective, start or WET_START, WET_KEYS, 300 / 3.6, maxiter)
     return coefficients_from_fit(dict(zip(WET_KEYS, np.exp(res.x)))), res
 
 
@@ -125,34 +137,16 @@ def dry_coefficients(fit: dict) -> dict:
 
 
 def dry_objective(x, contact, speed):
-    from wheelrail.parameters.laws import ThirdBodyLaw
-    from wheelrail.tangential.curves import creep_curve
-
     law = ThirdBodyLaw("transition", dry_coefficients(dict(zip(DRY_KEYS, np.exp(x)))))
-    cur = creep_curve("ecf", DRY_XI, speed, contact=contact, law=law)
-    i = int(np.argmax(cur.mu))
+    xi, mu = _curve(law, DRY_XI, speed, contact)
+    i = int(np.argmax(mu))
     (xp, mp), (_, m10) = DRY_TARGET["peak"], DRY_TARGET["at10"]
-    return (
-        ((cur.mu[i] - mp) / 0.005) ** 2
-        + (math.log(cur.creepage[i] / xp) / 0.2) ** 2
-        + ((cur.mu[-1] - m10) / 0.005) ** 2
-    )
+    return ((mu[i] - mp) / 0.005) ** 2 + (math.log(xi[i] / xp) / 0.2) ** 2 + ((mu[-1] - m10) / 0.005) ** 2
 
 
-def calibrate_dry(maxiter=300):
-    from scipy.optimize import minimize
-
-    from wheelrail.normal import solve_contact
-
-    contact = solve_contact(68670.0)
-    x0 = np.log([0.30, 0.33, 600.0, 0.1, 0.5])
-    res = minimize(
-        dry_objective,
-        x0,
-        args=(contact, 100 / 3.6),
-        method="Nelder-Mead",
-        options={"maxiter": maxiter, "xatol": 1e-4, "fatol": 1e-3},
-    )
+def calibrate_dry(start=None, maxiter=300):
+    """Nelder–Mead fit of a one-layer law to :data:`DRY_TARGET`; returns (coefficients, result)."""
+    res = _fit(dry_objective, start or DRY_START, DRY_KEYS, 100 / 3.6, maxiter)
     return dry_coefficients(dict(zip(DRY_KEYS, np.exp(res.x)))), res
 
 

@@ -1,0 +1,258 @@
+"""The one boundary between user units and the SI set-up objects.
+
+The CLI, sweep specifications and the paper's cases describe a run as *fields* in labelled user units (km/h, %,
+mm, t, °C). :data:`FIELDS` lists them; :func:`scenario_from_fields`, :func:`contact_from_fields`,
+:func:`model_from_fields` and :func:`setup_from_fields` convert them, once, into :class:`BrakingScenario`,
+:class:`ContactSetup` and :class:`ModelSetup`. A field that is not given takes the set-up's own default, so the
+defaults live in one place (the dataclasses); :func:`field_defaults` shows them in user units.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from dataclasses import fields as dc_fields
+
+from wheelrail.constants import GRAVITY, axle_load_to_wheel_load
+from wheelrail.errors import InputError
+from wheelrail.geometry import TrackGeometry
+from wheelrail.simulation.scenario import LIMIT_MODES, BrakingScenario, SineProgramme, programme_from_name
+from wheelrail.simulation.setup import ContactSetup, ModelSetup
+from wheelrail.units import parse_length, parse_load, parse_slope
+
+__all__ = [
+    "FIELDS",
+    "Field",
+    "field_defaults",
+    "scenario_from_fields",
+    "contact_from_fields",
+    "model_from_fields",
+    "setup_from_fields",
+]
+
+
+@dataclass(frozen=True)
+class Field:
+    """A user-facing input: its group (scenario, contact or model), type, unit and description."""
+
+    group: str
+    type: type
+    unit: str
+    description: str
+
+
+FIELDS = {
+    # what is done to the wheelset
+    "speed_kmh": Field("scenario", float, "km/h", "initial vehicle speed"),
+    "deceleration_mps2": Field("scenario", float, "m/s^2", "train deceleration"),
+    "ambient_C": Field("scenario", float, "degC", "ambient temperature of wheel and rail"),
+    "time_step_s": Field("scenario", float, "s", "time step"),
+    "programme": Field("scenario", str, "", "creepage programme: sine, cosine, eq23 or a CSV file"),
+    "max_creepage_pct": Field("scenario", float, "%", "maximum creepage of the programme"),
+    "duration_s": Field("scenario", float, "s", "programme duration"),
+    "limit_pct": Field("scenario", float, "%", "cap of the eq23 programme (0: none)"),
+    "limit_mode": Field("scenario", str, "", "cap (dwell at the limit) or scale"),
+    "name": Field("scenario", str, "", "label of the run"),
+    # the contact
+    "load": Field("contact", str, "N, kN, t or t-axle", "wheel load (e.g. 68.67kN or 14t-axle)"),
+    "axle_load_t": Field("contact", float, "t", "axle load (wheel load = m g / 2)"),
+    "wheel": Field("contact", str, "", "wheel profile: built-in name or file"),
+    "rail": Field("contact", str, "", "rail profile: built-in name or file"),
+    "dy_mm": Field("contact", float, "mm", "lateral wheelset shift"),
+    "roll_mrad": Field("contact", float, "mrad", "wheel roll relative to the rail"),
+    "method": Field("contact", str, "", "normal-contact method"),
+    "epsilon": Field("contact", float, "1", "KP virtual-penetration factor"),
+    "smooth_m3": Field("contact", float, "m^3", "profile smoothing-spline parameter lambda"),
+    "semi_axes_mm": Field("contact", str, "mm", "explicit Hertz ellipse a,b instead of profiles"),
+    "gauge_mm": Field("contact", str, "mm", "track gauge"),
+    "gauge_height_mm": Field("contact", str, "mm", "gauge measuring depth below the top of rail"),
+    "cant": Field("contact", str, "1", "rail cant, e.g. 1:40 or 0 (default: 1:40, or 0 for a rail stored canted)"),
+    "flange_back_mm": Field("contact", str, "mm", "flange-back distance of the wheelset"),
+    "flange_back_pos_mm": Field("contact", str, "mm", "flange-back position in the wheel profile's coordinates"),
+    "nominal_radius_mm": Field("contact", str, "mm", "nominal wheel rolling radius"),
+    # the model
+    "model": Field("model", str, "", "tangential model"),
+    "params": Field("model", str, "", "parameter set (name or .toml file)"),
+    "nx": Field("model", int, "1", "cells per strip"),
+    "ny": Field("model", int, "1", "strips"),
+    "thermal_memory": Field("model", bool, "", "the wheel's slow tread temperature"),
+    "max_iterations": Field("model", int, "1", "ECF temperature iteration cap per cell"),
+}
+
+
+def _typed(name, value):
+    f = FIELDS[name]
+    if f.type is bool:
+        if not isinstance(value, bool):
+            raise InputError(f"{name} must be true or false, got {value!r}")
+        return value
+    if f.type is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise InputError(f"{name} must be a whole number, got {value!r}")
+        return value
+    if f.type is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise InputError(f"{name} must be a finite number [{f.unit}], got {value!r}")
+        return float(value)
+    if f.group == "contact" and f.unit and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return str(value)  # lengths and loads may be numbers or text with a unit
+    if not isinstance(value, str):
+        raise InputError(f"{name} must be text, got {value!r}")
+    return value
+
+
+def check_fields(fields: dict, groups=("scenario", "contact", "model")) -> dict:
+    """Refuse unknown fields (listing the valid ones) and values of the wrong type; returns typed fields."""
+    valid = [k for k, f in FIELDS.items() if f.group in groups]
+    out = {}
+    for k, v in fields.items():
+        if k not in valid:
+            raise InputError(f"unknown field {k!r}; valid: {', '.join(valid)}")
+        out[k] = _typed(k, v)
+    return out
+
+
+def _take(fields, group):
+    return {k: v for k, v in check_fields(fields).items() if FIELDS[k].group == group}
+
+
+def scenario_from_fields(fields: dict) -> BrakingScenario:
+    """The :class:`BrakingScenario` of the scenario fields (others are ignored)."""
+    f = _take(fields, "scenario")
+    kw = {}
+    if "speed_kmh" in f:
+        kw["initial_speed"] = f["speed_kmh"] / 3.6
+    if "deceleration_mps2" in f:
+        kw["deceleration"] = f["deceleration_mps2"]
+    if "ambient_C" in f:
+        kw["ambient_temperature"] = f["ambient_C"]
+    if "time_step_s" in f:
+        kw["time_step"] = f["time_step_s"]
+    if "name" in f:
+        kw["name"] = f["name"]
+    prog_keys = {"programme", "max_creepage_pct", "duration_s", "limit_pct", "limit_mode"}
+    if prog_keys & set(f):
+        d = SineProgramme()
+        limit = f.get("limit_pct") or None
+        mode = f.get("limit_mode", "cap")
+        if mode not in LIMIT_MODES:
+            raise InputError(f"unknown limit mode {mode!r}; valid: {', '.join(LIMIT_MODES)}")
+        kw["programme"] = programme_from_name(
+            f.get("programme", "sine"),
+            f.get("max_creepage_pct", d.max_creepage * 100) / 100,
+            f.get("duration_s", d.duration),
+            limit=None if limit is None else limit / 100,
+            limit_mode=mode,
+        )
+    return BrakingScenario(**kw)
+
+
+def _track(f) -> TrackGeometry:
+    kw = {}
+    for key, attr in (
+        ("gauge_mm", "gauge"),
+        ("gauge_height_mm", "gauge_height"),
+        ("flange_back_mm", "flange_back_distance"),
+        ("flange_back_pos_mm", "flange_back"),
+        ("nominal_radius_mm", "nominal_radius"),
+    ):
+        if key in f:
+            kw[attr] = parse_length(f[key], "mm", key.removesuffix("_mm").replace("_", "-"))
+    if "cant" in f:
+        kw["cant"] = parse_slope(f["cant"])
+    return TrackGeometry(**kw)
+
+
+def contact_from_fields(fields: dict) -> ContactSetup:
+    """The :class:`ContactSetup` of the contact fields (others are ignored)."""
+    f = _take(fields, "contact")
+    kw = {}
+    if "load" in f and "axle_load_t" in f:
+        raise InputError("give the load either as load or as axle_load_t, not both")
+    if "load" in f:
+        kw["normal_load"] = parse_load(f["load"])
+    if "axle_load_t" in f:
+        if not f["axle_load_t"] > 0:
+            raise InputError(f"axle_load_t={f['axle_load_t']!r} t must be positive")
+        kw["normal_load"] = axle_load_to_wheel_load(f["axle_load_t"])
+    for key, attr in (("wheel", "wheel"), ("rail", "rail"), ("method", "method"), ("epsilon", "epsilon")):
+        if key in f:
+            kw[attr] = f[key]
+    if "dy_mm" in f:
+        kw["dy"] = f["dy_mm"] * 1e-3
+    if "roll_mrad" in f:
+        kw["roll"] = f["roll_mrad"] * 1e-3
+    if "smooth_m3" in f:
+        kw["smooth"] = f["smooth_m3"]
+    if "semi_axes_mm" in f:
+        try:
+            a, b = (float(v) * 1e-3 for v in str(f["semi_axes_mm"]).split(","))
+        except ValueError:
+            raise InputError(f"semi-axes {f['semi_axes_mm']!r}: give a,b in mm, e.g. 6.304,12.607") from None
+        kw["semi_axes"] = (a, b)
+    kw["track"] = _track(f)
+    return ContactSetup(**kw)
+
+
+def model_from_fields(fields: dict, params=None, options=None) -> ModelSetup:
+    """The :class:`ModelSetup` of the model fields (others are ignored).
+
+    ``params`` and ``options`` may give values that have no field (FASTSIM's friction law, option objects);
+    ``max_iterations`` is an option override.
+    """
+    f = _take(fields, "model")
+    kw = {k: f[k] for k in ("model", "nx", "ny", "thermal_memory") if k in f}
+    if "params" in f:
+        if params is not None:
+            raise InputError("give the parameters either as a set name or as values, not both")
+        params = f["params"]
+    opts = dict(options or {})
+    if "max_iterations" in f:
+        opts["max_iterations"] = f["max_iterations"]
+    return ModelSetup(params=params, options=opts or None, **kw)
+
+
+def setup_from_fields(fields: dict) -> tuple[BrakingScenario, ContactSetup, ModelSetup]:
+    """(scenario, contact, model) of a complete field dict (user units)."""
+    check_fields(fields)
+    return scenario_from_fields(fields), contact_from_fields(fields), model_from_fields(fields)
+
+
+def field_defaults() -> dict:
+    """The default of every field in user units, read from the set-up dataclasses (the one place)."""
+    sc, ct, md, pr, tr = BrakingScenario(), ContactSetup(), ModelSetup(), SineProgramme(), TrackGeometry()
+    mdflt = {f.name: f.default for f in dc_fields(md)}
+    return {
+        "speed_kmh": sc.initial_speed * 3.6,
+        "deceleration_mps2": sc.deceleration,
+        "ambient_C": sc.ambient_temperature,
+        "time_step_s": sc.time_step,
+        "programme": pr.form,
+        "max_creepage_pct": pr.max_creepage * 100,
+        "duration_s": pr.duration,
+        "limit_pct": 0.0,
+        "limit_mode": "cap",
+        "name": "",
+        "load": f"{ct.normal_load:g}",
+        "axle_load_t": 2 * ct.normal_load / (1000.0 * GRAVITY),
+        "wheel": ct.wheel,
+        "rail": ct.rail,
+        "dy_mm": ct.dy * 1e3,
+        "roll_mrad": ct.roll * 1e3,
+        "method": ct.method,
+        "epsilon": ct.epsilon,
+        "smooth_m3": None,
+        "semi_axes_mm": None,
+        "gauge_mm": f"{tr.gauge * 1e3:g}",
+        "gauge_height_mm": f"{tr.gauge_height * 1e3:g}",
+        "cant": None,
+        "flange_back_mm": f"{tr.flange_back_distance * 1e3:g}",
+        "flange_back_pos_mm": None,
+        "nominal_radius_mm": f"{tr.nominal_radius * 1e3:g}",
+        "model": mdflt["model"],
+        "params": "wet",
+        "nx": mdflt["nx"],
+        "ny": mdflt["ny"],
+        "thermal_memory": mdflt["thermal_memory"],
+        "max_iterations": None,
+    }

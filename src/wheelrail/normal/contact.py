@@ -1,0 +1,438 @@
+"""Normal-contact solutions: the :class:`NormalContact` result, :func:`solve_normal` (a placed geometry and a
+load), :func:`solve_contact` (profiles in, one call), :func:`hertz_from_radii` and :func:`ellipse_contact`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wheelrail import _validate as check
+from wheelrail.errors import InputError
+from wheelrail.geometry import place_wheel_on_rail
+from wheelrail.materials import STEEL, CombinedElastic, Material, combined_elastic
+from wheelrail.normal.hertz import HertzSolution, curvatures_from_radii
+from wheelrail.normal.hertz import hertz as hertz_solution
+from wheelrail.normal.kik_piotrowski import COMBINE_DISTANCE, EPSILON_KP, SEPARATE_ANGLE, kp_for_load
+from wheelrail.normal.kpec import kpec_epsilon
+from wheelrail.normal.patch import ContactGrid, Patch
+from wheelrail.registry import Registry
+
+__all__ = [
+    "NORMAL_METHODS",
+    "solve_normal",
+    "ellipse_contact",
+    "normal_methods",
+    "NormalContact",
+    "Patch",
+    "ContactGrid",
+    "hertz_patch",
+    "hertz_from_radii",
+    "profile_curvature",
+]
+
+NORMAL_METHODS = Registry("normal-contact method")
+NORMAL_METHODS.register(
+    "hertz",
+    "hertz",
+    "Hertz ellipse from the curvatures at the contact point (exact elliptic integrals)",
+    ("Johnson1985",),
+)
+NORMAL_METHODS.register(
+    "kp",
+    "kp",
+    "Kik–Piotrowski virtual penetration with ε = 0.55 (the reference paper's method)",
+    ("PiotrowskiKik2008",),
+)
+NORMAL_METHODS.register(
+    "kpec",
+    "kpec",
+    "Kik–Piotrowski with ellipse correction ε(y) (CONTACT's KPEC; gives Hertz on elliptic gaps)",
+    ("PiotrowskiKik2008", "CONTACT"),
+)
+
+
+def normal_methods() -> dict[str, str]:
+    """Names and one-line descriptions of the normal-contact methods."""
+    return NORMAL_METHODS.describe()
+
+
+@dataclass(frozen=True)
+class NormalContact:
+    """Result of a normal-contact solution (SI units).
+
+    Attributes
+    ----------
+    method : str
+    load : float
+        Total normal force. [N]
+    approach : float
+        Rigid-body approach δ. [m]
+    patches : list of Patch
+        Largest load first.
+    contact_angle : float
+        [rad]
+    rolling_radius : float
+        [m]
+    elastic : CombinedElastic
+    hertz : HertzSolution or None
+        The Hertz solution for the same curvatures (reference).
+    """
+
+    method: str
+    load: float
+    approach: float
+    patches: list[Patch]
+    contact_angle: float
+    rolling_radius: float
+    elastic: CombinedElastic
+    hertz: HertzSolution | None = None
+    geometry: object = field(default=None, compare=False, repr=False)
+
+    @property
+    def main(self) -> Patch:
+        """The patch carrying the largest load."""
+        return self.patches[0]
+
+    @property
+    def area(self) -> float:
+        """Total contact area. [m²]"""
+        return float(sum(p.area for p in self.patches))
+
+    @property
+    def p_max(self) -> float:
+        """Largest pressure. [Pa]"""
+        return float(max(p.p_max for p in self.patches))
+
+    def summary(self) -> dict:
+        """Scalar results as a JSON-ready dict (SI units, keys carry the unit).
+
+        Length, width, equivalent ellipse and Kalker coefficients are those of the main patch; area and load
+        are totals over all patches. ``patches`` lists each patch.
+        """
+        m = self.main
+        a_e, b_e = m.equivalent_ellipse
+        c = m.kalker
+        fl = m.flexibilities
+        out = {
+            "method": self.method,
+            "normal_load_N": self.load,
+            "approach_m": self.approach,
+            "area_m2": self.area,
+            "length_m": m.length,
+            "width_m": m.width,
+            "p_max_Pa": self.p_max,
+            "a_e_m": a_e,
+            "b_e_m": b_e,
+            "c11": c.c11,
+            "c22": c.c22,
+            "c23": c.c23,
+            "c33": c.c33,
+            "L1_m_per_Pa": fl.L1,
+            "L2_m_per_Pa": fl.L2,
+            "L3_m_per_Pa": fl.L3,
+            "n_patches": len(self.patches),
+            "n_regions": sum(p.extra.get("regions", 1) for p in self.patches),
+            "contact_angle_rad": self.contact_angle,
+            "rolling_radius_m": self.rolling_radius,
+        }
+        out["patches"] = [
+            {
+                "normal_load_N": p.load,
+                "area_m2": p.area,
+                "regions": p.extra.get("regions", 1),
+                "length_m": p.length,
+                "width_m": p.width,
+                "p_max_Pa": p.p_max,
+                "y_min_m": p.y_limits[0],
+                "y_max_m": p.y_limits[1],
+                "origin_m": p.origin,
+                "approach_m": p.approach,
+            }
+            for p in self.patches
+        ]
+        return out
+
+
+def hertz_patch(
+    h: HertzSolution, elastic: CombinedElastic, contact_angle=0.0, rolling_radius=math.inf, origin=0.0
+) -> Patch:
+    """The Hertz ellipse as a :class:`Patch`."""
+    y = origin + np.linspace(-h.b, h.b, 2001)
+    xl = h.a * np.sqrt(np.clip(1 - ((y - origin) / h.b) ** 2, 0, None))
+    return Patch(
+        y=y,
+        half_length=xl,
+        x_centre=np.zeros_like(y),
+        p_strip=h.p0 * xl / h.a,
+        origin=origin,
+        approach=h.approach,
+        method="hertz",
+        contact_angle=contact_angle,
+        rolling_radius=rolling_radius,
+        poisson_ratio=elastic.poisson_ratio,
+        shear_modulus=elastic.shear_modulus,
+        ellipse=(h.a, h.b),
+    )
+
+
+def hertz_from_radii(
+    load: float,
+    wheel_radius: float,
+    rail_crown_radius: float,
+    wheel_profile_radius: float = math.inf,
+    wheel: Material = STEEL,
+    rail: Material = STEEL,
+) -> NormalContact:
+    """Pure Hertz contact from radii (no profiles).
+
+    Parameters
+    ----------
+    load : float
+        Normal force. [N]
+    wheel_radius : float
+        Wheel rolling radius. [m]
+    rail_crown_radius : float
+        Transverse radius of the rail head. [m]
+    wheel_profile_radius : float
+        Transverse radius of the wheel profile (``inf``: conical tread). [m]
+    wheel, rail : Material
+
+    Returns
+    -------
+    NormalContact
+    """
+    load = _check_load(load)
+    el = combined_elastic(wheel, rail)
+    A, B = curvatures_from_radii(wheel_radius, wheel_profile_radius, rail_crown_radius)
+    h = hertz_solution(A, B, load, el.contact_modulus)
+    return NormalContact(
+        method="hertz",
+        load=float(load),
+        approach=h.approach,
+        patches=[hertz_patch(h, el, 0.0, wheel_radius)],
+        contact_angle=0.0,
+        rolling_radius=wheel_radius,
+        elastic=el,
+        hertz=h,
+    )
+
+
+def profile_curvature(s, separation, window: float = 2e-3) -> float:
+    """Relative lateral curvature B = f''(0)/2 from a least-squares parabola f ≈ B s² over |s| ≤ window. [1/m]"""
+    sel = np.abs(s) <= window
+    ss, ff = s[sel], separation[sel]
+    B = float(np.sum(ff * ss**2) / np.sum(ss**4))
+    if not B > 0:
+        raise InputError("the separation is not convex at the contact point: Hertz cannot be applied (use method='kp')")
+    return B
+
+
+def _curvature_or_none(s, separation, window):
+    sel = np.abs(s) <= window
+    ss, ff = s[sel], separation[sel]
+    B = float(np.sum(ff * ss**2) / np.sum(ss**4))
+    return B if B > 0 else None
+
+
+def _check_load(load) -> float:
+    return check.positive("normal load", load, "N")
+
+
+def solve_normal(
+    geometry,
+    load: float,
+    method: str = "kp",
+    wheel: Material = STEEL,
+    rail: Material = STEEL,
+    epsilon: float = EPSILON_KP,
+    curvature_window: float = 2e-3,
+    combine_distance: float = COMBINE_DISTANCE,
+    separate_angle: float = SEPARATE_ANGLE,
+    coupled: bool = True,
+) -> NormalContact:
+    """Solve the normal contact of a placed wheel/rail pair for a given load.
+
+    Parameters
+    ----------
+    geometry : wheelrail.geometry.ContactGeometry
+        From :func:`wheelrail.geometry.place_wheel_on_rail`.
+    load : float
+        Normal force > 0. [N]
+    method : {"hertz", "kp", "kpec"}
+        See :func:`normal_methods`.
+    wheel, rail : Material
+    epsilon : float
+        KP virtual-penetration factor (method "kp"). [-]
+    curvature_window : float
+        Half width of the parabola fit giving the lateral curvature for "hertz". [m]
+    combine_distance, separate_angle, coupled :
+        How separate regions of interpenetration become patches (KP/KPEC); see
+        :func:`wheelrail.normal.kik_piotrowski.kp_for_approach`. [m], [rad], [-]
+
+    Returns
+    -------
+    NormalContact
+    """
+    load = _check_load(load)
+    key = NORMAL_METHODS[method].name
+    check.in_range("epsilon", epsilon, 0.0, 1.0, "-", low_open=True)
+    el = combined_elastic(wheel, rail)
+    s, f, R = geometry.s, geometry.separation, geometry.rolling_radius
+    A = 0.5 / R
+    # the Hertz reference needs a convex separation at the contact point; where it is not (flange root, a
+    # concave worn tread) there is no Hertz reference (``hertz is None``), and method "hertz" is refused
+    B = _curvature_or_none(s, f, curvature_window)
+    if B is None and key == "hertz":
+        raise InputError("the separation is not convex at the contact point: Hertz cannot be applied (use method='kp')")
+    hz = None if B is None else hertz_solution(A, B, load, el.contact_modulus)
+    kw = dict(contact_angle=geometry.contact_angle, poisson_ratio=el.poisson_ratio, shear_modulus=el.shear_modulus)
+    if key == "hertz":
+        return NormalContact(
+            method=key,
+            load=float(load),
+            approach=hz.approach,
+            patches=[hertz_patch(hz, el, geometry.contact_angle, R)],
+            contact_angle=geometry.contact_angle,
+            rolling_radius=R,
+            elastic=el,
+            hertz=hz,
+            geometry=geometry,
+        )
+    eps_fn = kpec_epsilon(s, f, R, el.contact_modulus) if key == "kpec" else None
+    delta, patches = kp_for_load(
+        s,
+        f,
+        R,
+        float(load),
+        el.contact_modulus,
+        epsilon=epsilon,
+        method=key,
+        epsilon_of_approach=eps_fn,
+        combine_distance=combine_distance,
+        separate_angle=separate_angle,
+        coupled=coupled,
+        slope=geometry.rail_slope,
+        approach_guess=None if hz is None else 0.97 * hz.approach,
+        **kw,
+    )
+    _check_window(patches, s, geometry)
+    return NormalContact(
+        method=key,
+        load=float(sum(p.load for p in patches)),
+        approach=delta,
+        patches=patches,
+        contact_angle=geometry.contact_angle,
+        rolling_radius=R,
+        elastic=el,
+        hertz=hz,
+        geometry=geometry,
+    )
+
+
+def _check_window(patches, s, geometry):
+    h = s[1] - s[0]
+    for p in patches:
+        lo, hi = p.y_limits
+        if lo <= s[0] + 2 * h or hi >= s[-1] - 2 * h:
+            raise InputError(
+                "the contact patch reaches the end of the lateral window "
+                f"({s[0] * 1e3:.1f}..{s[-1] * 1e3:.1f} mm around the contact point): widen the window or "
+                "reduce the load"
+            )
+
+
+def solve_contact(
+    load: float,
+    wheel="S1002",
+    rail="UIC60",
+    dy: float = 0.0,
+    method: str = "kp",
+    roll: float = 0.0,
+    track=None,
+    wheel_material: Material = STEEL,
+    rail_material: Material = STEEL,
+    epsilon: float = EPSILON_KP,
+    spacing: float = 2e-5,
+    smooth: float | None = None,
+    **options,
+) -> NormalContact:
+    """Place a wheel on its rail and solve the normal contact (the common one-call case).
+
+    Parameters
+    ----------
+    load : float
+        Wheel load. [N]
+    wheel, rail : str, Path or Profile
+        Built-in names or files (see :func:`wheelrail.profiles.builtin_profiles`).
+    dy : float
+        Lateral wheelset shift. [m]
+    method : {"hertz", "kp", "kpec"}
+    roll : float
+        Wheel roll relative to the rail. [rad]
+    track : wheelrail.geometry.TrackGeometry, optional
+    wheel_material, rail_material : Material
+    epsilon : float
+        KP factor. [-]
+    spacing : float
+        Lateral grid spacing of the separation. [m]
+    smooth : float, optional
+        Profile smoothing λ. [m³]
+    **options
+        Further keywords of :func:`solve_normal` (``combine_distance``, ``coupled``, …).
+
+    Returns
+    -------
+    NormalContact
+
+    Examples
+    --------
+    >>> nc = solve_contact(68670.0)
+    >>> len(nc.patches), round(nc.p_max / 1e6)
+    (1, 554)
+    """
+    load = _check_load(load)
+    geo = place_wheel_on_rail(wheel, rail, dy=dy, roll=roll, track=track, spacing=spacing, smooth=smooth)
+    return solve_normal(geo, load, method, wheel_material, rail_material, epsilon, **options)
+
+
+def ellipse_contact(a: float, b: float, load: float, wheel: Material = STEEL, rail: Material = STEEL) -> NormalContact:
+    """A Hertz contact from given semi-axes and load (p0 = 3N/(2πab)), e.g. to compare with published cases.
+
+    Parameters
+    ----------
+    a : float
+        Semi-axis in the rolling direction. [m]
+    b : float
+        Lateral semi-axis. [m]
+    load : float
+        Normal force. [N]
+    wheel, rail : Material
+
+    Returns
+    -------
+    NormalContact
+
+    Examples
+    --------
+    >>> nc = ellipse_contact(6.304e-3, 12.607e-3, 106.7e3)
+    >>> round(nc.p_max / 1e6, 1)
+    641.0
+    """
+    a = check.positive("semi-axis a", a, "m")
+    b = check.positive("semi-axis b", b, "m")
+    load = _check_load(load)
+    el = combined_elastic(wheel, rail)
+    p0 = 3 * load / (2 * math.pi * a * b)
+    h = HertzSolution(a=a, b=b, p0=p0, approach=math.nan, load=load, A=math.nan, B=math.nan)
+    return NormalContact(
+        method="hertz",
+        load=load,
+        approach=math.nan,
+        patches=[hertz_patch(h, el)],
+        contact_angle=0.0,
+        rolling_radius=math.inf,
+        elastic=el,
+        hertz=h,
+    )

@@ -1,0 +1,74 @@
+"""The paper's numbers beside wheelrail's (numbers only) and the quantities that explain the differences, all
+computed from the results."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from wheelrail.paper.cases import PAPER_VALUES
+from wheelrail.tangential.state import RollingState
+from wheelrail.thermal.flash import flash_temperature
+
+__all__ = ["compare_rows", "full_sliding_temperature", "dwell_values", "loading_falls"]
+
+
+def compare_rows(result) -> list[dict]:
+    """One row per number the paper reports: point, quantity, paper, wheelrail, difference."""
+    table = {r["point"]: r for r in result.point_table()}
+    rows = []
+    for name, vals in PAPER_VALUES.items():
+        ours = table.get(name)
+        for q, ref in vals.items():
+            got = None if ours is None else ours[q]
+            rows.append(
+                {
+                    "point": name,
+                    "quantity": q,
+                    "paper": ref,
+                    "wheelrail": got,
+                    "difference": None if got is None else got - ref,
+                }
+            )
+    return rows
+
+
+def full_sliding_temperature(grid, mu: float, state: RollingState, entry_temperature: float) -> float:
+    """Largest flash temperature if the whole patch slid with traction μ p: q = μ p |w| in every cell, the
+    heat model of docs/model.md §6 (an upper bound of what any traction with that μ can heat). [°C]"""
+    q = np.abs(mu * state.sliding_speed) * grid.pressure_from_leading_edge
+    T = flash_temperature(q, grid.dx, state.wheel_speed, state.vehicle_speed, entry_temperature)
+    return float(np.max(T))
+
+
+def point_bound(result, grid, name: str) -> float | None:
+    """The full-sliding temperature at a point's creepage, speed and μ on the run's patch. [°C]"""
+    i = result.points.get(name)
+    if i is None:
+        return None
+    s = result.series
+    state = RollingState(float(s["vehicle_speed"][i]), float(s["wheel_speed"][i]))
+    return full_sliding_temperature(grid, float(s["mu"][i]), state, float(s["T_entry"][i]))
+
+
+def dwell_values(result) -> tuple[float, float, float]:
+    """(μ at the start of the dwell at the maximum creepage, μ at D, tread temperature at D [°C])."""
+    xi, mu = result.series["creepage"], result.series["mu"]
+    first = int(np.flatnonzero(xi >= xi.max() - 1e-12)[0])
+    d = result.points["D"]
+    return float(mu[first]), float(mu[d]), float(result.series["T_tread"][d])
+
+
+def loading_falls(result) -> bool:
+    """μ falls somewhere on the loading branch (up to D)."""
+    mu = result.series["mu"]
+    d = result.points["D"]
+    return bool((mu[1 : d + 1] - mu[:d] < -1e-9).any())
+
+
+def transit_time(result) -> float:
+    """Time a surface point needs to cross the main patch at the initial speed. [s]"""
+    length = result.meta["contact"]["length_m"]
+    v = float(result.series["vehicle_speed"][0])
+    return length / v if v > 0 else math.inf

@@ -1,0 +1,28 @@
+"""Figures are built object-oriented (``matplotlib.figure.Figure``), without pyplot and without forcing a
+backend, so they work in scripts, on servers and in notebooks alike."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["new_figure", "save"]
+
+
+def new_figure(nrows: int = 1, ncols: int = 1, figsize=(7, 4.5), squeeze: bool = True):
+    """A constrained-layout Figure and its axes."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, layout="constrained")
+    axes = fig.subplots(nrows, ncols, squeeze=squeeze)
+    return fig, axes
+
+
+def save(fig, directory, stem: str, formats=("png",), dpi: int = 130) -> list[Path]:
+    """Write ``stem.<format>`` for each format (e.g. png, pdf); returns the paths."""
+    d = Path(directory)
+    paths = []
+    for ext in formats:
+        p = d / f"{stem}.{ext}"
+        fig.savefig(p, dpi=dpi)
+        paths.append(p)
+    return paths

@@ -1,0 +1,193 @@
+"""Steady creep curves μ(ξ) of any registered tangential model on a given normal contact.
+
+:func:`creep_curve` returns an xarray Dataset with a ``creepage`` coordinate (the glossary's ξ = (v − v_w)/v)
+and units in attributes, like the braking result; :func:`curve_to_csv` and :func:`curve_to_json` write it with
+the package's file conventions.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from wheelrail import _validate as check
+from wheelrail.errors import InputError
+from wheelrail.normal import NormalContact
+from wheelrail.simulation.setup import ContactSetup, ModelSetup
+from wheelrail.tangential.state import RollingState
+
+__all__ = ["creep_curve", "curve_to_csv", "curve_to_json", "CURVE_VARIABLES"]
+
+#: variables of a creep-curve Dataset: name -> (unit, description)
+CURVE_VARIABLES = {
+    "mu": ("1", "adhesion coefficient Fx/N"),
+    "Fx": ("N", "longitudinal creep force"),
+    "Fy": ("N", "lateral creep force"),
+    "Mz": ("N m", "spin moment"),
+    "T_max": ("degC", "maximum surface temperature in the patch (NaN for models without temperature)"),
+    "tau_max": ("Pa", "maximum tangential stress (NaN for models without maps)"),
+    "slip_fraction": ("1", "area fraction outside the adhesion (elastic) range"),
+    "iterations": ("1", "largest number of evaluations of a cell"),
+    "n_unconverged": ("1", "cells whose iteration did not converge"),
+    "converged": ("1", "1 if every cell converged"),
+}
+
+
+def _creepages(creepages):
+    xi = np.atleast_1d(np.asarray(creepages, float))
+    if xi.ndim != 1 or xi.size == 0 or not np.all(np.isfinite(xi)):
+        raise InputError("creepages must be a non-empty list of finite numbers")
+    if np.any(xi <= -1) or np.any(xi >= 1):
+        raise InputError("creepage ξ = (v − v_w)/v must lie in (−100 %, 100 %)")
+    return xi
+
+
+def creep_curve(
+    model,
+    creepages,
+    vehicle_speed: float,
+    contact=None,
+    *,
+    params=None,
+    options=None,
+    nx: int = 100,
+    ny: int = 25,
+    entry_temperature: float = 25.0,
+    progress=None,
+):
+    """Steady creep curve of a tangential model.
+
+    Parameters
+    ----------
+    model : str or ModelSetup
+        A registry name (``"ecf"``, ``"fastsim"``, ``"polach"``) or a complete model set-up.
+    creepages : array_like
+        Longitudinal creepages ξ = (v − v_w)/v; positive in braking. [-]
+    vehicle_speed : float
+        v. [m/s]
+    contact : ContactSetup or NormalContact, optional
+        Default: the paper's contact (KP on S1002/UIC60, 14 t axle).
+    params, options, nx, ny :
+        With a model name: see :class:`ModelSetup` (ignored — refused — with a ModelSetup).
+    entry_temperature : float
+        Temperature of the surfaces entering the contact (models with temperature). [°C]
+    progress : callable, optional
+        Called with (i, n) after each creepage.
+
+    Returns
+    -------
+    xarray.Dataset
+        Coordinate ``creepage`` [1]; variables of :data:`CURVE_VARIABLES`; attributes ``model``,
+        ``parameter_set``, ``vehicle_speed`` [m/s], ``normal_load`` [N], ``entry_temperature`` [°C] and JSON
+        strings ``provenance``, ``options``, ``contact``.
+
+    Examples
+    --------
+    >>> ds = creep_curve("fastsim", [0.001, 0.01], 30.0, ContactSetup(semi_axes=(6e-3, 6e-3)), params={"mu0": 0.3})
+    >>> [round(float(m), 3) for m in ds.mu]
+    [0.159, 0.299]
+    """
+    import xarray as xr
+
+    if isinstance(model, ModelSetup):
+        if params is not None or options is not None or (nx, ny) != (100, 25):
+            raise InputError("give params, options and the grid inside the ModelSetup, not beside it")
+        setup = model
+    else:
+        setup = ModelSetup(model, params, options, nx, ny)
+    v = check.positive("vehicle_speed", vehicle_speed, "m/s")
+    T_entry = check.temperature("entry_temperature", entry_temperature)
+    xi = _creepages(creepages)
+    if contact is None:
+        contact = ContactSetup()
+    if isinstance(contact, ContactSetup):
+        nc = contact.solve()
+    elif isinstance(contact, NormalContact):
+        nc = contact
+    else:
+        raise InputError("contact must be a ContactSetup or a NormalContact")
+    m = setup.resolve()
+    grids = [p.grid(setup.nx, setup.ny) for p in nc.patches]
+    flex = [p.flexibilities for p in nc.patches]
+    n = len(xi)
+    out = {k: np.zeros(n) for k in CURVE_VARIABLES}
+    for i, x in enumerate(xi):
+        state = RollingState.from_creepage(v, x)
+        res = [m.evaluate(g, fl, state, entry_temperature=T_entry) for g, fl in zip(grids, flex)]
+        load = sum(r.normal_load for r in res)
+        out["Fx"][i] = sum(r.force_x for r in res)
+        out["Fy"][i] = sum(r.force_y for r in res)
+        out["Mz"][i] = sum(r.moment_z for r in res)
+        out["mu"][i] = out["Fx"][i] / load
+        out["T_max"][i] = max(r.temperature_max for r in res)
+        out["tau_max"][i] = max(r.tau_max for r in res)
+        sf = [r.slip_fraction for r in res]
+        out["slip_fraction"][i] = (
+            math.nan if any(math.isnan(f) for f in sf) else sum(f * r.normal_load for f, r in zip(sf, res)) / load
+        )
+        out["iterations"][i] = max(r.max_iterations for r in res)
+        out["n_unconverged"][i] = sum(r.n_unconverged for r in res)
+        out["converged"][i] = float(all(r.converged for r in res))
+        if progress:
+            progress(i + 1, n)
+    ds = xr.Dataset(coords={"creepage": ("creepage", xi, {"units": "1", "long_name": "creepage (v - v_w)/v"})})
+    for k, (unit, desc) in CURVE_VARIABLES.items():
+        ds[k] = ("creepage", out[k], {"units": unit, "long_name": desc})
+    ds.attrs.update(
+        model=m.name,
+        parameter_set=m.parameter_set or "",
+        vehicle_speed=v,
+        normal_load=float(sum(g.load for g in grids)),
+        entry_temperature=T_entry,
+        provenance=json.dumps(m.provenance),
+        options=json.dumps(m.options_dict()),
+        contact=json.dumps({"method": nc.method, "n_patches": len(nc.patches)}),
+    )
+    return ds
+
+
+def _none_if_nan(values):
+    return [None if not math.isfinite(v) else v for v in np.asarray(values, float).tolist()]
+
+
+def curve_to_json(ds) -> dict:
+    """JSON-ready dict of a creep-curve Dataset: ``creepage_pct``, ``mu``, ``Fx_N``, ``Fy_N``, ``Mz_Nm``,
+    ``T_max_C``, ``tau_max_MPa`` (``null`` where a model has no value), ``converged``, ``all_converged``."""
+    conv = ds.converged.values.astype(bool)
+    return {
+        "model": ds.attrs["model"],
+        "parameter_set": ds.attrs["parameter_set"] or None,
+        "vehicle_speed_kmh": ds.attrs["vehicle_speed"] * 3.6,
+        "normal_load_N": ds.attrs["normal_load"],
+        "entry_temperature_C": ds.attrs["entry_temperature"],
+        "creepage_pct": (ds.creepage.values * 100).tolist(),
+        "mu": ds.mu.values.tolist(),
+        "Fx_N": ds.Fx.values.tolist(),
+        "Fy_N": ds.Fy.values.tolist(),
+        "Mz_Nm": ds.Mz.values.tolist(),
+        "T_max_C": _none_if_nan(ds.T_max.values),
+        "tau_max_MPa": _none_if_nan(ds.tau_max.values / 1e6),
+        "converged": conv.tolist(),
+        "all_converged": bool(conv.all()),
+    }
+
+
+def curve_to_csv(ds, path) -> None:
+    """Write a creep-curve Dataset as CSV (``name [unit]`` headers; creepage in %, τ in MPa)."""
+    from wheelrail._io import write_csv
+
+    write_csv(
+        path,
+        [
+            ("creepage", "%", ds.creepage.values * 100),
+            ("mu", "1", ds.mu.values),
+            ("Fx", "N", ds.Fx.values),
+            ("T_max", "degC", ds.T_max.values),
+            ("tau_max", "MPa", ds.tau_max.values / 1e6),
+            ("slip_fraction", "1", ds.slip_fraction.values),
+            ("converged", "1", ds.converged.values.astype(bool)),
+        ],
+        fmt=".6g",
+    )

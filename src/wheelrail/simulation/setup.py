@@ -1,0 +1,173 @@
+"""The contact set-up and the model set-up: how a run is modelled, apart from what is done to the wheelset.
+
+:class:`ContactSetup` holds the profiles, the track geometry, the lateral shift, the wheel load and the
+normal-contact method and solves the normal contact. :class:`ModelSetup` holds the tangential model, its
+parameter set, option overrides, the grid and the wheel's thermal memory and resolves them into a ready
+:class:`wheelrail.tangential.Model`. Their defaults are the reference paper's case.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from wheelrail import _validate as check
+from wheelrail.constants import PAPER_WHEEL_LOAD
+from wheelrail.errors import InputError
+from wheelrail.geometry import TrackGeometry
+from wheelrail.normal import NORMAL_METHODS, NormalContact, ellipse_contact, solve_contact
+from wheelrail.normal.kik_piotrowski import EPSILON_KP
+from wheelrail.tangential.models import TANGENTIAL_MODELS, Model, resolve
+
+__all__ = ["ContactSetup", "ModelSetup"]
+
+
+@dataclass(frozen=True)
+class ContactSetup:
+    """Where and how the wheel touches the rail.
+
+    Parameters
+    ----------
+    normal_load : float
+        Wheel load N (14 t axle: 68.67 kN). [N]
+    wheel, rail : str, Path or Profile
+        Built-in profile names or files.
+    dy : float
+        Lateral wheelset shift. [m]
+    roll : float
+        Wheel roll relative to the rail. [rad]
+    method : {"kp", "kpec", "hertz"}
+        Normal-contact method (:data:`wheelrail.normal.NORMAL_METHODS`).
+    track : TrackGeometry
+        Gauge, cant, flange-back distance, nominal radius.
+    epsilon : float
+        KP virtual-penetration factor. [-]
+    smooth : float, optional
+        Profile smoothing λ. [m³]
+    semi_axes : (float, float), optional
+        An explicit Hertz ellipse (a, b) instead of profiles. [m]
+    """
+
+    normal_load: float = PAPER_WHEEL_LOAD
+    wheel: Any = "S1002"
+    rail: Any = "UIC60"
+    dy: float = 0.0
+    roll: float = 0.0
+    method: str = "kp"
+    track: TrackGeometry = field(default_factory=TrackGeometry)
+    epsilon: float = EPSILON_KP
+    smooth: float | None = None
+    semi_axes: tuple[float, float] | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "normal_load", check.positive("normal load", self.normal_load, "N"))
+        object.__setattr__(self, "dy", check.real("dy", self.dy, "m"))
+        object.__setattr__(self, "roll", check.real("roll", self.roll, "rad"))
+        object.__setattr__(self, "method", NORMAL_METHODS[self.method].name)
+        if not isinstance(self.track, TrackGeometry):
+            raise InputError("track must be a TrackGeometry")
+        check.in_range("epsilon", self.epsilon, 0.0, 1.0, "-", low_open=True)
+        if self.smooth is not None:
+            check.non_negative("smooth", self.smooth, "m^3")
+        if self.semi_axes is not None:
+            a, b = self.semi_axes
+            object.__setattr__(
+                self, "semi_axes", (check.positive("semi-axis a", a, "m"), check.positive("semi-axis b", b, "m"))
+            )
+
+    def solve(self) -> NormalContact:
+        """The normal contact of this set-up."""
+        if self.semi_axes is not None:
+            return ellipse_contact(*self.semi_axes, self.normal_load)
+        return solve_contact(
+            self.normal_load,
+            self.wheel,
+            self.rail,
+            dy=self.dy,
+            method=self.method,
+            roll=self.roll,
+            track=self.track,
+            epsilon=self.epsilon,
+            smooth=self.smooth,
+        )
+
+    def describe(self) -> dict:
+        """JSON-ready description (SI)."""
+        out = {
+            "normal_load_N": self.normal_load,
+            "method": self.method,
+        }
+        if self.semi_axes is not None:
+            out["semi_axes_m"] = list(self.semi_axes)
+            return out
+        out.update(
+            wheel=_name(self.wheel),
+            rail=_name(self.rail),
+            dy_m=self.dy,
+            roll_rad=self.roll,
+            epsilon=self.epsilon,
+            smooth_m3=self.smooth,
+            track={k: getattr(self.track, k) for k in self.track.__dataclass_fields__},
+        )
+        return out
+
+
+def _name(profile) -> str:
+    if isinstance(profile, (str, Path)):
+        return str(profile)
+    return str(getattr(profile, "name", profile))
+
+
+@dataclass(frozen=True)
+class ModelSetup:
+    """How the tangential contact is modelled.
+
+    Parameters
+    ----------
+    model : {"ecf", "fastsim", "polach"}
+        A name of :data:`wheelrail.tangential.TANGENTIAL_MODELS`.
+    params : str, ParameterSet, dict or parameter object, optional
+        Parameter set or values (default: the model's default set, ECF ``wet``).
+    options : dict or options object, optional
+        Overrides of the options stored with the parameter set (dict), or complete options.
+    nx, ny : int
+        Grid: cells per strip and strips. [-]
+    thermal_memory : bool
+        The wheel's slow tread temperature (docs/model.md §6.5); the rail is always fresh.
+    """
+
+    model: str = "ecf"
+    params: Any = None
+    options: Any = None
+    nx: int = 100
+    ny: int = 25
+    thermal_memory: bool = False
+
+    def __post_init__(self):
+        object.__setattr__(self, "model", TANGENTIAL_MODELS[self.model].name)
+        object.__setattr__(self, "nx", check.whole("nx", self.nx, 2, 5000))
+        object.__setattr__(self, "ny", check.whole("ny", self.ny, 1, 2000))
+        if not isinstance(self.thermal_memory, bool):
+            raise InputError(f"thermal_memory={self.thermal_memory!r} must be true or false")
+
+    def resolve(self) -> Model:
+        """The ready model (parameters loaded, options merged once)."""
+        return resolve(self.model, self.params, self.options)
+
+    def with_overrides(self, **options) -> ModelSetup:
+        """A copy whose option overrides are updated by ``options`` (the one merge rule)."""
+        if self.options is not None and not isinstance(self.options, dict):
+            raise InputError("with_overrides needs the options as a dict of overrides")
+        return replace(self, options={**(self.options or {}), **options})
+
+    def describe(self) -> dict:
+        """JSON-ready description."""
+        p = self.params
+        return {
+            "model": self.model,
+            "params": p if p is None or isinstance(p, (str, dict)) else getattr(p, "name", type(p).__name__),
+            "options": self.options if isinstance(self.options, dict) or self.options is None else "custom",
+            "grid": [self.nx, self.ny],
+            "thermal_memory": self.thermal_memory,
+        }

@@ -1,0 +1,180 @@
+"""The registry of tangential models and the resolution of a model's parameters and options.
+
+Every model has the one signature ``model(grid, flexibilities, state, parameters, options, *,
+entry_temperature, displacement) -> TangentialResult``. :func:`resolve` turns a name, a parameter choice (a set
+name, a mapping of values or a ready parameter object) and option overrides into a :class:`Model` that
+evaluates it; creep curves, the braking loop and the CLI all go through it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from wheelrail.errors import InputError
+from wheelrail.parameters import ParameterSet
+from wheelrail.parameters.laws import ThirdBodyLaw
+from wheelrail.registry import Registry
+from wheelrail.tangential.ecf import ECFOptions, ecf
+from wheelrail.tangential.fastsim import FastsimOptions, fastsim
+from wheelrail.tangential.friction import FrictionLaw
+from wheelrail.tangential.polach import PolachParameters, polach
+from wheelrail.tangential.result import TangentialResult
+from wheelrail.tangential.state import RollingState
+
+__all__ = ["TANGENTIAL_MODELS", "tangential_models", "Model", "resolve"]
+
+TANGENTIAL_MODELS = Registry("tangential model")
+TANGENTIAL_MODELS.register(
+    "ecf",
+    ecf,
+    "Extended Creep Force model: elastic wheel/rail + elasto-plastic third-body layer, flash temperature",
+    ("Meierhofer2015", "ReferencePaper", "ErtzKnothe2002"),
+    options=ECFOptions,
+    default_params="wet",
+    temperature=True,
+    transient=True,
+)
+TANGENTIAL_MODELS.register(
+    "fastsim",
+    fastsim,
+    "Kalker's FASTSIM (simplified theory), constant or falling friction",
+    ("Kalker1982",),
+    options=FastsimOptions,
+    default_params=None,
+    temperature=False,
+    transient=False,
+)
+TANGENTIAL_MODELS.register(
+    "polach",
+    polach,
+    "Polach's closed-form creep-force method (2005) with falling friction",
+    ("Polach2005",),
+    options=None,
+    default_params="wet",
+    temperature=False,
+    transient=False,
+)
+
+
+def tangential_models() -> dict[str, str]:
+    """Names and one-line descriptions of the tangential models."""
+    return TANGENTIAL_MODELS.describe()
+
+
+@dataclass(frozen=True)
+class Model:
+    """A tangential model with its parameters and options resolved, ready to evaluate.
+
+    Attributes
+    ----------
+    name : str
+    parameters : object
+        ThirdBodyLaw (ECF), FrictionLaw (FASTSIM) or PolachParameters.
+    options : object or None
+        ECFOptions, FastsimOptions or None.
+    parameter_set : str or None
+        Name of the set the parameters came from.
+    provenance : dict
+        The set's provenance (empty for values given directly).
+    """
+
+    name: str
+    parameters: Any
+    options: Any
+    parameter_set: str | None = None
+    provenance: dict = field(default_factory=dict, compare=False)
+
+    @property
+    def has_temperature(self) -> bool:
+        return bool(TANGENTIAL_MODELS[self.name].info["temperature"])
+
+    @property
+    def is_transient(self) -> bool:
+        return bool(TANGENTIAL_MODELS[self.name].info["transient"])
+
+    def evaluate(
+        self, grid, flexibilities, state: RollingState, *, entry_temperature: float = 25.0, displacement=None
+    ) -> TangentialResult:
+        """One evaluation on one patch."""
+        fn = TANGENTIAL_MODELS[self.name].function
+        return fn(
+            grid,
+            flexibilities,
+            state,
+            self.parameters,
+            self.options,
+            entry_temperature=entry_temperature,
+            displacement=displacement,
+        )
+
+    def options_dict(self) -> dict:
+        """The options as JSON-ready values."""
+        if self.options is None:
+            return {}
+        if hasattr(self.options, "as_dict"):
+            return self.options.as_dict()
+        return dict(self.options.__dict__)
+
+
+def _parameters(name: str, params):
+    """(parameters, options stored with the set, set name, provenance)."""
+    if name == "ecf":
+        if params is None or isinstance(params, (str, ParameterSet)):
+            ps = params if isinstance(params, ParameterSet) else ParameterSet(params or "wet", "ecf")
+            return ps.law(), ps.options, ps.name, ps.provenance
+        if isinstance(params, ThirdBodyLaw) or callable(params):
+            return params, {}, None, {}
+        raise InputError("ECF parameters: a set name, a ParameterSet, a ThirdBodyLaw or a callable (p, T)")
+    if name == "polach":
+        if params is None or isinstance(params, (str, ParameterSet)):
+            ps = params if isinstance(params, ParameterSet) else ParameterSet(params or "wet", "polach")
+            return PolachParameters.from_values(ps.coefficients), {}, ps.name, ps.provenance
+        if isinstance(params, PolachParameters):
+            return params, {}, None, {}
+        if isinstance(params, dict):
+            return PolachParameters.from_values(params), {}, None, {}
+        raise InputError("Polach parameters: a set name, a ParameterSet, PolachParameters or a dict")
+    if params is None:
+        return FrictionLaw(), {}, None, {}
+    if isinstance(params, FrictionLaw):
+        return params, {}, None, {}
+    if isinstance(params, dict):
+        return FrictionLaw.from_values(params), {}, None, {}
+    raise InputError("FASTSIM parameters: a FrictionLaw or a dict {mu0, A, B} (it has no named sets)")
+
+
+def resolve(name: str, params=None, options=None) -> Model:
+    """A ready :class:`Model` from a registry name, a parameter choice and option overrides.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`TANGENTIAL_MODELS`.
+    params : str, ParameterSet, dict or parameter object, optional
+        Default: the model's default set (ECF and Polach ``wet``; FASTSIM μ0 = 0.3).
+    options : dict or options object, optional
+        A dict overrides single options on top of those stored with the parameter set (the one merge rule); an
+        options object is used as it is.
+
+    Examples
+    --------
+    >>> m = resolve("ecf", "wet", {"max_iterations": 50})
+    >>> m.options.max_iterations, m.options.plastic_branch, m.parameter_set
+    (50, 'incremental', 'wet')
+    """
+    entry = TANGENTIAL_MODELS[name]
+    parameters, set_options, set_name, prov = _parameters(entry.name, params)
+    otype = entry.info["options"]
+    if otype is None:
+        if options:
+            raise InputError(f"the {entry.name} model has no options")
+        opts = None
+    elif isinstance(options, otype):
+        opts = options
+    elif options is None or isinstance(options, dict):
+        merged = {**set_options, **(options or {})}
+        opts = otype.from_dict(merged) if hasattr(otype, "from_dict") else otype(**merged)
+    else:
+        raise InputError(f"options of the {entry.name} model: a dict or {otype.__name__}")
+    return Model(entry.name, parameters, opts, set_name, prov)

@@ -1,0 +1,100 @@
+"""The one result type of every tangential model."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["TangentialResult"]
+
+
+@dataclass(frozen=True)
+class TangentialResult:
+    """Forces, maps and convergence of one tangential evaluation on one patch (SI; maps in grid order, shape
+    (ny, nx); a map a model does not have is ``None``).
+
+    Attributes
+    ----------
+    model : str
+        Registry name of the model.
+    force_x, force_y : float
+        Creep forces F_x, F_y, with the sign of the creepages (positive F_x brakes the wheelset when ξ > 0). [N]
+    moment_z : float
+        Spin moment M_z = Σ (x τ_y − y τ_x) ΔA. [N m]
+    normal_load : float
+        N = Σ p ΔA of the grid (every model normalises μ by it). [N]
+    tau_x, tau_y : ndarray or None
+        Tangential stresses. [Pa]
+    temperature : ndarray or None
+        Surface (flash) temperature. [°C]
+    elastic : ndarray of bool or None
+        Cells in the adhesion range (stick; ECF: third-body layer elastic).
+    heat_flux : ndarray or None
+        Frictional heat flux density q. [W/m²]
+    dissipated_power : float
+        Frictional power turned into heat, Σ q ΔA (or F·w where the model has no map). [W]
+    iterations : ndarray of int or None
+        Evaluations per cell of an iterative model.
+    n_unconverged : int
+        Cells whose iteration did not converge (0 for direct models).
+    extra : dict
+        Model-specific maps (ECF ``plastic_displacement`` [m]; FASTSIM ``slip_x``, ``slip_y`` [m/s]).
+    """
+
+    model: str
+    force_x: float
+    normal_load: float
+    force_y: float = 0.0
+    moment_z: float = 0.0
+    tau_x: np.ndarray | None = None
+    tau_y: np.ndarray | None = None
+    temperature: np.ndarray | None = None
+    elastic: np.ndarray | None = None
+    heat_flux: np.ndarray | None = None
+    dissipated_power: float = math.nan
+    iterations: np.ndarray | None = None
+    n_unconverged: int = 0
+    extra: dict = field(default_factory=dict, repr=False)
+    grid: object = field(default=None, repr=False)
+
+    @property
+    def mu(self) -> float:
+        """Adhesion coefficient μ = F_x / N. [-]"""
+        return self.force_x / self.normal_load if self.normal_load > 0 else 0.0
+
+    @property
+    def converged(self) -> bool:
+        """Every cell converged."""
+        return self.n_unconverged == 0
+
+    @property
+    def tau_max(self) -> float:
+        """Largest tangential stress magnitude (NaN for a model without maps). [Pa]"""
+        if self.tau_x is None or self.tau_x.size == 0:
+            return math.nan
+        mag = np.abs(self.tau_x) if self.tau_y is None else np.hypot(self.tau_x, self.tau_y)
+        return float(np.max(mag))
+
+    @property
+    def temperature_max(self) -> float:
+        """Largest surface temperature (NaN for a model without temperature). [°C]"""
+        if self.temperature is None or self.temperature.size == 0:
+            return math.nan
+        return float(np.max(self.temperature))
+
+    @property
+    def max_iterations(self) -> int:
+        """Largest number of evaluations of a cell (0 for direct models). [-]"""
+        return 0 if self.iterations is None or self.iterations.size == 0 else int(self.iterations.max())
+
+    @property
+    def slip_fraction(self) -> float:
+        """Area fraction of the loaded cells outside the adhesion range (NaN without a map). [-]"""
+        if self.elastic is None or self.grid is None:
+            return math.nan
+        loaded = self.grid.pressure > 0
+        area = self.grid.area
+        tot = float(np.sum(area * loaded))
+        return float(np.sum(area * (loaded & ~self.elastic)) / tot) if tot > 0 else 0.0
