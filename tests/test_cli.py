@@ -27,7 +27,7 @@ def test_hertz_from_radii_json(capsys):
     )
     assert code == 0
     s = json.loads(out)
-    # spec normal-contact §2.4
+    # the worked Hertz case of docs/model.md §2.3 (computed by Eqs. 2.1-2.3)
     assert s["a_e_m"] == pytest.approx(6.1395e-3, abs=1e-7)
     assert s["b_e_m"] == pytest.approx(4.8302e-3, abs=1e-7)
     assert s["p_max_Pa"] == pytest.approx(1105.6e6, abs=0.1e6)
@@ -190,7 +190,9 @@ def test_paper_cli_subset(capsys, tmp_path):
     import xarray as xr
 
     ds = xr.open_dataset(tmp_path / "data" / "fig8.nc", engine="scipy")
-    assert float(ds.mu.max()) == pytest.approx(json.loads((tmp_path / "summary.json").read_text())["cases"]["fig8"]["mu_max"])
+    assert float(ds.mu.max()) == pytest.approx(
+        json.loads((tmp_path / "summary.json").read_text())["cases"]["fig8"]["mu_max"]
+    )
     ds.close()
     assert (tmp_path / "report.html").read_text().startswith("<!DOCTYPE html>")
     for f in ("fig07_speed", "fig08_adhesion", "fig09_stress_maps", "fig10_temperature_maps", "fig11_isothermal"):

@@ -23,7 +23,7 @@ def test_table_nodes_are_exact(row, col, nu):
         assert got[k] == pytest.approx(_ROWS[row, 3 * k + col], rel=1e-12)
 
 
-# Validation: spec normal-contact §4.4, interpolated values at nu = 0.28 (3-4 printed digits)
+# docs/model.md §3.2 applied to Kalker's table (CONTACT's rule), interpolated values at nu = 0.28 (3-4 digits)
 SPEC_028 = {
     ("ab", 0.1): (3.441, 2.521, 0.496, 8.580),
     ("ab", 0.5): (3.734, 3.026, 0.943, 1.958),
@@ -45,7 +45,7 @@ def test_interpolated_values_nu_028(key):
 
 
 def test_hertz_case_coefficients_and_flexibilities():
-    # spec §2.4: c11 4.488, c22 4.065, c23 1.799, c33 1.020; L1 4.447e-14, L2 4.910e-14, L3 3.684e-14 m/Pa
+    # the Hertz case of docs/model.md §2.3: c11 4.488, c22 4.065, c23 1.799, c33 1.020; L1 4.447e-14, L2 4.910e-14, L3 3.684e-14 m/Pa
     c = kalker_coefficients(6.1395e-3, 4.8302e-3, 0.28)
     assert (c.c11, c.c22, c.c23, c.c33) == pytest.approx((4.488, 4.065, 1.799, 1.020), abs=6e-4)
     fl = flexibilities(6.1395e-3, 4.8302e-3, 82.03e9, 0.28)
@@ -60,8 +60,8 @@ def test_hertz_case_coefficients_and_flexibilities():
     "a,b,ref", [(2.166, 7.535, (1.980e-5, 2.551e-5, 1.559e-5)), (2.295, 6.792, (2.072e-5, 2.641e-5, 1.660e-5))]
 )
 def test_flexibility_check_values(a, b, ref):
-    # spec §6.3 (unblended cases), mm^3/N. The values agree to 0.1-0.7 %, more than the rounding of the printed
-    # semi-axes explains (an unexplained residual of the spec's CONTACT-derived check values; reported, not hidden).
+    # the flexibilities CONTACT prints for these equivalent ellipses (docs/model.md §9), mm^3/N. They agree to
+    # 0.1-0.7 %, more than the rounding of the printed semi-axes explains (an unexplained residual; reported, not hidden).
     fl = flexibilities(a * 1e-3, b * 1e-3, 82e9, 0.28)
     assert fl.L1 * 1e9 == pytest.approx(ref[0], rel=3e-3)
     assert fl.L2 * 1e9 == pytest.approx(ref[1], rel=8e-3)
@@ -78,7 +78,7 @@ def test_asymptotes_continuous_at_g_01(small_a):
 
 
 def test_asymptotes_reached_for_small_g():
-    # Kalker's a << b asymptote: c11 = pi^2/(4(1-nu)), c22 = pi^2/4 (spec §4.4)
+    # Kalker's a << b asymptote: c11 = pi^2/(4(1-nu)), c22 = pi^2/4 (docs/model.md §3.2)
     c = kalker_coefficients(0.02, 1.0, 0.28)
     assert c.c11 == pytest.approx(np.pi**2 / (4 * 0.72), rel=1e-12)
     assert c.c22 == pytest.approx(np.pi**2 / 4, rel=1e-12)

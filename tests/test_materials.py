@@ -7,7 +7,7 @@ from wheelrail.materials import STEEL, Material, combined_elastic
 
 
 def test_default_steel_constants_match_spec():
-    # spec normal-contact §2.4: E* = 113.93 GPa, G = 82.03 GPa for E = 210 GPa, nu = 0.28
+    # docs/model.md §1.1: E* = 113.93 GPa, G = 82.03 GPa for E = 210 GPa, nu = 0.28
     el = combined_elastic()
     assert el.contact_modulus == pytest.approx(113.93e9, rel=5e-5)
     assert el.shear_modulus == pytest.approx(82.03e9, rel=5e-5)
@@ -17,7 +17,7 @@ def test_default_steel_constants_match_spec():
 
 
 def test_thermal_derived_quantities():
-    # spec ecf §10.5: kappa = 1.415e-5 m^2/s, beta = 1.329e4
+    # docs/model.md §1.2: kappa = 1.415e-5 m^2/s, beta = 1.329e4
     assert STEEL.diffusivity == pytest.approx(1.415e-5, rel=1e-3)
     assert STEEL.effusivity == pytest.approx(1.329e4, rel=1e-3)
 

@@ -76,7 +76,7 @@ def _table(t, nu):
 
 
 def _asymptotes(g, nu, a_small):
-    """Kalker's asymptotic coefficients for g → 0 (spec normal-contact §4.4); c33 held by its g-trend."""
+    """Kalker's asymptotic coefficients for g → 0 (docs/model.md §3.2); c33 held by its g-trend."""
     if a_small:  # a ≪ b
         c11 = np.full_like(g, math.pi**2 / (4 * (1 - nu)))
         c22 = np.full_like(g, math.pi**2 / 4)

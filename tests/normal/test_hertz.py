@@ -18,7 +18,7 @@ ES = combined_elastic().contact_modulus
 
 
 def test_worked_example_spec_2_4():
-    # Validation: spec normal-contact §2.4 (R_w 0.43 m, rail crown 0.30 m, 68.67 kN, E 210 GPa, nu 0.28)
+    # docs/model.md §2.3 (R_w 0.43 m, rail crown 0.30 m, 68.67 kN, E 210 GPa, nu 0.28)
     nc = hertz_from_radii(68670.0, 0.43, 0.30)
     h = nc.hertz
     assert h.a == pytest.approx(6.1395e-3, abs=0.5e-7)
@@ -29,7 +29,7 @@ def test_worked_example_spec_2_4():
 
 
 def test_classical_m_n_coefficients():
-    # spec §2.3: exact Hertz coefficients m, n at theta = 20 and 60 degrees
+    # docs/model.md Eq. 2.4: exact Hertz coefficients m, n at theta = 20 and 60 degrees
     for theta, m_ref, n_ref in [(20, 3.8160, 0.4121), (60, 1.4858, 0.7171)]:
         c = math.cos(math.radians(theta))
         ratio = (1 + c) / (1 - c)  # (A+B+|B-A|)/(A+B-|B-A|)

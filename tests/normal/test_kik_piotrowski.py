@@ -29,7 +29,7 @@ def test_kernel_closed_form_against_quadrature():
 
 
 def test_closed_form_quadratic_gap():
-    # spec normal-contact §3.6: f = B y^2, constant R: N = (2 pi/3) E* sqrt(eps) delta^1.5 / (sqrt(A1) K(m_i))
+    # docs/model.md Eq. 2.9: f = B y^2, constant R: N = (2 pi/3) E* sqrt(eps) delta^1.5 / (sqrt(A1) K(m_i))
     R, B = 0.43, 1.8
     A = 1 / (2 * R)
     y = np.linspace(-6e-3, 6e-3, 4801)
@@ -48,7 +48,7 @@ def test_closed_form_quadratic_gap():
 
 
 def test_kp_055_on_elliptic_gap_spec_values():
-    # Validation: spec normal-contact §6.1 (KP eps = 0.55 on the 14 t Hertz geometry)
+    # docs/model.md §2.5 (KP eps = 0.55 on the elliptic gap of §2.3; computed, reproduced independently)
     y, f = _circle_gap()
     delta, (p,) = kp_for_load(y, f, 0.43, N14, ES)
     assert delta == pytest.approx(80.16e-6, abs=0.005e-6)
@@ -64,7 +64,7 @@ def test_kp_055_on_elliptic_gap_spec_values():
 
 
 def test_eps_half_reproduces_hertz_for_circular_contact():
-    # spec §3.5 sanity check: A = B with eps = 0.5 reproduces Hertz exactly
+    # docs/model.md §2.5 check: A = B with eps = 0.5 reproduces Hertz exactly
     R = 0.4
     y = np.linspace(-5e-3, 5e-3, 4001)
     f = y**2 / (2 * R)
@@ -75,7 +75,7 @@ def test_eps_half_reproduces_hertz_for_circular_contact():
 
 
 def test_kpec_reproduces_hertz_on_elliptic_gap():
-    # spec §3.8(a) / §6.1: KPEC gives the Hertz ellipse for an elliptic gap
+    # docs/model.md §2.6: KPEC gives the Hertz ellipse for an elliptic gap
     y, f = _circle_gap()
     eps_fn = kpec_epsilon(y, f, 0.43, ES)
     delta, (p,) = kp_for_load(y, f, 0.43, N14, ES, epsilon_of_approach=eps_fn, method="kpec")

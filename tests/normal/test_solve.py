@@ -3,10 +3,10 @@ import math
 import numpy as np
 import pytest
 
+from wheelrail.constants import axle_load_to_wheel_load
 from wheelrail.errors import InputError
 from wheelrail.geometry import place_wheel_on_rail
 from wheelrail.normal import normal_methods, solve_contact, solve_normal
-from wheelrail.constants import axle_load_to_wheel_load
 
 N14 = axle_load_to_wheel_load(14.0)
 
@@ -17,7 +17,7 @@ def geo():
 
 
 def test_kp_on_builtin_profiles_matches_reference_reconstruction(geo):
-    # spec normal-contact §8 item 7 (independent reference reconstruction, printed to 3 digits):
+    # docs/model.md §9 (an independent implementation on the same profile files, printed to 3 digits):
     # S1002 / UIC60, 68.67 kN, KP eps 0.55: delta 0.0551 mm, A_c 181 mm^2, p0 553 MPa, L 10.6 mm, W 20.4 mm
     nc = solve_normal(geo, N14, "kp")
     assert nc.approach == pytest.approx(55.1e-6, abs=0.1e-6)

@@ -3,16 +3,17 @@ import math
 import numpy as np
 import pytest
 
+from wheelrail.errors import InputError
 from wheelrail.simulation import (
     BrakingScenario,
     CallableProgramme,
+    ContactSetup,
+    ModelSetup,
     RiseHoldFallProgramme,
     SineProgramme,
     TabulatedProgramme,
     programme_from_name,
 )
-from wheelrail.errors import InputError
-from wheelrail.simulation import ContactSetup, ModelSetup
 
 
 def test_speed_profile_fig7():

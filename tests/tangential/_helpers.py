@@ -1,8 +1,19 @@
 """Shorthands of the common tangential signature used by the tests of this folder."""
 
 
-def run_fastsim(grid, flexibilities, creepage=0.0, lateral_creepage=0.0, spin=0.0, mu=0.3, falling=None, speed=1.0,
-                bound="elliptic", ellipse=None, engine="numba"):
+def run_fastsim(
+    grid,
+    flexibilities,
+    creepage=0.0,
+    lateral_creepage=0.0,
+    spin=0.0,
+    mu=0.3,
+    falling=None,
+    speed=1.0,
+    bound="elliptic",
+    ellipse=None,
+    engine="numba",
+):
     """FASTSIM with Kalker's creepages at rolling speed ``speed`` (the tests' shorthand of the common signature)."""
     from wheelrail.tangential.fastsim import FastsimOptions, fastsim
     from wheelrail.tangential.friction import FrictionLaw

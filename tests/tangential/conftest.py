@@ -26,4 +26,3 @@ def kp_contact():
 
 def leading_order(a):
     return np.asarray(a)[:, ::-1]
-

@@ -2,6 +2,7 @@ import math
 
 import numpy as np
 import pytest
+from _helpers import run_ecf
 
 from wheelrail.analysis import loading_points
 from wheelrail.errors import InputError
@@ -10,8 +11,6 @@ from wheelrail.parameters.laws import ThirdBodyLaw
 from wheelrail.simulation import creep_curve
 from wheelrail.tangential import RollingState
 from wheelrail.tangential.ecf import ECFOptions, ecf
-
-from _helpers import run_ecf
 
 V0 = 300 / 3.6
 

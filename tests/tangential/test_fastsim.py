@@ -3,11 +3,10 @@ import math
 
 import numpy as np
 import pytest
+from _helpers import run_fastsim
 
 from wheelrail.kalker import linear_stiffness
 from wheelrail.normal import ContactGrid
-from _helpers import run_fastsim
-
 from wheelrail.tangential.fastsim import parabolic_bound
 
 

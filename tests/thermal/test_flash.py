@@ -25,7 +25,7 @@ def test_constant_flux_matches_analytic():
 
 def test_partition_speed_dependence():
     assert heat_partition(80.0, 80.0) == pytest.approx(0.5)
-    # spec §10.3: at 30 % braking creepage vw = 0.7 v0 -> alpha = 0.456
+    # docs/model.md §6.2: at 30 % braking creepage vw = 0.7 v0 -> alpha = 0.456
     assert heat_partition(0.7 * 83.33, 83.33) == pytest.approx(0.456, abs=5e-4)
     assert heat_partition(10.0, 20.0, mode="effusivity") == pytest.approx(0.5)
     with pytest.raises(InputError):
@@ -51,7 +51,7 @@ def _ertz_case(nx, ny, own_weight):
 def test_ertz_knothe_full_sliding(reference_dir):
     # Validation: CONTACT ertz_temperature case 1 (Ertz & Knothe 2002 geometry) prints 166.8 C on its dx =
     # 0.2 mm grid, with its cell self-weight 2 sqrt(dx/2). The exact piecewise-constant kernel gives the
-    # continuum value 150.3 C on any grid (spec ecf §13.1); with CONTACT's weighting the maximum falls from
+    # continuum value 150.3 C on any grid (docs/model.md §6.4); with CONTACT's weighting the maximum falls from
     # ~164 C at dx = 0.2 mm towards 150 C as dx -> 0.
     with open(reference_dir / "ertz_temperature_ref.csv") as fh:
         case1 = next(csv.DictReader(fh))

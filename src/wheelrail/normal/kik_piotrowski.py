@@ -6,7 +6,7 @@ References
    its application in rail vehicle dynamic simulations", Vehicle System Dynamics 46 (2008) 27–48,
    doi:10.1080/00423110701586444.
 .. [2] The reference paper (wet braking at 300 km/h), Eqs. 1–5; reconstructed in ``docs/model.md`` from
-   ``shared/model/normal-contact.md`` §3.
+   ``docs/model.md`` §2.4–2.7.
 """
 
 from __future__ import annotations

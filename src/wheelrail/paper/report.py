@@ -6,10 +6,10 @@ from __future__ import annotations
 import json
 import time as _time
 
+import wheelrail.paper.compare as compare
 from wheelrail._io import ensure_directory, write_atomic
 from wheelrail.errors import InputError
 from wheelrail.inputs import setup_from_fields
-from wheelrail.paper import compare
 from wheelrail.paper._markdown import markdown_to_html
 from wheelrail.paper.cases import MEMORY_PAIRS, PAPER_CASES, PAPER_VALUES, PROGRAMME_CASES, SPEED_CASES
 from wheelrail.parameters import ParameterSet

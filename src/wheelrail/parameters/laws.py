@@ -28,8 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import wheelrail.parameters.layout as lay
 from wheelrail.errors import InputError
-from wheelrail.parameters import layout as lay
 
 __all__ = ["ThirdBodyLaw", "LAW_SCHEMAS", "law_kinds"]
 

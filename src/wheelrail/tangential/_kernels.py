@@ -15,8 +15,8 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from wheelrail.parameters import layout as lay
-from wheelrail.tangential import _codes
+import wheelrail.parameters.layout as lay
+import wheelrail.tangential._codes as _codes
 
 MPA = 1e6
 _FM = {"reassoc", "contract", "arcp", "nsz", "afn"}

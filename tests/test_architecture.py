@@ -1,0 +1,114 @@
+"""The import graph, read from the package's own source: no cycle between modules or between components, and
+every arrow between components points down the declared layers (docs: README "Layout")."""
+
+import ast
+from pathlib import Path
+
+import wheelrail
+
+SRC = Path(wheelrail.__file__).parent
+
+#: components from the ground up; a component may import only from its own layer or a lower one
+LAYERS = [
+    {"errors", "citations", "constants", "_validate", "registry", "_io", "units", "_version"},
+    {"materials", "profiles", "analysis", "plotting"},
+    {"geometry", "kalker", "thermal", "parameters"},
+    {"normal"},
+    {"tangential"},
+    {"simulation"},
+    {"inputs", "calibration"},
+    {"studies", "paper"},
+    {"cli"},
+]
+LAYER = {c: i for i, layer in enumerate(LAYERS) for c in layer}
+
+
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(SRC.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _imports():
+    """module -> set of wheelrail modules it imports (module level and inside functions)."""
+    graph = {}
+    for path in SRC.rglob("*.py"):
+        if "__pycache__" in path.parts:
+            continue
+        mod = _module_name(path)
+        deps = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                deps.update(a.name for a in node.names if a.name.startswith("wheelrail"))
+            elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("wheelrail"):
+                deps.add(node.module)
+                for a in node.names:  # `from wheelrail.x import y` where y is a submodule
+                    if (SRC.parent / (node.module + "." + a.name).replace(".", "/")).with_suffix(".py").exists():
+                        deps.add(f"{node.module}.{a.name}")
+        graph[mod] = deps - {mod}
+    return graph
+
+
+def _component(mod: str) -> str:
+    parts = mod.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def test_every_component_has_a_layer():
+    comps = {_component(m) for m in _imports()} - {""}
+    assert comps <= set(LAYER), comps - set(LAYER)
+
+
+def test_no_arrow_points_up():
+    upward = []
+    for mod, deps in _imports().items():
+        a = _component(mod)
+        if not a:  # the package face re-exports lazily
+            continue
+        for d in deps:
+            b = _component(d)
+            if b and LAYER[b] > LAYER[a]:
+                upward.append(f"{mod} -> {d}")
+    assert not upward, upward
+
+
+def test_no_cycles():
+    graph = _imports()
+    seen, stack, cycles = set(), [], []
+
+    def visit(m):
+        if m in stack:
+            cycles.append(stack[stack.index(m) :] + [m])
+            return
+        if m in seen:
+            return
+        seen.add(m)
+        stack.append(m)
+        for d in sorted(graph.get(m, ())):
+            if d != "wheelrail":
+                visit(d)
+        stack.pop()
+
+    for m in sorted(graph):
+        visit(m)
+    assert not cycles, cycles[:3]
+    # and between components
+    comp = {}
+    for m, deps in graph.items():
+        comp.setdefault(_component(m), set()).update(_component(d) for d in deps)
+    for a, bs in comp.items():
+        for b in bs:
+            if a and b and a != b:
+                assert a not in comp.get(b, set()), f"components {a} and {b} import each other"
+
+
+def test_front_door():
+    import wheelrail as wr
+
+    for name in ("BrakingSimulation", "BrakingScenario", "ContactSetup", "ModelSetup", "creep_curve", "solve_contact"):
+        assert name in dir(wr) and getattr(wr, name) is not None
+    for sub in ("normal", "tangential", "thermal", "simulation", "studies", "paper"):
+        assert getattr(wr, sub).__name__ == f"wheelrail.{sub}"
+    assert (SRC / "py.typed").exists()
