@@ -30,40 +30,39 @@ def _normal_cases():
 
 
 def _tangential_cases():
-    from wheelrail.normal import solve_contact
+    from wheelrail.normal import ellipse_contact, solve_contact
     from wheelrail.parameters import ParameterSet
-    from wheelrail.tangential.curves import ellipse_contact
+    from wheelrail.tangential import RollingState
     from wheelrail.tangential.ecf import ECFOptions, ecf
-    from wheelrail.tangential.fastsim import fastsim
+    from wheelrail.tangential.fastsim import FastsimOptions, fastsim
+    from wheelrail.tangential.friction import FrictionLaw
 
     nc = solve_contact(68670.0)
     patch = nc.main
     g = patch.grid(100, 25)
     law = ParameterSet("wet").law()
-    L = patch.flexibilities.L1
+    fl = patch.flexibilities
     v0 = 300 / 3.6
+    s4, s30 = RollingState.from_creepage(v0, 0.04), RollingState.from_creepage(v0, 0.30)
     numpy_opts = ECFOptions(engine="numpy")
     hz = ellipse_contact(6.304e-3, 12.607e-3, 106.7e3).main
     gf = hz.grid(48, 44)
-    fl = hz.flexibilities
+    flh = hz.flexibilities
+    sk = RollingState.from_kalker_creepage(1.0, 0.002)
+    mu = FrictionLaw(0.33)
     return [
-        ("ECF + temperature, 100x25, xi = 4 % (numba)", lambda: ecf(g, L, law, v0, v0 * 0.96), 200, "aim <= 1 ms"),
-        (
-            "ECF + temperature, 100x25, xi = 4 % (numpy ref)",
-            lambda: ecf(g, L, law, v0, v0 * 0.96, options=numpy_opts),
-            3,
-            "",
-        ),
-        ("ECF + temperature, 100x25, xi = 30 % (numba)", lambda: ecf(g, L, law, v0, v0 * 0.70), 200, ""),
+        ("ECF + temperature, 100x25, xi = 4 % (numba)", lambda: ecf(g, fl, s4, law), 200, "aim <= 1 ms"),
+        ("ECF + temperature, 100x25, xi = 4 % (numpy ref)", lambda: ecf(g, fl, s4, law, numpy_opts), 3, ""),
+        ("ECF + temperature, 100x25, xi = 30 % (numba)", lambda: ecf(g, fl, s30, law), 200, ""),
         (
             "FASTSIM 48x44, xi = 0.2 % (numba)",
-            lambda: fastsim(gf, fl, creepage=0.002, mu=0.33),
+            lambda: fastsim(gf, flh, sk, mu),
             500,
             "aim <= 0.25 ms; compiled Fortran ~0.5 ms",
         ),
         (
             "FASTSIM 48x44, xi = 0.2 % (numpy ref)",
-            lambda: fastsim(gf, fl, creepage=0.002, mu=0.33, engine="numpy"),
+            lambda: fastsim(gf, flh, sk, mu, FastsimOptions(engine="numpy")),
             20,
             "",
         ),
@@ -71,10 +70,36 @@ def _tangential_cases():
 
 
 def _braking_cases():
-    from wheelrail.braking import BrakingScenario, BrakingSimulation
+    from wheelrail.simulation import BrakingSimulation
 
-    sim = BrakingSimulation(BrakingScenario.paper(300))
+    sim = BrakingSimulation()  # the paper's case
     return [("braking: 300 km/h, 10 s, 1001 steps, 100x25, temperature on", lambda: sim.run(), 1, "aim < 1 s")]
+
+
+def braking_cli_ratio(repeat: int = 3):
+    """Wall time of the whole ``wheelrail braking --json`` process over the runtime_s it reports (aim <= 1.5).
+
+    The process starts warm (compiled kernels cached on disk by an earlier run)."""
+    import json
+    import subprocess
+    import sys
+    import time
+
+    cmd = [sys.executable, "-m", "wheelrail.cli", "braking", "--json"]
+    subprocess.run(cmd, capture_output=True, check=True)  # warm the caches
+    best = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = subprocess.run(cmd, capture_output=True, check=True, text=True).stdout
+        wall = time.perf_counter() - t0
+        runtime = json.loads(out)["runtime_s"]
+        if best is None or wall / runtime < best[0] / best[1]:
+            best = (wall, runtime)
+    wall, runtime = best
+    return [
+        f"wheelrail braking --json: wall {wall:.2f} s, reported runtime_s {runtime:.2f} s: ratio {wall / runtime:.2f}"
+        " (aim <= 1.5)"
+    ]
 
 
 def paper_case():
@@ -110,9 +135,10 @@ def ratios():
 
 
 def _warm_worker():
-    from wheelrail.braking import BrakingScenario, BrakingSimulation, SineProgramme
+    from wheelrail.simulation import BrakingScenario, BrakingSimulation, ModelSetup, SineProgramme
 
-    BrakingSimulation(BrakingScenario(programme=SineProgramme(0.05, 0.2), time_step=0.1, nx=20, ny=5)).run()
+    sc = BrakingScenario(programme=SineProgramme(0.05, 0.2), time_step=0.1)
+    BrakingSimulation(sc, model=ModelSetup(nx=20, ny=5)).run()
 
 
 def _timed_sweeps(spec, d, workers):
@@ -123,7 +149,7 @@ def _timed_sweeps(spec, d, workers):
 
     from distributed import Client, LocalCluster
 
-    from wheelrail.sweep import sweep
+    from wheelrail.studies import sweep
 
     _warm_worker()  # the serial run gets the same warm start
     t0 = time.perf_counter()

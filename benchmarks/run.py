@@ -42,6 +42,9 @@ def main(argv=None):
         cases.RESULTS[name] = t
     for line in cases.ratios():
         print(line)
+    if not args.only or "cli" in args.only:
+        for line in cases.braking_cli_ratio(1 if args.quick else 3):
+            print(line)
     if not args.only or "sweep" in args.only:
         for line in cases.sweep_benchmark(20, long_cases=4) if args.quick else cases.sweep_benchmark():
             print(line)

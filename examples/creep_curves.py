@@ -19,7 +19,7 @@ curves = [
     wr.creep_curve("polach", xi, 300 / 3.6, params="wet"),
 ]
 for c in curves:
-    i = int(c.mu.argmax())
+    i = int(np.argmax(c.mu.values))
     print(
         f"{c.attrs['model']:7s} {c.attrs['parameter_set']:15s} max mu {float(c.mu[i]):.4f} at "
         f"{float(c.creepage[i]) * 100:.1f} %"

@@ -45,7 +45,8 @@ def test_interpolated_values_nu_028(key):
 
 
 def test_hertz_case_coefficients_and_flexibilities():
-    # the Hertz case of docs/model.md §2.3: c11 4.488, c22 4.065, c23 1.799, c33 1.020; L1 4.447e-14, L2 4.910e-14, L3 3.684e-14 m/Pa
+    # the Hertz case of docs/model.md §2.3: c11 4.488, c22 4.065, c23 1.799, c33 1.020;
+    # L1 4.447e-14, L2 4.910e-14, L3 3.684e-14 m/Pa
     c = kalker_coefficients(6.1395e-3, 4.8302e-3, 0.28)
     assert (c.c11, c.c22, c.c23, c.c33) == pytest.approx((4.488, 4.065, 1.799, 1.020), abs=6e-4)
     fl = flexibilities(6.1395e-3, 4.8302e-3, 82.03e9, 0.28)
@@ -61,7 +62,8 @@ def test_hertz_case_coefficients_and_flexibilities():
 )
 def test_flexibility_check_values(a, b, ref):
     # the flexibilities CONTACT prints for these equivalent ellipses (docs/model.md §9), mm^3/N. They agree to
-    # 0.1-0.7 %, more than the rounding of the printed semi-axes explains (an unexplained residual; reported, not hidden).
+    # 0.1-0.7 %, more than the rounding of the printed semi-axes explains (an unexplained residual; reported,
+    # not hidden).
     fl = flexibilities(a * 1e-3, b * 1e-3, 82e9, 0.28)
     assert fl.L1 * 1e9 == pytest.approx(ref[0], rel=3e-3)
     assert fl.L2 * 1e9 == pytest.approx(ref[1], rel=8e-3)

@@ -239,6 +239,8 @@ def _warn_unconverged(n_bad, n, where):
 
 
 def _cmd_curve(args):
+    import numpy as np
+
     from wheelrail.inputs import contact_from_fields, model_from_fields
     from wheelrail.simulation import creep_curve, curve_to_csv, curve_to_json
     from wheelrail.units import parse_range
@@ -271,7 +273,7 @@ def _cmd_curve(args):
     if args.json:
         print(json.dumps(curve_to_json(ds)))
     else:
-        i = int(ds.mu.argmax())
+        i = int(np.argmax(ds.mu.values))
         print(
             f"{ds.attrs['model']} creep curve, {ds.sizes['creepage']} points, {args.speed:g} km/h, "
             f"load {ds.attrs['normal_load'] / 1e3:.2f} kN: max mu {float(ds.mu[i]):.4f} at "

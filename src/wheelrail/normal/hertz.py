@@ -13,7 +13,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 from wheelrail.citations import cite
@@ -107,6 +106,8 @@ def eccentricity_from_ratio(ratio: float) -> float:
     lr, mt = _m_table()
     x = math.log(ratio)
     if x >= lr[-1]:
+        from scipy.optimize import brentq  # rare (very elongated ellipses); scipy.optimize is slow to import
+
         return brentq(lambda m: float(curvature_ratio(m)) - ratio, mt[-1], 1 - 1e-15, xtol=1e-16)
     m = float(np.interp(x, lr, mt))
     for _ in range(3):  # Newton on ln(ratio) with a numerical derivative

@@ -80,7 +80,8 @@ def creep_curve(
     -------
     xarray.Dataset
         Coordinate ``creepage`` [1]; variables of :data:`CURVE_VARIABLES`; attributes ``model``,
-        ``parameter_set``, ``vehicle_speed`` [m/s], ``normal_load`` [N], ``entry_temperature`` [°C] and JSON
+        ``parameter_set``, ``vehicle_speed`` [m/s], ``normal_load`` (of the contact) and ``grid_load`` (Σ p ΔA, by
+        which μ is normalised) [N], ``entry_temperature`` [°C] and JSON
         strings ``provenance``, ``options``, ``contact``.
 
     Examples
@@ -139,7 +140,8 @@ def creep_curve(
         model=m.name,
         parameter_set=m.parameter_set or "",
         vehicle_speed=v,
-        normal_load=float(sum(g.load for g in grids)),
+        normal_load=float(nc.load),
+        grid_load=float(sum(g.load for g in grids)),
         entry_temperature=T_entry,
         provenance=json.dumps(m.provenance),
         options=json.dumps(m.options_dict()),
