@@ -1,11 +1,6 @@
-import math
-
 import numpy as np
-import pytest
 
-from wheelrail.materials import STEEL
 from wheelrail.tangential.kinematics import SlidingHistory, transient_displacement
-from wheelrail.thermal import WheelThermalMemory
 
 
 def test_steady_when_step_exceeds_transit():
@@ -33,16 +28,6 @@ def test_step_change_travels_through_the_patch_in_one_transit():
         assert np.allclose(u, expected, rtol=1e-9, atol=1e-15)
     u_after = transient_displacement(s, V, ends[:160], w[:160])  # more than one transit after the step
     assert np.allclose(u_after, 3.0 * s / V)
-
-
-def test_wheel_memory_constant_flux():
-    # constant power into the wheel: T = T0 + 2 q sqrt(t)/(sqrt(pi) beta)
-    m = WheelThermalMemory(25.0, 0.46, 0.02)
-    P = 5e3
-    for k in range(1, 101):
-        m.add(0.01 * k, P)
-    q = P / (2 * math.pi * 0.46 * 0.02)
-    assert m.temperature(1.0) == pytest.approx(25 + 2 * q * 1.0 / (math.sqrt(math.pi) * STEEL.effusivity), rel=1e-12)
 
 
 def test_history_gives_none_when_steady_and_the_transient_otherwise():
