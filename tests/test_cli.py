@@ -212,4 +212,7 @@ def test_report_explanations_are_computed():
     grid = r.contact.solve().main.grid(r.model.nx, r.model.ny)
     bound = point_bound(r, grid, "B")
     assert f"{bound:.1f} °C" in why[("B", "T_max_C")]
-    assert bound >= r.series["T_max"][r.points["B"]] - 1e-9  # full sliding bounds the computed temperature
+    # full sliding turns all of the frictional power F w into heat; the layer turns at most that into heat
+    i = r.points["B"]
+    s = r.series
+    assert s["dissipated_power"][i] <= s["Fx"][i] * (s["vehicle_speed"][i] - s["wheel_speed"][i]) * (1 + 1e-9)

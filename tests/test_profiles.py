@@ -58,31 +58,19 @@ def test_envelope_takes_the_top_of_an_undercut():
     assert np.interp(-8.5e-3, yg, zg) == pytest.approx(5e-3 - 0.5 / 9 * 5e-3, abs=1e-9)
 
 
-def test_empty_file(tmp_path):
-    f = tmp_path / "empty.txt"
-    f.write_text("")
-    with pytest.raises(ProfileFormatError, match="empty.txt"):
-        read_profile(f, kind="rail")
-
-
-def test_malformed_line_names_file_and_line(tmp_path):
-    f = tmp_path / "bad.txt"
-    f.write_text("0 0\n1 0.1\n2 abc\n3 0.2\n")
-    with pytest.raises(ProfileFormatError, match=r"bad.txt:3"):
-        read_profile(f, kind="rail")
-
-
-def test_nan_value_is_rejected(tmp_path):
-    f = tmp_path / "nan.txt"
-    f.write_text("0 0\n1 nan\n2 0.2\n")
-    with pytest.raises(ProfileFormatError, match=r"nan.txt:2"):
-        read_profile(f, kind="rail")
-
-
-def test_non_monotone_profile(tmp_path):
-    f = tmp_path / "zigzag.txt"
-    f.write_text("0 0\n1 0.01\n2 0.02\n1.5 0.03\n3 0.04\n")
-    with pytest.raises(ProfileFormatError, match=r"zigzag.txt:4.*not monotone"):
+@pytest.mark.parametrize(
+    "name,text,needle",
+    [
+        ("empty.txt", "", "empty.txt"),
+        ("bad.txt", "0 0\n1 0.1\n2 abc\n3 0.2\n", r"bad.txt:3"),  # the malformed line is named
+        ("nan.txt", "0 0\n1 nan\n2 0.2\n", r"nan.txt:2"),
+        ("zigzag.txt", "0 0\n1 0.01\n2 0.02\n1.5 0.03\n3 0.04\n", r"zigzag.txt:4.*not monotone"),
+    ],
+)
+def test_malformed_tables_name_file_and_line(tmp_path, name, text, needle):
+    f = tmp_path / name
+    f.write_text(text)
+    with pytest.raises(ProfileFormatError, match=needle):
         read_profile(f, kind="rail")
 
 

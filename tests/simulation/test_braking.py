@@ -133,3 +133,14 @@ def test_dwell_at_two_percent_rises_only_with_memory():
     assert abs(a1 - a0) < 0.003
     b0, b1 = dwell(True)
     assert b1 > b0 + 0.01
+
+
+def test_readme_table1_is_the_run(paper_run):
+    # the README's Table 1 is produced by the code: it must equal a fresh run of the paper's case
+    from pathlib import Path
+
+    from wheelrail.simulation.braking import table_markdown
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    for line in table_markdown(paper_run.point_table()).splitlines():
+        assert line in readme, line

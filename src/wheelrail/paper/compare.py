@@ -35,8 +35,9 @@ def compare_rows(result) -> list[dict]:
 
 
 def full_sliding_temperature(grid, mu: float, state: RollingState, entry_temperature: float) -> float:
-    """Largest flash temperature if the whole patch slid with traction μ p: q = μ p |w| in every cell, the
-    heat model of docs/model.md §6 (an upper bound of what any traction with that μ can heat). [°C]"""
+    """Largest flash temperature of full sliding with the traction μ p: q = μ p |w| in every cell, the heat model
+    of docs/model.md §6. All of the frictional power μ N |w| becomes heat, distributed as the pressure (a scale of
+    what the power can heat, docs/model.md §6.3). [°C]"""
     q = np.abs(mu * state.sliding_speed) * grid.pressure_from_leading_edge
     T = flash_temperature(q, grid.dx, state.wheel_speed, state.vehicle_speed, entry_temperature)
     return float(np.max(T))

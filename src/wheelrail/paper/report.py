@@ -114,13 +114,14 @@ def explanations(r) -> dict:
     if bB is not None:
         out[("B", "T_max_C")] = (
             f"The paper's {PAPER_VALUES['B']['T_max_C']} °C at B cannot come out of the stated heat model on this "
-            f"patch: even full sliding with B's μ and creepage heats it to only {bB:.1f} °C (docs/model.md §6.3)."
+            f"patch: turning all of B's frictional power into heat (full sliding with B's μ and creepage) heats "
+            f"it to {bB:.1f} °C (docs/model.md §6.3)."
         )
     if bC is not None:
         out[("C", "T_max_C")] = (
             f"The paper gives {PAPER_VALUES['C']['T_max_C']} °C at C, lower than its own B "
-            f"({PAPER_VALUES['B']['T_max_C']} °C) at twice B's creepage; the full-sliding bound at C on this patch is "
-            f"{bC:.1f} °C. wheelrail reports what its heat model gives."
+            f"({PAPER_VALUES['B']['T_max_C']} °C) at twice B's creepage; full sliding with C's μ and creepage heats "
+            f"this patch to {bC:.1f} °C. wheelrail reports what its heat model gives."
         )
     out[("D", "T_max_C")] = (
         f"The KP patch on S1002/UIC60 is large ({c['area_m2'] * 1e6:.0f} mm², p_max {c['p_max_Pa'] / 1e6:.0f} MPa), "
