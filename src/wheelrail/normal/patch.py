@@ -71,6 +71,11 @@ class ContactGrid:
         return self.x_lead[:, None] - self.x
 
     @cached_property
+    def dx_contiguous(self) -> np.ndarray:
+        """``dx`` as a contiguous float array (kernel layout). [m]"""
+        return np.ascontiguousarray(self.dx, float)
+
+    @cached_property
     def pressure_from_leading_edge(self) -> np.ndarray:
         """The pressure with the cells of each strip ordered from the leading edge (kernel layout). [Pa]"""
         return np.ascontiguousarray(self.pressure[:, ::-1])

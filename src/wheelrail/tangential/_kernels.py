@@ -4,7 +4,8 @@ Arrays are laid out strip by strip, cells numbered from the **leading edge** (k 
 in one named record per kernel (:data:`EcfScalars`, :data:`FastsimScalars`); the law codes and coefficient slots
 come from :mod:`wheelrail.parameters.layout`, the plastic-branch codes and Newton tolerances from
 :mod:`wheelrail.tangential._codes`, the same names the numpy twins use. ``fastmath`` is restricted to flags that
-keep NaN and infinity semantics (no ``nnan``/``ninf``), because convergence tests decide on them.
+keep NaN and infinity semantics (no ``nnan``/``ninf``) in the cell loop, because its convergence test decides on
+them; the arithmetic it calls may use all flags (a NaN it produces still fails the loop's test).
 """
 
 from __future__ import annotations
@@ -19,7 +20,11 @@ import wheelrail.parameters.layout as lay
 import wheelrail.tangential._codes as _codes
 
 MPA = 1e6
+#: flags of the functions that decide and report convergence (the cell loop): NaN and infinity keep their meaning
 _FM = {"reassoc", "contract", "arcp", "nsz", "afn"}
+#: the pure arithmetic below them (the laws and the stress updates) may use every flag: a NaN they produce still
+#: reaches the cell loop's residual r(T), whose test then fails, so the cell is counted as not converged
+_FM_ARITH = True
 
 QUADRATIC = int(lay.LawKind.QUADRATIC)
 EXPONENTIAL = int(lay.LawKind.EXPONENTIAL)
@@ -43,26 +48,28 @@ SERIES_ATOL, SERIES_MAXIT = _codes.SERIES_ATOL, _codes.SERIES_MAXIT
 
 #: scalars of the ECF kernel: flexibility L [m/Pa], dissipation kq [-], flash-temperature constant K, entry
 #: temperature [°C], rolling speed V [m/s], law code, temperature dependence, plastic-branch code, own-cell
-#: weight, temperature tolerance [K], evaluation cap, thermal-lag length ℓ [m]
-EcfScalars = namedtuple("EcfScalars", "L kq K T_entry V law temp_dep branch own_weight tol maxit lag", module=__name__)
+#: weight, temperature tolerance [K], evaluation cap, thermal-lag length ℓ [m], strip width [m]
+EcfScalars = namedtuple(
+    "EcfScalars", "L kq K T_entry V law temp_dep branch own_weight tol maxit lag dy", module=__name__
+)
 #: scalars of the FASTSIM kernel: creepages ξ, η [-], spin φ [1/m], flexibilities L1–L3 [m/Pa], friction μ0 and
-#: falling-law A [-], B [s/m], rolling speed V [m/s], falling friction on/off
-FastsimScalars = namedtuple("FastsimScalars", "xi eta phi L1 L2 L3 mu0 A B V falling", module=__name__)
+#: falling-law A [-], B [s/m], rolling speed V [m/s], falling friction on/off, strip width [m]
+FastsimScalars = namedtuple("FastsimScalars", "xi eta phi L1 L2 L3 mu0 A B V falling dy", module=__name__)
 
 
-@njit(cache=True, fastmath=_FM, error_model="numpy", inline="always")
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
 def _quad(c, o, p, T):
     return c[o] + c[o + 1] * p + c[o + 2] * T + c[o + 3] * p * p + c[o + 4] * p * T + c[o + 5] * T * T
 
 
-@njit(cache=True, fastmath=_FM, error_model="numpy", inline="always")
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
 def _expo(c, o, p, T):
     return (c[o] + c[o + 1] * p + c[o + 2] * p * p) * math.exp(
         -(c[o + 3] + c[o + 4] * p + c[o + 5] * p * p) * (T - c[o + 6])
     )
 
 
-@njit(cache=True, fastmath=_FM, error_model="numpy")
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
 def law_eval(law, c, p_pa, T):
     """τc1, τc2 [Pa], Le, Lp [m/Pa] of the built-in 3BL laws (see wheelrail.parameters.laws)."""
     p = min(max(p_pa / MPA, c[P_LOW]), c[P_HIGH])
@@ -91,7 +98,7 @@ def law_eval(law, c, p_pa, T):
     return t1, t2, max(le * 1e-12, 0.0), max(lp * 1e-12, LP_FLOOR)
 
 
-@njit(cache=True, fastmath=_FM, error_model="numpy")
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
 def stress(u, L, t1, t2, le, lp, branch):
     """3BL stress of the deformation forms for a bristle displacement u ≥ 0 (elastic up to τc1, then Voce).
 
@@ -119,7 +126,7 @@ def stress(u, L, t1, t2, le, lp, branch):
     return t2 - dt * math.exp(z), False
 
 
-@njit(cache=True, fastmath=_FM, error_model="numpy")
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
 def stress_incremental(u, up_old, L, t1, t2, le, lp, guess):
     """Incremental 3BL law: elastic predictor τ = (u − u_p)/(L + Le), Voce yield stress
     τ_y(u_p) = τc2 − Δτ exp(−u_p/(Δτ Lp)) with the current parameters, u_p never decreasing.
@@ -145,7 +152,7 @@ def stress_incremental(u, up_old, L, t1, t2, le, lp, guess):
     return (u - x) / cl, False, x
 
 
-@njit(cache=True, fastmath=_FM, error_model="numpy")
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
 def _cell(Tv, T3, al, uk, pk, up_prev, guess, h, coef, s):
     """Stress, elastic flag, plastic displacement and heat flux of one cell at the surface temperature Tv."""
     Tl = al * T3 + (1.0 - al) * Tv if s.temp_dep else s.T_entry
@@ -169,7 +176,8 @@ def ecf_kernel(u, p, dx, coef, s):
 
     Parameters: u, p bristle displacement [m] (≥ 0) and pressure [Pa], shape (ny, nx); dx cell length per strip
     [m]; coef the law's coefficient vector; s an :data:`EcfScalars`. Returns (τ, T, u_p, q, elastic, evaluations,
-    number of cells whose fixed point did not reach ``s.tol`` [K] within ``s.maxit`` evaluations).
+    number of cells whose fixed point did not reach ``s.tol`` [K] within ``s.maxit`` evaluations, the force Σ τ ΔA
+    [N], the dissipated power Σ q ΔA [W]).
     """
     ny, nx = u.shape
     tau = np.zeros((ny, nx))
@@ -179,11 +187,14 @@ def ecf_kernel(u, p, dx, coef, s):
     elastic = np.ones((ny, nx), dtype=np.bool_)
     iters = np.zeros((ny, nx), dtype=np.int64)
     nonconv = 0
+    force = 0.0
+    power = 0.0
     w = np.empty(nx)
     for j in range(ny):
         h = dx[j]
         if h <= 0.0:
             continue
+        area = h * s.dy
         sq = math.sqrt(h)
         for d in range(1, nx):
             w[d] = sq * (math.sqrt(d + 0.5) - math.sqrt(d - 0.5))
@@ -274,7 +285,9 @@ def ecf_kernel(u, p, dx, coef, s):
             iters[j, k] = nev
             dup_prev = upk - up_prev
             up_prev = upk
-    return tau, T, up, q, elastic, iters, nonconv
+            force += tk * area
+            power += qk * area
+    return tau, T, up, q, elastic, iters, nonconv, force, power
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")
@@ -283,16 +296,22 @@ def fastsim_kernel(x, xlead, y, dx, p, s):
 
     x: cell centres (ny, nx) from the front; p: traction bound pressure; s a :data:`FastsimScalars`: friction μ0
     (constant) or μ(w) = μ0[(1 − A) e^(−B w) + A] with the local slip speed w (falling). Returns tractions px, py
-    [Pa] and the slip velocity components sx, sy [m/s].
+    [Pa], the slip velocity components sx, sy [m/s] and the integrals F_x, F_y [N], M_z [N m] and the frictional
+    power Σ (px sx + py sy) ΔA [W].
     """
     ny, nx = x.shape
     px = np.zeros((ny, nx))
     py = np.zeros((ny, nx))
     sx = np.zeros((ny, nx))
     sy = np.zeros((ny, nx))
+    fx = 0.0
+    fy = 0.0
+    mz = 0.0
+    power = 0.0
     L1, L2, L3 = s.L1, s.L2, s.L3
     for j in range(ny):
         h = dx[j]
+        area = h * s.dy
         tx = 0.0
         ty = 0.0
         xprev = xlead[j]
@@ -334,4 +353,8 @@ def fastsim_kernel(x, xlead, y, dx, p, s):
                 ty = ny_
             px[j, k] = tx
             py[j, k] = ty
-    return px, py, sx, sy
+            fx += tx * area
+            fy += ty * area
+            mz += (x[j, k] * ty - y[j] * tx) * area
+            power += (tx * sx[j, k] + ty * sy[j, k]) * area
+    return px, py, sx, sy, fx, fy, mz, power

@@ -32,6 +32,7 @@ from wheelrail.thermal.flash import HEAT_PARTITIONS, kernel_constant, kernel_wei
 
 __all__ = ["ECFOptions", "ecf", "steady_displacement", "PLASTIC_BRANCHES"]
 
+_BRANCH_CODE = {b.name.lower(): int(b) for b in PlasticBranch}
 PLASTIC_BRANCHES = {
     "incremental": "incremental plasticity with the plastic displacement as state (default; grid-convergent)",
     "series": "deformation (total-displacement) Voce form, wheel/rail in series, continuous at tau_c1",
@@ -177,7 +178,7 @@ def ecf(
     V = state.rolling_speed
     sign = 1.0 if w >= 0 else -1.0
     if displacement is None:
-        u = np.abs(steady_displacement(grid, state))
+        u = (abs(w) / V) * grid.distance_from_leading_edge  # the steady passage, Eq. 5.2
     else:
         u = np.abs(np.asarray(displacement, float))
         if u.shape != grid.shape:
@@ -200,27 +201,28 @@ def ecf(
             V=float(V),
             law=code,
             temp_dep=bool(opts.temperature_dependence),
-            branch=int(PlasticBranch[opts.plastic_branch.upper()]),
+            branch=_BRANCH_CODE[opts.plastic_branch],
             own_weight=float(opts.own_weight),
             tol=float(opts.tolerance),
             maxit=int(opts.max_iterations),
             lag=float(V * opts.thermal_lag_time),
+            dy=float(grid.dy),
         )
-        tau, T, up, q, el, its, nonconv = ecf_kernel(uf, pf, np.ascontiguousarray(grid.dx, float), coef, scalars)
+        tau, T, up, q, el, its, nonconv, force, power = ecf_kernel(uf, pf, grid.dx_contiguous, coef, scalars)
     else:
         tau, T, up, q, el, its, nonconv = _ecf_numpy(uf, pf, grid.dx, L, opts, K, T_entry, V, law)
+        force, power = float(np.sum(tau * grid.area)), float(np.sum(q * grid.area))
     back = (slice(None), slice(None, None, -1))
     tau, T, up, q, el, its = (a[back] for a in (tau, T, up, q, el, its))
-    force = sign * float(np.sum(tau * grid.area))
     return TangentialResult(
         model="ecf",
-        force_x=force,
+        force_x=sign * force,
         normal_load=grid.load,
-        tau_x=sign * tau,
+        tau_x=tau if sign > 0 else -tau,
         temperature=T,
         elastic=el,
         heat_flux=q,
-        dissipated_power=float(np.sum(q * grid.area)),
+        dissipated_power=power,
         iterations=its,
         n_unconverged=int(nonconv),
         extra={"plastic_displacement": up},

@@ -84,6 +84,10 @@ class FastsimOptions:
         return cls(**values)
 
 
+_DEFAULT_LAW = FrictionLaw()
+_DEFAULT_OPTIONS = FastsimOptions()
+
+
 def fastsim(
     grid,
     flexibilities,
@@ -130,8 +134,8 @@ def fastsim(
         raise InputError("fastsim needs a RollingState (vehicle and wheel speed)")
     if displacement is not None:
         raise InputError("FASTSIM is a steady model: it takes no transient bristle displacement")
-    law = parameters or FrictionLaw()
-    opts = options or FastsimOptions()
+    law = parameters or _DEFAULT_LAW
+    opts = options or _DEFAULT_OPTIONS
     cite("Kalker1982")
     if law.falling:
         cite("Polach2005")
@@ -153,34 +157,32 @@ def fastsim(
         float(law.B),
         float(state.rolling_speed),
         bool(law.falling),
+        float(grid.dy),
     )
     if opts.engine == "numba":
         from wheelrail.tangential._kernels import FastsimScalars, fastsim_kernel
 
-        px, py, sx, sy = fastsim_kernel(*args, FastsimScalars(*scal))
+        px, py, sx, sy, fx, fy, mz, power = fastsim_kernel(*args, FastsimScalars(*scal))
     else:
-        px, py, sx, sy = _fastsim_numpy(*args, *scal)
+        px, py, sx, sy, fx, fy, mz, power = _fastsim_numpy(*args, *scal)
     px, py, sx, sy = (a[rev] for a in (px, py, sx, sy))
-    area = grid.area
-    yy = grid.y[:, None]
-    slipping = (sx != 0) | (sy != 0)
     return TangentialResult(
         model="fastsim",
-        force_x=float(np.sum(px * area)),
-        force_y=float(np.sum(py * area)),
-        moment_z=float(np.sum((grid.x * py - yy * px) * area)),
+        force_x=fx,
+        force_y=fy,
+        moment_z=mz,
         normal_load=grid.load,
         tau_x=px,
         tau_y=py,
-        elastic=~slipping,
+        elastic=(sx == 0) & (sy == 0),
         heat_flux=px * sx + py * sy,
-        dissipated_power=float(np.sum((px * sx + py * sy) * area)),
+        dissipated_power=power,
         extra={"slip_x": sx, "slip_y": sy},
         grid=grid,
     )
 
 
-def _fastsim_numpy(x, xlead, y, dx, p, xi, eta, phi, L1, L2, L3, mu0, A, B, V, falling):
+def _fastsim_numpy(x, xlead, y, dx, p, xi, eta, phi, L1, L2, L3, mu0, A, B, V, falling, dy):
     """Pure-numpy reference of the FASTSIM kernel (vectorised over strips)."""
     ny, nx = x.shape
     px, py, sx, sy = (np.zeros((ny, nx)) for _ in range(4))
@@ -218,4 +220,9 @@ def _fastsim_numpy(x, xlead, y, dx, p, xi, eta, phi, L1, L2, L3, mu0, A, B, V, f
             ty = np.where(slip, ny_, ty)
         px[:, k] = tx
         py[:, k] = ty
-    return px, py, sx, sy
+    area = (dx * dy)[:, None]
+    fx = float(np.sum(px * area))
+    fy = float(np.sum(py * area))
+    mz = float(np.sum((x * py - y[:, None] * px) * area))
+    power = float(np.sum((px * sx + py * sy) * area))
+    return px, py, sx, sy, fx, fy, mz, power
