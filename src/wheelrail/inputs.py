@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from dataclasses import fields as dc_fields
+from typing import Any
 
 from wheelrail.constants import GRAVITY, axle_load_to_wheel_load
 from wheelrail.errors import InputError
@@ -194,7 +195,7 @@ def contact_from_fields(fields: dict) -> ContactSetup:
     return ContactSetup(**kw)
 
 
-def model_from_fields(fields: dict, params=None, options=None) -> ModelSetup:
+def model_from_fields(fields: dict, params: Any = None, options: Any = None) -> ModelSetup:
     """The :class:`ModelSetup` of the model fields (others are ignored).
 
     ``params`` and ``options`` may give values that have no field (FASTSIM's friction law, option objects);

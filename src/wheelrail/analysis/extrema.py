@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["local_extrema", "loading_points"]
 
 
-def local_extrema(y, min_prominence: float = 0.0):
+def local_extrema(y: ArrayLike, min_prominence: float = 0.0):
     """Indices of strict local maxima and minima of a sampled curve (plateaus count once, at their middle).
 
     Parameters
@@ -60,7 +61,7 @@ def local_extrema(y, min_prominence: float = 0.0):
     return maxima, minima
 
 
-def loading_points(creepage, mu, min_prominence: float = 5e-4) -> dict:
+def loading_points(creepage: ArrayLike, mu: ArrayLike, min_prominence: float = 5e-4) -> dict:
     """First peak A, the dip B after it and the second peak C of a loading (rising-creepage) curve.
 
     Parameters

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from wheelrail.analysis.extrema import loading_points
 
@@ -11,7 +12,7 @@ __all__ = ["find_points", "classify_segments", "POINT_NAMES"]
 POINT_NAMES = ("A", "B", "C", "D", "E")
 
 
-def find_points(creepage, mu, min_prominence: float = 5e-4) -> dict:
+def find_points(creepage: ArrayLike, mu: ArrayLike, min_prominence: float = 5e-4) -> dict:
     """Indices of A–E in a loading–unloading time series.
 
     Parameters
@@ -67,7 +68,7 @@ def find_points(creepage, mu, min_prominence: float = 5e-4) -> dict:
     return out
 
 
-def classify_segments(points: dict, time, mu) -> list[dict]:
+def classify_segments(points: dict, time: ArrayLike, mu: ArrayLike) -> list[dict]:
     """Stable/unstable segments between consecutive points (the paper's definition).
 
     The paper calls a phase *stable* when the adhesion rises along it and *unstable* when it falls: on loading

@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
 from wheelrail.errors import InputError
@@ -156,7 +158,11 @@ class NormalContact:
 
 
 def hertz_patch(
-    h: HertzSolution, elastic: CombinedElastic, contact_angle=0.0, rolling_radius=math.inf, origin=0.0
+    h: HertzSolution,
+    elastic: CombinedElastic,
+    contact_angle: float = 0.0,
+    rolling_radius: float = math.inf,
+    origin: float = 0.0,
 ) -> Patch:
     """The Hertz ellipse as a :class:`Patch`."""
     y = origin + np.linspace(-h.b, h.b, 2001)
@@ -219,7 +225,7 @@ def hertz_from_radii(
     )
 
 
-def profile_curvature(s, separation, window: float = 2e-3) -> float:
+def profile_curvature(s: ArrayLike, separation: ArrayLike, window: float = 2e-3) -> float:
     """Relative lateral curvature B = f''(0)/2 from a least-squares parabola f ≈ B s² over |s| ≤ window. [1/m]"""
     sel = np.abs(s) <= window
     ss, ff = s[sel], separation[sel]
@@ -241,7 +247,7 @@ def _check_load(load) -> float:
 
 
 def solve_normal(
-    geometry,
+    geometry: Any,
     load: float,
     method: str = "kp",
     wheel: Material = STEEL,
@@ -345,12 +351,12 @@ def _check_window(patches, s, geometry):
 
 def solve_contact(
     load: float,
-    wheel="S1002",
-    rail="UIC60",
+    wheel: Any = "S1002",
+    rail: Any = "UIC60",
     dy: float = 0.0,
     method: str = "kp",
     roll: float = 0.0,
-    track=None,
+    track: Any = None,
     wheel_material: Material = STEEL,
     rail_material: Material = STEEL,
     epsilon: float = EPSILON_KP,

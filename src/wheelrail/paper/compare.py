@@ -3,6 +3,11 @@ computed from the results."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from wheelrail.normal.patch import ContactGrid
+
 import math
 
 import numpy as np
@@ -14,7 +19,7 @@ from wheelrail.thermal.flash import flash_temperature
 __all__ = ["compare_rows", "full_sliding_temperature", "dwell_values", "loading_falls"]
 
 
-def compare_rows(result) -> list[dict]:
+def compare_rows(result: Any) -> list[dict]:
     """One row per number the paper reports: point, quantity, paper, wheelrail, difference."""
     table = {r["point"]: r for r in result.point_table()}
     rows = []
@@ -34,7 +39,7 @@ def compare_rows(result) -> list[dict]:
     return rows
 
 
-def full_sliding_temperature(grid, mu: float, state: RollingState, entry_temperature: float) -> float:
+def full_sliding_temperature(grid: ContactGrid, mu: float, state: RollingState, entry_temperature: float) -> float:
     """Largest flash temperature of full sliding with the traction μ p: q = μ p |w| in every cell, the heat model
     of docs/model.md §6. All of the frictional power μ N |w| becomes heat, distributed as the pressure (a scale of
     what the power can heat, docs/model.md §6.3). [°C]"""
@@ -43,7 +48,7 @@ def full_sliding_temperature(grid, mu: float, state: RollingState, entry_tempera
     return float(np.max(T))
 
 
-def point_bound(result, grid, name: str) -> float | None:
+def point_bound(result: Any, grid: ContactGrid, name: str) -> float | None:
     """The full-sliding temperature at a point's creepage, speed and μ on the run's patch. [°C]"""
     i = result.points.get(name)
     if i is None:
@@ -53,7 +58,7 @@ def point_bound(result, grid, name: str) -> float | None:
     return full_sliding_temperature(grid, float(s["mu"][i]), state, float(s["T_entry"][i]))
 
 
-def dwell_values(result) -> tuple[float, float, float]:
+def dwell_values(result: Any) -> tuple[float, float, float]:
     """(μ at the start of the dwell at the maximum creepage, μ at D, tread temperature at D [°C])."""
     xi, mu = result.series["creepage"], result.series["mu"]
     first = int(np.flatnonzero(xi >= xi.max() - 1e-12)[0])
@@ -61,14 +66,14 @@ def dwell_values(result) -> tuple[float, float, float]:
     return float(mu[first]), float(mu[d]), float(result.series["T_tread"][d])
 
 
-def loading_falls(result) -> bool:
+def loading_falls(result: Any) -> bool:
     """μ falls somewhere on the loading branch (up to D)."""
     mu = result.series["mu"]
     d = result.points["D"]
     return bool((mu[1 : d + 1] - mu[:d] < -1e-9).any())
 
 
-def transit_time(result) -> float:
+def transit_time(result: Any) -> float:
     """Time a surface point needs to cross the main patch at the initial speed. [s]"""
     length = result.meta["contact"]["length_m"]
     v = float(result.series["vehicle_speed"][0])

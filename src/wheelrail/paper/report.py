@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import json
 import time as _time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
 
 import wheelrail.paper.compare as compare
 from wheelrail._io import ensure_directory, write_atomic
@@ -20,7 +23,7 @@ __all__ = ["run_paper", "report_markdown"]
 FORMATS = ("png", "pdf")
 
 
-def run_paper(out, progress=None, cases=None) -> dict:
+def run_paper(out: str | Path, progress: Callable | None = None, cases: list[str] | None = None) -> dict:
     """Run the paper's cases and write figures, Table 1, ``report.md``, ``report.html`` and ``summary.json``.
 
     Parameters
@@ -104,7 +107,7 @@ def _fmt(v, q):
     return f"{v:.4f}" if q == "mu" else f"{v:.1f}" if q in ("T_max_C", "tau_max_MPa") else f"{v:.2f}"
 
 
-def explanations(r) -> dict:
+def explanations(r: Any) -> dict:
     """Why wheelrail's numbers differ from the paper's, for the Fig. 8 run ``r``; every number is computed."""
     grid = r.contact.solve().main.grid(r.model.nx, r.model.ny)
     c = r.meta["contact"]
@@ -138,7 +141,7 @@ def explanations(r) -> dict:
     return out
 
 
-def report_markdown(results, runtime) -> str:
+def report_markdown(results: Any, runtime: float) -> str:
     """The report (Markdown) of the runs ``results`` (case id → BrakingResult)."""
     L = ["# wheelrail: reproduction of the reference paper", ""]
     wet = ParameterSet("wet")

@@ -17,7 +17,7 @@ def new_figure(nrows: int = 1, ncols: int = 1, figsize=(7, 4.5), squeeze: bool =
     return fig, axes
 
 
-def save(fig, directory, stem: str, formats=("png",), dpi: int = 130) -> list[Path]:
+def save(fig, directory: str | Path, stem: str, formats: tuple[str, ...] = ("png",), dpi: int = 130) -> list[Path]:
     """Write ``stem.<format>`` for each format (e.g. png, pdf); returns the paths."""
     d = Path(directory)
     paths = []

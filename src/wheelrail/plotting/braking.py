@@ -3,6 +3,8 @@ vector formats)."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from wheelrail.plotting._figure import new_figure, save
@@ -13,7 +15,7 @@ __all__ = ["fig_speed", "fig_adhesion", "fig_maps", "fig_curves", "save"]
 _COLORS = {True: "tab:green", False: "tab:red"}
 
 
-def fig_speed(result, title="Fig. 7"):
+def fig_speed(result: Any, title="Fig. 7"):
     """(a) deceleration and (b) speed over time."""
     ds = result.dataset
     t = ds.time.values
@@ -41,7 +43,7 @@ def _segments(ax, result, xi, mu):
     ax.plot([], [], "-", color=_COLORS[False], label="unstable phase")
 
 
-def fig_adhesion(result, title="Fig. 8"):
+def fig_adhesion(result: Any, title="Fig. 8"):
     """(a) creepage and adhesion over time; (b) adhesion over creepage with A–E and the phases."""
     ds = result.dataset
     t, xi, mu = ds.time.values, ds.creepage.values, ds.mu.values
@@ -71,7 +73,7 @@ def fig_adhesion(result, title="Fig. 8"):
     return fig
 
 
-def fig_maps(result, variable="tau_map", title="Fig. 9"):
+def fig_maps(result: Any, variable="tau_map", title="Fig. 9"):
     """Maps of τ (``tau_map``, elastic cells marked) or T (``T_map``) at the points A–E."""
     ds = result.dataset
     if "point" not in ds.coords:
@@ -114,7 +116,7 @@ def fig_maps(result, variable="tau_map", title="Fig. 9"):
     return fig
 
 
-def fig_curves(results, labels, title):
+def fig_curves(results: Any, labels, title):
     """Adhesion characteristic curves of several runs on one axis (Figs. 11, 12)."""
     fig, ax = new_figure(figsize=(7, 4.5))
     for r, lab in zip(results, labels):

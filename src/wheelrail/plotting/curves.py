@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from wheelrail.plotting._figure import new_figure
@@ -9,7 +11,7 @@ from wheelrail.plotting._figure import new_figure
 __all__ = ["plot_creep_curve"]
 
 
-def plot_creep_curve(curves, path=None, title=None):
+def plot_creep_curve(curves, path: str | Path = None, title=None):
     """Plot one or several creep-curve Datasets (:func:`wheelrail.creep_curve`): μ on the left axis, T_max on
     the right axis where the model has a temperature.
 

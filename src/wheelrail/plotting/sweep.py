@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
 import numpy as np
 
 from wheelrail.errors import InputError
@@ -10,7 +13,9 @@ from wheelrail.plotting._figure import new_figure
 __all__ = ["plot_sweep"]
 
 
-def plot_sweep(ds, metric: str = "mu_max", x: str = "speed_kmh", y: str = "max_creepage_pct", path=None):
+def plot_sweep(
+    ds: Any, metric: str = "mu_max", x: str = "speed_kmh", y: str = "max_creepage_pct", path: str | Path = None
+):
     """A metric over two swept fields of :func:`wheelrail.studies.open_sweep`'s Dataset (a coloured grid where
     complete, else a scatter). Returns the Figure."""
     if metric not in ds or x not in ds.coords or y not in ds.coords:

@@ -10,7 +10,9 @@ from __future__ import annotations
 import json
 import math
 import time as _time
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -168,7 +170,7 @@ class BrakingResult:
             "T_max_C": _finite_or_none(np.max(s["T_max"])),
         }
 
-    def save(self, directory, stem: str = "braking") -> dict:
+    def save(self, directory: str | Path, stem: str = "braking") -> dict:
         """Write ``<stem>.nc`` (netCDF), ``<stem>_timeseries.csv``, ``<stem>_summary.json`` and ``<stem>_table1``
         (.csv, .md), each atomically (temporary name, then rename). Returns the paths."""
         d = ensure_directory(directory)
@@ -185,7 +187,7 @@ class BrakingResult:
         write_atomic(paths["summary"], json.dumps(self.summary(), indent=2))
         return paths
 
-    def save_figures(self, directory, formats=("png",)) -> dict:
+    def save_figures(self, directory: str | Path, formats: tuple[str, ...] = ("png",)) -> dict:
         """The standard figures of a run (the paper's Figs. 7–10), in the given formats. Returns the paths."""
         from wheelrail.plotting import braking as fig
 
@@ -233,7 +235,7 @@ def _write_table_csv(path, rows):
             )
 
 
-def table_markdown(rows) -> str:
+def table_markdown(rows: list[dict]) -> str:
     """Table 1 as Markdown."""
     out = [
         "| point | t [s] | ξ [%] | μ [-] | T_max [°C] | τ_max [MPa] | phase into it |",
@@ -277,7 +279,7 @@ class BrakingSimulation:
             if not isinstance(obj, typ):
                 raise InputError(f"BrakingSimulation needs a {typ.__name__}, got {type(obj).__name__}")
 
-    def run(self, progress=None) -> BrakingResult:
+    def run(self, progress: Callable | None = None) -> BrakingResult:
         """Run the time loop.
 
         Parameters
@@ -363,7 +365,7 @@ class _Recorder:
     def __init__(self, n):
         self.series = {k: np.zeros(n) for k in SERIES}
 
-    def record(self, i, state, results, T_entry, T_tread):
+    def record(self, i, state, results: Any, T_entry, T_tread):
         s = self.series
         load = sum(r.normal_load for r in results)
         force = sum(r.force_x for r in results)

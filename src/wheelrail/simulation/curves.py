@@ -9,8 +9,12 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
 from wheelrail.errors import InputError
@@ -45,17 +49,17 @@ def _creepages(creepages):
 
 
 def creep_curve(
-    model,
-    creepages,
+    model: Any,
+    creepages: ArrayLike,
     vehicle_speed: float,
-    contact=None,
+    contact: Any = None,
     *,
-    params=None,
-    options=None,
+    params: Any = None,
+    options: Any = None,
     nx: int = 100,
     ny: int = 25,
     entry_temperature: float = 25.0,
-    progress=None,
+    progress: Callable | None = None,
 ):
     """Steady creep curve of a tangential model.
 
@@ -154,7 +158,7 @@ def _none_if_nan(values):
     return [None if not math.isfinite(v) else v for v in np.asarray(values, float).tolist()]
 
 
-def curve_to_json(ds) -> dict:
+def curve_to_json(ds: Any) -> dict:
     """JSON-ready dict of a creep-curve Dataset: ``creepage_pct``, ``mu``, ``Fx_N``, ``Fy_N``, ``Mz_Nm``,
     ``T_max_C``, ``tau_max_MPa`` (``null`` where a model has no value), ``converged``, ``all_converged``."""
     conv = ds.converged.values.astype(bool)
@@ -176,7 +180,7 @@ def curve_to_json(ds) -> dict:
     }
 
 
-def curve_to_csv(ds, path) -> None:
+def curve_to_csv(ds: Any, path: str | Path) -> None:
     """Write a creep-curve Dataset as CSV (``name [unit]`` headers; creepage in %, τ in MPa)."""
     from wheelrail._io import write_csv
 

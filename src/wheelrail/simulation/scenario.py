@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
 from wheelrail._io import read_text
@@ -34,7 +35,7 @@ class Programme:
 
     duration: float
 
-    def creepage(self, t):
+    def creepage(self, t: ArrayLike):
         raise NotImplementedError
 
     def __call__(self, t):
@@ -72,7 +73,7 @@ class SineProgramme(Programme):
         check.positive("programme duration", self.duration, "s")
         check.choice("sine-programme form", self.form, ("sine", "cosine"))
 
-    def creepage(self, t):
+    def creepage(self, t: ArrayLike):
         t = np.clip(np.asarray(t, float), 0.0, self.duration)
         if self.form == "sine":
             return self.max_creepage * np.sin(math.pi * t / self.duration)
@@ -121,7 +122,7 @@ class RiseHoldFallProgramme(Programme):
             _check_max(self.limit, "creepage limit")
         check.choice("limit mode", self.limit_mode, ("cap", "scale"))
 
-    def creepage(self, t):
+    def creepage(self, t: ArrayLike):
         t = np.clip(np.asarray(t, float), 0.0, self.duration)
         up = np.clip(t / self.rise, 0, 1)
         down = np.clip((self.duration - t) / self.fall, 0, 1)
@@ -163,11 +164,11 @@ class TabulatedProgramme(Programme):
     def duration(self):
         return float(self.times[-1])
 
-    def creepage(self, t):
+    def creepage(self, t: ArrayLike):
         return np.interp(np.asarray(t, float), self.times, self.creepages)
 
     @classmethod
-    def from_csv(cls, path) -> TabulatedProgramme:
+    def from_csv(cls, path: str | Path) -> TabulatedProgramme:
         """Read a CSV with columns ``time [s]`` and ``creepage [%]`` (also ``t_s, creepage_pct``; a header
         ``creepage [-]`` reads fractions; two unnamed columns are s and %)."""
         path = Path(path)
@@ -190,7 +191,7 @@ class TabulatedProgramme(Programme):
                 raise InputError(f"{path}:{i}: expected 'time [s], creepage [%]', got {','.join(r)!r}") from None
         return cls(tuple(t), tuple(x))
 
-    def to_csv(self, path) -> None:
+    def to_csv(self, path: str | Path) -> None:
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["time [s]", "creepage [%]"])
@@ -216,7 +217,7 @@ class CallableProgramme(Programme):
     function: Callable[[float], float]
     duration: float = 10.0
 
-    def creepage(self, t):
+    def creepage(self, t: ArrayLike):
         t = np.asarray(t, float)
         out = np.vectorize(lambda s: float(self.function(s)))(t) if t.ndim else float(self.function(float(t)))
         out = np.asarray(out, float)
@@ -307,7 +308,7 @@ class BrakingScenario:
         n = int(round(self.duration / self.time_step))
         return np.linspace(0.0, n * self.time_step, n + 1)
 
-    def vehicle_speed(self, t):
+    def vehicle_speed(self, t: ArrayLike):
         """Vehicle speed v(t) = v0 − a t. [m/s]"""
         return self.initial_speed - self.deceleration * np.asarray(t, float)
 

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from wheelrail.errors import InputError, WheelRailError
 from wheelrail.inputs import setup_from_fields
@@ -69,7 +71,14 @@ def run_case(fields: dict, out: str) -> dict:
     return record
 
 
-def sweep(spec, out, workers: int = 2, scheduler: str | None = None, progress=None, retry_failed: bool = False):
+def sweep(
+    spec: Any,
+    out: str | Path,
+    workers: int = 2,
+    scheduler: str | None = None,
+    progress: Callable | None = None,
+    retry_failed: bool = False,
+):
     """Run (or resume) a sweep and return its results as an xarray Dataset with a ``case`` dimension.
 
     Parameters

@@ -103,7 +103,7 @@ class SweepSpec:
             raise InputError(f"{source}: field(s) {', '.join(sorted(both))} appear in both [vary] and [zip]")
 
     @classmethod
-    def load(cls, path) -> SweepSpec:
+    def load(cls, path: str | Path) -> SweepSpec:
         path = Path(path)
         text = read_text(path, "sweep spec")
         try:

@@ -72,7 +72,7 @@ def write_failed(out: Path, cid: str, record: dict) -> None:
     write_atomic(out / "cases" / f"{cid}.failed.json", json.dumps(record, indent=1, sort_keys=True))
 
 
-def sweep_status(out) -> dict:
+def sweep_status(out: str | Path) -> dict:
     """Counts and lists of done, failed and pending cases of a sweep directory."""
     out = Path(out)
     spec_file = out / "spec.json"
@@ -116,7 +116,7 @@ def write_index(out: Path) -> None:
     write_atomic(out / "index.csv", "\n".join(lines) + "\n")
 
 
-def open_sweep(out):
+def open_sweep(out: str | Path):
     """The finished cases of a sweep directory as an xarray Dataset (dimension ``case``)."""
     import numpy as np
     import xarray as xr

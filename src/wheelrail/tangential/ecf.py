@@ -17,6 +17,12 @@ References
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from wheelrail.kalker import Flexibilities
+    from wheelrail.normal.patch import ContactGrid
+
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -122,20 +128,20 @@ class ECFOptions:
         return out
 
 
-def steady_displacement(grid, state: RollingState) -> np.ndarray:
+def steady_displacement(grid: ContactGrid, state: RollingState) -> np.ndarray:
     """Bristle displacement of a steady passage, u = (w/V)(x_lead − x), grid order (docs/model.md §5.2). [m]"""
     return (state.sliding_speed / state.rolling_speed) * grid.distance_from_leading_edge
 
 
 def ecf(
-    grid,
-    flexibilities,
+    grid: ContactGrid,
+    flexibilities: Flexibilities,
     state: RollingState,
-    parameters,
+    parameters: Any,
     options: ECFOptions | None = None,
     *,
     entry_temperature: float = 25.0,
-    displacement=None,
+    displacement: np.ndarray | None = None,
 ) -> TangentialResult:
     """Evaluate the ECF model with flash temperature on one contact patch.
 

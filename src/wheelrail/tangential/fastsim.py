@@ -13,6 +13,12 @@ References
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from wheelrail.kalker import Flexibilities
+    from wheelrail.normal.patch import ContactGrid
+
 import math
 from dataclasses import dataclass
 
@@ -28,7 +34,7 @@ from wheelrail.tangential.state import RollingState
 __all__ = ["fastsim", "FastsimOptions", "FASTSIM_BOUNDS", "parabolic_bound"]
 
 
-def parabolic_bound(grid, ellipse=None):
+def parabolic_bound(grid: ContactGrid, ellipse: tuple[float, float] | None = None):
     """Kalker's parabolic traction bound p = 2N/(πab)(1 − x²/a² − y²/b²) for an ellipse, else per strip
     a parabola in x carrying the strip's load; exact cell averages along x. [Pa]"""
     xl = grid.half_length
@@ -89,14 +95,14 @@ _DEFAULT_OPTIONS = FastsimOptions()
 
 
 def fastsim(
-    grid,
-    flexibilities,
+    grid: ContactGrid,
+    flexibilities: Flexibilities,
     state: RollingState,
     parameters: FrictionLaw | None = None,
     options: FastsimOptions | None = None,
     *,
     entry_temperature: float | None = None,
-    displacement=None,
+    displacement: np.ndarray | None = None,
 ) -> TangentialResult:
     """Run FASTSIM on a strip grid.
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
 from wheelrail.errors import InputError
@@ -12,7 +13,7 @@ from wheelrail.errors import InputError
 __all__ = ["FrictionLaw", "falling_friction"]
 
 
-def falling_friction(slip_speed, mu0: float, A: float, B: float):
+def falling_friction(slip_speed: ArrayLike, mu0: float, A: float, B: float):
     """Friction coefficient falling with the slip speed: μ = μ0 [(1 − A) e^(−B w) + A] (Polach [1]_, Eq. 15).
 
     Parameters

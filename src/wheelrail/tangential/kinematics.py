@@ -3,6 +3,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from wheelrail.normal.patch import ContactGrid
+
 import math
 
 import numpy as np
@@ -10,7 +17,7 @@ import numpy as np
 __all__ = ["transient_displacement", "SlidingHistory"]
 
 
-def transient_displacement(distance, rolling_speed: float, step_ends, sliding_speeds):
+def transient_displacement(distance: ArrayLike, rolling_speed: float, step_ends: ArrayLike, sliding_speeds: ArrayLike):
     """Bristle displacement u(s, t_n) = ∫ w dt over the bristle's stay in the patch (reference paper Eqs. 9–11).
 
     Parameters
@@ -82,7 +89,7 @@ class SlidingHistory:
             return True
         return self._t[n - 1] - self._t[n - 2] >= transit_time
 
-    def displacement(self, grid, rolling_speed: float, upto: int | None = None):
+    def displacement(self, grid: ContactGrid, rolling_speed: float, upto: int | None = None):
         """Bristle displacements on ``grid`` (grid order) at step ``upto`` (default the last), or ``None`` for a
         steady passage (the models compute u = w s/V themselves). [m]"""
         dist = grid.distance_from_leading_edge

@@ -8,8 +8,16 @@ evaluates it; creep curves, the braking loop and the CLI all go through it.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from wheelrail.kalker import Flexibilities
+    from wheelrail.normal.patch import ContactGrid
+
 from dataclasses import dataclass, field
 from typing import Any
+
+import numpy as np
 
 from wheelrail.errors import InputError
 from wheelrail.parameters import ParameterSet
@@ -94,7 +102,13 @@ class Model:
         return bool(TANGENTIAL_MODELS[self.name].info["transient"])
 
     def evaluate(
-        self, grid, flexibilities, state: RollingState, *, entry_temperature: float = 25.0, displacement=None
+        self,
+        grid: ContactGrid,
+        flexibilities: Flexibilities,
+        state: RollingState,
+        *,
+        entry_temperature: float = 25.0,
+        displacement: np.ndarray | None = None,
     ) -> TangentialResult:
         """One evaluation on one patch."""
         fn = TANGENTIAL_MODELS[self.name].function
@@ -144,7 +158,7 @@ def _parameters(name: str, params):
     raise InputError("FASTSIM parameters: a FrictionLaw or a dict {mu0, A, B} (it has no named sets)")
 
 
-def resolve(name: str, params=None, options=None) -> Model:
+def resolve(name: str, params: Any = None, options: Any = None) -> Model:
     """A ready :class:`Model` from a registry name, a parameter choice and option overrides.
 
     Parameters

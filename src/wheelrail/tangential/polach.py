@@ -8,6 +8,14 @@ References
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from wheelrail.kalker import Flexibilities
+    from wheelrail.normal.patch import ContactGrid
+
 import math
 from dataclasses import dataclass
 
@@ -59,7 +67,7 @@ class PolachParameters:
 
 
 def polach_force_coefficient(
-    creepage,
+    creepage: ArrayLike,
     speed: float,
     load: float,
     a: float,
@@ -120,14 +128,14 @@ def polach_force_coefficient(
 
 
 def polach(
-    grid,
-    flexibilities,
+    grid: ContactGrid,
+    flexibilities: Flexibilities,
     state: RollingState,
     parameters: PolachParameters,
-    options=None,
+    options: Any = None,
     *,
     entry_temperature: float | None = None,
-    displacement=None,
+    displacement: np.ndarray | None = None,
 ) -> TangentialResult:
     """Polach's method on one patch, in the common signature of the tangential models.
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from wheelrail.errors import InputError
 from wheelrail.materials import STEEL, Material
@@ -59,7 +60,9 @@ def _speeds(wheel_speed, rail_speed):
     return vw, vr
 
 
-def heat_partition(wheel_speed, rail_speed, wheel: Material = STEEL, rail: Material = STEEL, mode: str = "speed"):
+def heat_partition(
+    wheel_speed: ArrayLike, rail_speed: ArrayLike, wheel: Material = STEEL, rail: Material = STEEL, mode: str = "speed"
+):
     """Fraction α of the frictional power that flows into the wheel.
 
     Parameters
@@ -97,7 +100,7 @@ def heat_partition(wheel_speed, rail_speed, wheel: Material = STEEL, rail: Mater
     return a[()] if np.ndim(a) == 0 else a
 
 
-def entry_temperature(wheel_temperature, rail_temperature, partition):
+def entry_temperature(wheel_temperature: ArrayLike, rail_temperature: ArrayLike, partition: ArrayLike):
     """Temperature at which both surfaces enter the contact when they arrive at different temperatures.
 
     The 1-D kernel assumes one surface temperature for wheel and rail (docs/model.md §6.2); when the wheel's tread
@@ -127,7 +130,7 @@ def entry_temperature(wheel_temperature, rail_temperature, partition):
 
 
 def kernel_constant(
-    wheel_speed, rail_speed, wheel: Material = STEEL, rail: Material = STEEL, mode: str = "speed"
+    wheel_speed: ArrayLike, rail_speed: ArrayLike, wheel: Material = STEEL, rail: Material = STEEL, mode: str = "speed"
 ) -> float:
     """K such that ΔT = K Σ_j q_j [√(s − s_{j−1}) − √(s − s_j)]. [K m^(3/2)/W]
 
@@ -182,11 +185,11 @@ def kernel_weights(n: int, dx: float, own_weight: float = 1.0) -> np.ndarray:
 
 
 def flash_temperature(
-    q,
-    dx,
-    wheel_speed,
-    rail_speed,
-    entry_temperature=0.0,
+    q: ArrayLike,
+    dx: ArrayLike,
+    wheel_speed: ArrayLike,
+    rail_speed: ArrayLike,
+    entry_temperature: float = 0.0,
     wheel: Material = STEEL,
     rail: Material = STEEL,
     own_weight: float = 1.0,
@@ -238,7 +241,12 @@ def flash_temperature(
 
 
 def constant_flux_temperature(
-    q: float, distance, wheel_speed: float, rail_speed: float, wheel: Material = STEEL, rail: Material = STEEL
+    q: float,
+    distance: ArrayLike,
+    wheel_speed: float,
+    rail_speed: float,
+    wheel: Material = STEEL,
+    rail: Material = STEEL,
 ):
     """Analytic ΔT = 2 q √s / (√π (β_w√v_w + β_r√v_0)) for a constant flux q [W/m²] over a distance s [m]. [K]"""
     return kernel_constant(wheel_speed, rail_speed, wheel, rail) * q * np.sqrt(np.asarray(distance, float))
