@@ -16,6 +16,7 @@ LAYERS = [
     {"normal"},
     {"tangential"},
     {"simulation"},
+    {"dynamics"},
     {"inputs", "calibration"},
     {"studies", "paper"},
     {"cli"},

@@ -19,6 +19,7 @@ def files(tmp_path_factory):
     (d / "zip.toml").write_text("[zip]\nspeed_kmh = [1.0, 2.0]\nparams = ['wet']\n")
     (d / "ok.toml").write_text("[base]\nduration_s = 1.0\ntime_step_s = 0.1\n[vary]\nspeed_kmh = [300]\n")
     (d / "notasweep").mkdir()
+    (d / "gap.toml").write_text('[[section]]\nstart_m = 0\nend_m = 300\nparams = "wet"\n[[section]]\nstart_m = 400\nparams = "dry"\n')
     return d
 
 
@@ -68,6 +69,12 @@ CATALOGUE = [
     (["curve", "--mu", "0.3"], "--model fastsim"),
     (["curve", "--model", "polach", "--max-iterations", "3"], "has no options"),
     (["braking", "--nx", "1"], "nx=1"),
+    (["stop", "--demand=-1"], "demanded deceleration"),
+    (["stop", "--axles", "0"], "axles_per_car"),
+    (["stop", "--inertia=-120"], "axle_inertia"),
+    (["stop", "--track", "{gap.toml}"], "gap between 300 m and 400 m"),
+    (["stop", "--controller", "wsp", "--target-creepage", "5"], "ideal controller only"),
+    (["stop", "--max-creepage", "5"], "unrecognized arguments"),
 ]
 
 

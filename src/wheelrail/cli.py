@@ -85,6 +85,17 @@ _FIELD_OF = {
     "ny": "ny",
     "thermal_memory": "thermal_memory",
     "max_iterations": "max_iterations",
+    "demand": "demand_mps2",
+    "controller": "controller",
+    "target_creepage": "target_creepage_pct",
+    "track": "track",
+    "axles": "axles",
+    "cars": "cars",
+    "inertia": "inertia_kgm2",
+    "gradient": "gradient_permille",
+    "ground_speed": "ground_speed",
+    "rail_heating": "rail_heating",
+    "creepage_step": "creepage_step",
 }
 
 
@@ -338,6 +349,60 @@ def _cmd_braking(args):
     return 0
 
 
+def _cmd_stop(args):
+    from wheelrail.dynamics import StopSimulation
+    from wheelrail.inputs import stop_from_fields
+
+    fields = _fields(args, "scenario", "contact", "model", "stop")
+    if args.no_thermal_memory:
+        fields["thermal_memory"] = False
+    if args.no_rail_heating:
+        fields["rail_heating"] = False
+    for path in (args.plot,):
+        if path:
+            _writable(path)
+    if args.out:
+        from wheelrail._io import ensure_directory
+
+        ensure_directory(args.out)
+    sim = StopSimulation(**stop_from_fields(fields))
+    bar = _progress("adhesion map")
+    for m in sim.maps(progress=bar):  # built once (or read from the cache), with its error measured
+        if not m.meta.get("cached"):
+            print(
+                f"wheelrail: adhesion map built in {m.meta['build_time_s']:.1f} s; largest interpolation error "
+                f"|Δμ| = {m.meta['max_error']:.4f} at {m.meta['check_points']} points off the nodes",
+                file=sys.stderr,
+            )
+    prog = None
+    if sys.stderr.isatty():
+
+        def prog(t, v):
+            sys.stderr.write(f"\rstop: t {t:6.1f} s  v {v * 3.6:6.1f} km/h")
+            sys.stderr.flush()
+
+    res = sim.run(progress=prog)
+    if prog is not None:
+        sys.stderr.write("\n")
+    s = res.summary()
+    if args.out:
+        res.save(args.out)
+    if args.plot:
+        from wheelrail.plotting.stopping import fig_stop
+
+        fig_stop(res).savefig(args.plot, dpi=120)
+    if args.json:
+        print(json.dumps(s, indent=2))
+    else:
+        locked = ", ".join(str(k + 1) for k in s["locked_axles"]) or "none"
+        print(
+            f"stop from {s['initial_speed_kmh']:.0f} km/h with {s['controller']}: {s['stopping_distance_m']:.0f} m in "
+            f"{s['stopping_time_s']:.1f} s, mean deceleration {s['mean_deceleration_mps2']:.3f} m/s², adhesion "
+            f"utilisation {s['adhesion_utilisation']:.2f}, locked axles: {locked} ({s['runtime_s']:.1f} s)"
+        )
+    return 0
+
+
 def _cmd_paper(args):
     from wheelrail._io import ensure_directory
     from wheelrail.paper import run_paper
@@ -511,6 +576,52 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_cmd_braking)
+
+    p = sub.add_parser("stop", help="closed-loop stop to standstill: wheelsets, brake, wheel-slide protection")
+    from wheelrail.inputs import CONTROLLERS
+
+    g = p.add_argument_group("the stop")
+    g.add_argument("--speed", type=_num("speed"), default=None, help="initial speed [km/h] (default 300)")
+    g.add_argument("--demand", type=_num("demand"), default=None, help="demanded deceleration [m/s^2] (default 1.0)")
+    g.add_argument("--controller", choices=list(CONTROLLERS), default=None, help="wheel-slide protection (default wsp)")
+    g.add_argument(
+        "--target-creepage", type=_num("target-creepage"), default=None, help="ideal controller's creepage [%%]"
+    )
+    g.add_argument("--ground-speed", action="store_true", default=None, help="the WSP uses the true vehicle speed")
+    g.add_argument(
+        "--track", default=None, help="TOML of rail conditions along the track ([[section]] start_m, end_m, params)"
+    )
+    g.add_argument(
+        "--temperature", type=_num("temperature"), default=None, help="ambient temperature [°C] (default 25)"
+    )
+    g.add_argument(
+        "--creepage-step", type=_num("creepage-step"), default=None, help="integrator accuracy (default 0.002)"
+    )
+    v = p.add_argument_group("the vehicle")
+    v.add_argument("--axles", type=_int("axles"), default=None, help="axles per car (default 4)")
+    v.add_argument("--cars", type=_int("cars"), default=None, help="cars in the train (default 1)")
+    v.add_argument("--load", default=None, help="wheel load: N, kN, t or t-axle (default 14t-axle)")
+    v.add_argument("--inertia", type=_num("inertia"), default=None, help="wheelset inertia [kg m^2] (default 120)")
+    v.add_argument("--gradient", type=_num("gradient"), default=None, help="gradient [permille], uphill positive")
+    c = p.add_argument_group("contact and model")
+    from wheelrail.normal import NORMAL_METHODS
+
+    c.add_argument("--method", choices=NORMAL_METHODS.names(), default=None, help="normal-contact method (default kp)")
+    c.add_argument("--wheel", default=None, help="wheel profile (default S1002)")
+    c.add_argument("--rail", default=None, help="rail profile (default UIC60)")
+    c.add_argument("--dy", type=_num("dy"), default=None, help="lateral shift [mm]")
+    _add_model_options(p)
+    p.add_argument("--no-thermal-memory", action="store_true", help="no slow tread temperature of the wheels")
+    p.add_argument("--no-rail-heating", action="store_true", help="the rail does not keep the heat of the axles ahead")
+    p.add_argument("--out", default=None, help="directory for stop.nc and stop_summary.json")
+    p.add_argument("--plot", default=None, help="write the figure of the stop (PNG/PDF)")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print the summary: stopping_distance_m, stopping_time_s, mean_deceleration_mps2, adhesion_utilisation, "
+        "locked_axles, slide_time_s, energy_balance_error, runtime_s, ...",
+    )
+    p.set_defaults(func=_cmd_stop)
 
     p = sub.add_parser("paper", help="run every case of the paper: figures, Table 1, report.md/html")
     p.add_argument("--out", default="results", help="output directory (default results)")

@@ -29,6 +29,7 @@ __all__ = [
     "contact_from_fields",
     "model_from_fields",
     "setup_from_fields",
+    "stop_from_fields",
 ]
 
 
@@ -78,6 +79,18 @@ FIELDS = {
     "ny": Field("model", int, "1", "strips"),
     "thermal_memory": Field("model", bool, "", "the wheel's slow tread temperature"),
     "max_iterations": Field("model", int, "1", "ECF temperature iteration cap per cell"),
+    # a closed-loop stop (with speed_kmh, ambient_C, the contact and the model fields)
+    "demand_mps2": Field("stop", float, "m/s^2", "demanded deceleration"),
+    "controller": Field("stop", str, "", "wheel-slide protection: none, wsp or ideal"),
+    "target_creepage_pct": Field("stop", float, "%", "creepage the ideal controller holds (default: the peak)"),
+    "track": Field("stop", str, "", "TOML file of rail conditions along the track"),
+    "axles": Field("stop", int, "1", "axles per car"),
+    "cars": Field("stop", int, "1", "cars in the train"),
+    "inertia_kgm2": Field("stop", float, "kg m^2", "rotational inertia of a wheelset"),
+    "gradient_permille": Field("stop", float, "permille", "track gradient (positive uphill)"),
+    "ground_speed": Field("stop", bool, "", "the WSP uses the true speed (a ground-speed sensor)"),
+    "rail_heating": Field("stop", bool, "", "the rail keeps the heat of the axles ahead"),
+    "creepage_step": Field("stop", float, "1", "largest creepage change per integration substep"),
 }
 
 
@@ -102,7 +115,7 @@ def _typed(name, value):
     return value
 
 
-def check_fields(fields: dict, groups=("scenario", "contact", "model")) -> dict:
+def check_fields(fields: dict, groups: tuple = ("scenario", "contact", "model")) -> dict:
     """Refuse unknown fields (listing the valid ones) and values of the wrong type; returns typed fields."""
     valid = [k for k, f in FIELDS.items() if f.group in groups]
     out = {}
@@ -114,7 +127,8 @@ def check_fields(fields: dict, groups=("scenario", "contact", "model")) -> dict:
 
 
 def _take(fields, group):
-    return {k: v for k, v in check_fields(fields).items() if FIELDS[k].group == group}
+    every = ("scenario", "contact", "model", "stop")
+    return {k: v for k, v in check_fields(fields, every).items() if FIELDS[k].group == group}
 
 
 def scenario_from_fields(fields: dict) -> BrakingScenario:
@@ -213,6 +227,74 @@ def model_from_fields(fields: dict, params: Any = None, options: Any = None) -> 
     return ModelSetup(params=params, options=opts or None, **kw)
 
 
+CONTROLLERS = {"none": "no wheel-slide protection", "wsp": "reference WSP (EN 15595 style)", "ideal": "ideal creepage"}
+
+
+def stop_from_fields(fields: dict) -> dict:
+    """The keyword arguments of :class:`wheelrail.dynamics.StopSimulation` from fields (user units): vehicle,
+    scenario, controller, contact, model, track, rail_heating, thermal_memory."""
+    from wheelrail.dynamics import (
+        BrakeDemand,
+        IdealCreepageController,
+        NoController,
+        StopScenario,
+        TrackConditions,
+        Vehicle,
+        WSPController,
+    )
+
+    f = check_fields(fields, ("scenario", "contact", "model", "stop"))
+    allowed_scenario = {"speed_kmh", "ambient_C", "name"}
+    stray = [k for k in f if FIELDS[k].group == "scenario" and k not in allowed_scenario]
+    if stray:
+        raise InputError(f"field(s) {', '.join(stray)} do not apply to a closed-loop stop")
+    contact = contact_from_fields(f)
+    model = model_from_fields(f)
+    vkw = {"axle_mass": 2 * contact.normal_load / GRAVITY}
+    if "axles" in f:
+        vkw["axles_per_car"] = f["axles"]
+    if "cars" in f:
+        vkw["cars"] = f["cars"]
+    if "inertia_kgm2" in f:
+        vkw["axle_inertia"] = f["inertia_kgm2"]
+    if "gradient_permille" in f:
+        vkw["gradient"] = f["gradient_permille"] / 1000.0
+    vehicle = Vehicle(**vkw)
+    skw = {}
+    if "speed_kmh" in f:
+        skw["initial_speed"] = f["speed_kmh"] / 3.6
+    if "ambient_C" in f:
+        skw["ambient_temperature"] = f["ambient_C"]
+    if "demand_mps2" in f:
+        skw["demand"] = BrakeDemand(f["demand_mps2"])
+    if "creepage_step" in f:
+        skw["max_creepage_step"] = f["creepage_step"]
+    scenario = StopScenario(**skw)
+    name = f.get("controller", "wsp")
+    if name not in CONTROLLERS:
+        raise InputError(f"unknown controller {name!r}; valid: {', '.join(CONTROLLERS)}")
+    if "target_creepage_pct" in f and name != "ideal":
+        raise InputError("a target creepage applies to the ideal controller only")
+    if name == "none":
+        controller = NoController()
+    elif name == "wsp":
+        controller = WSPController(ground_speed=f.get("ground_speed", False))
+    else:
+        target = f.get("target_creepage_pct")
+        controller = IdealCreepageController(None if target is None else target / 100)
+    track = TrackConditions.from_toml(f["track"]) if "track" in f else None
+    return {
+        "vehicle": vehicle,
+        "scenario": scenario,
+        "controller": controller,
+        "contact": contact,
+        "model": model,
+        "track": track,
+        "thermal_memory": f.get("thermal_memory", True),
+        "rail_heating": f.get("rail_heating", True),
+    }
+
+
 def setup_from_fields(fields: dict) -> tuple[BrakingScenario, ContactSetup, ModelSetup]:
     """(scenario, contact, model) of a complete field dict (user units)."""
     check_fields(fields)
@@ -221,7 +303,10 @@ def setup_from_fields(fields: dict) -> tuple[BrakingScenario, ContactSetup, Mode
 
 def field_defaults() -> dict:
     """The default of every field in user units, read from the set-up dataclasses (the one place)."""
+    from wheelrail.dynamics import StopScenario, Vehicle, WSPController
+
     sc, ct, md, pr, tr = BrakingScenario(), ContactSetup(), ModelSetup(), SineProgramme(), TrackGeometry()
+    veh, stop = Vehicle(), StopScenario()
     mdflt = {f.name: f.default for f in dc_fields(md)}
     return {
         "speed_kmh": sc.initial_speed * 3.6,
@@ -256,4 +341,15 @@ def field_defaults() -> dict:
         "ny": mdflt["ny"],
         "thermal_memory": mdflt["thermal_memory"],
         "max_iterations": None,
+        "demand_mps2": stop.demand.deceleration,
+        "controller": "wsp",
+        "target_creepage_pct": None,
+        "track": None,
+        "axles": veh.axles_per_car,
+        "cars": veh.cars,
+        "inertia_kgm2": veh.axle_inertia,
+        "gradient_permille": veh.gradient * 1000.0,
+        "ground_speed": WSPController().ground_speed,
+        "rail_heating": True,
+        "creepage_step": stop.max_creepage_step,
     }

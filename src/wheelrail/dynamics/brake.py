@@ -1,0 +1,133 @@
+"""The brake: a deceleration demand and the actuator that turns it into a brake torque at each axle
+(docs/closed-loop.md §2)."""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+from pathlib import Path
+
+import numpy as np
+
+from wheelrail import _validate as check
+from wheelrail._io import read_text
+from wheelrail.errors import InputError
+
+__all__ = ["BrakeDemand", "BrakeActuator", "Valve"]
+
+
+class Valve(IntEnum):
+    """States of a wheel-slide-protection valve: fill (apply), hold, dump (vent)."""
+
+    FILL = 0
+    HOLD = 1
+    DUMP = 2
+
+
+@dataclass(frozen=True)
+class BrakeDemand:
+    """The demanded deceleration over time: constant, a step from ``start`` on, or a table.
+
+    Parameters
+    ----------
+    deceleration : float
+        Demanded deceleration (emergency on a high-speed train: about 1.0–1.2 m/s²). [m/s²]
+    start : float
+        Time at which the demand is applied. [s]
+    times, decelerations : tuple of float, optional
+        A time profile (linear in between; held after the last sample) instead of the constant. [s], [m/s²]
+    """
+
+    deceleration: float = 1.0
+    start: float = 0.0
+    times: tuple | None = None
+    decelerations: tuple | None = None
+
+    def __post_init__(self):
+        check.in_range("demanded deceleration", self.deceleration, 0.0, 5.0, "m/s^2", low_open=True)
+        check.non_negative("start", self.start, "s")
+        if (self.times is None) != (self.decelerations is None):
+            raise InputError("a demand profile needs both times and decelerations")
+        if self.times is not None:
+            t, a = np.asarray(self.times, float), np.asarray(self.decelerations, float)
+            if t.size < 2 or t.shape != a.shape or not np.all(np.isfinite(t)) or not np.all(np.isfinite(a)):
+                raise InputError("a demand profile needs at least two finite (time, deceleration) samples")
+            if np.any(np.diff(t) <= 0) or np.any(a < 0) or np.any(a > 5):
+                raise InputError("demand profile: times must increase and decelerations lie in [0, 5] m/s^2")
+
+    def __call__(self, t: float) -> float:
+        """Demanded deceleration at time t. [m/s²]"""
+        if self.times is not None:
+            return float(np.interp(t, self.times, self.decelerations))
+        return self.deceleration if t >= self.start else 0.0
+
+    @classmethod
+    def from_csv(cls, path) -> BrakeDemand:
+        """Read ``time [s], deceleration [m/s^2]`` rows (a header line is allowed)."""
+        path = Path(path)
+        rows = [r for r in csv.reader(read_text(path, "demand file").splitlines()) if r and not r[0].startswith("#")]
+        if rows and not _number(rows[0][0]):
+            rows = rows[1:]
+        t, a = [], []
+        for i, r in enumerate(rows, 1):
+            try:
+                t.append(float(r[0]))
+                a.append(float(r[1]))
+            except (ValueError, IndexError):
+                raise InputError(f"{path}: row {i}: expected 'time [s], deceleration [m/s^2]'") from None
+        return cls(deceleration=max(a) if a else 1.0, times=tuple(t), decelerations=tuple(a))
+
+
+_HOLD, _DUMP = int(Valve.HOLD), int(Valve.DUMP)
+
+
+def _number(s):
+    try:
+        float(s)
+        return True
+    except ValueError:
+        return False
+
+
+@dataclass(frozen=True)
+class BrakeActuator:
+    """Brake cylinder dynamics between the demanded and the applied torque (assumptions, docs/closed-loop.md §2).
+
+    Parameters
+    ----------
+    dead_time : float
+        Delay of the demand reaching the cylinders (assumption 0.2 s). [s]
+    fill_time : float
+        First-order time constant of filling (assumption 1.0 s, an emergency application). [s]
+    release_time : float
+        Time constant of venting through a WSP dump valve (assumption 0.2 s). [s]
+    max_rate : float
+        Largest rise of the applied torque, as a fraction of the demanded torque per second (assumption 2 /s). [1/s]
+    """
+
+    dead_time: float = 0.2
+    fill_time: float = 1.0
+    release_time: float = 0.2
+    max_rate: float = 2.0
+
+    def __post_init__(self):
+        check.non_negative("dead_time", self.dead_time, "s")
+        check.positive("fill_time", self.fill_time, "s")
+        check.positive("release_time", self.release_time, "s")
+        check.positive("max_rate", self.max_rate, "1/s")
+
+    def step(self, applied, target, valve, dt: float, scale: float) -> np.ndarray:
+        """Applied torques after ``dt`` given the target torques and valve states (exact exponential update). [N m]
+
+        ``scale`` is the full demanded torque, for the rate limit. [N m]
+        """
+        applied = np.asarray(applied, float)
+        target = np.asarray(target, float)
+        valve = np.asarray(valve)
+        fill = applied + (target - applied) * (1.0 - math.exp(-dt / self.fill_time))
+        up = self.max_rate * scale * dt
+        fill = np.where(fill > applied + up, applied + up, fill)
+        dump = applied * math.exp(-dt / self.release_time)
+        return np.where(valve == _DUMP, dump, np.where(valve == _HOLD, applied, fill))

@@ -1,0 +1,88 @@
+"""Figures of closed-loop stops: speeds, creepages and valve states over time, and the (ξ, μ) trajectory of each
+axle over the adhesion curve with its stable and unstable phases."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from wheelrail.plotting._figure import new_figure
+
+__all__ = ["fig_stop", "fig_controllers"]
+
+
+def _curve(ax, amap, speed, temperature):
+    xs = amap.arrays[0]
+    mu, dmu, _ = amap.evaluate(xs, np.full(xs.shape, speed), np.full(xs.shape, temperature))
+    stable = dmu >= 0
+    for flag, colour, label in ((True, "tab:green", "stable (dμ/dξ > 0)"), (False, "tab:red", "unstable")):
+        m = np.where(stable == flag, mu, np.nan)
+        ax.plot(
+            xs * 100, m, "-", color=colour, lw=3, alpha=0.35, label=f"adhesion curve at {speed * 3.6:.0f} km/h, {label}"
+        )
+
+
+def fig_stop(result: Any, title: str = ""):
+    """Four panels: vehicle and wheel speeds, creepages, valve states over time; (ξ, μ) over the adhesion curve."""
+    fig, axes = new_figure(2, 2, figsize=(12, 7.5))
+    (a, b), (c, d) = axes
+    t = result.times
+    a.plot(t, result.vehicle_speed * 3.6, "k-", lw=2, label="vehicle")
+    for k in range(result.axles["wheel_speed"].shape[1]):
+        a.plot(t, result.axles["wheel_speed"][:, k] * 3.6, lw=0.8, label=f"wheel {k + 1}")
+        b.plot(t, result.axles["creepage"][:, k] * 100, lw=0.8, label=f"axle {k + 1}")
+        c.step(t, result.axles["valve"][:, k] + 0.06 * k, where="post", lw=0.8, label=f"axle {k + 1}")
+    a.set_xlabel("time t [s]")
+    a.set_ylabel("speed [km/h]")
+    a.legend(fontsize=7)
+    a.set_title("(a) vehicle and wheel speeds")
+    b.set_xlabel("time t [s]")
+    b.set_ylabel("creepage ξ [%]")
+    b.set_ylim(0, min(100, max(5, float(np.nanmax(result.axles["creepage"])) * 110)))
+    b.set_title("(b) creepage")
+    c.set_yticks([0, 1, 2], ["fill", "hold", "dump"])
+    c.set_xlabel("time t [s]")
+    c.set_title("(c) WSP valve states")
+    v_mid = float(np.median(result.vehicle_speed))
+    if result.maps:
+        _curve(d, result.maps[0], v_mid, float(np.median(result.axles["T_entry"][:, 0])))
+    for k in range(result.axles["mu"].shape[1]):
+        d.plot(result.axles["creepage"][:, k] * 100, result.axles["mu"][:, k], ".", ms=1.5, label=f"axle {k + 1}")
+    d.set_xlabel("creepage ξ [%]")
+    d.set_ylabel("adhesion coefficient μ [-]")
+    d.set_xlim(0, min(100, max(5, float(np.nanmax(result.axles["creepage"])) * 110)))
+    d.set_ylim(bottom=0)
+    d.legend(fontsize=6)
+    d.set_title("(d) operating points over the adhesion curve")
+    s = result.summary()
+    fig.suptitle(
+        title or f"{s['controller']}: stop from {s['initial_speed_kmh']:.0f} km/h in {s['stopping_distance_m']:.0f} m"
+    )
+    return fig
+
+
+def fig_controllers(results: dict, title: str = "controllers compared"):
+    """Speed over distance and (ξ, μ) of the first axle for several stops (``{label: StopResult}``)."""
+    fig, (a, b) = new_figure(1, 2, figsize=(12, 4.5))
+    amap = None
+    for label, r in results.items():
+        s = r.summary()
+        a.plot(r.position, r.vehicle_speed * 3.6, lw=1.6, label=f"{label}: {s['stopping_distance_m']:.0f} m")
+        b.plot(r.axles["creepage"][:, 0] * 100, r.axles["mu"][:, 0], ".", ms=1.5, label=label)
+        amap = amap or (r.maps[0] if r.maps else None)
+    if amap is not None:
+        first = next(iter(results.values()))
+        _curve(b, amap, float(np.median(first.vehicle_speed)), float(np.median(first.axles["T_entry"][:, 0])))
+    a.set_xlabel("distance [m]")
+    a.set_ylabel("vehicle speed [km/h]")
+    a.legend(fontsize=8)
+    a.set_title("(a) speed over distance")
+    b.set_xscale("symlog", linthresh=1.0)
+    b.set_xlabel("creepage of axle 1 ξ [%] (log above 1 %)")
+    b.set_ylabel("adhesion coefficient μ [-]")
+    b.set_ylim(bottom=0)
+    b.legend(fontsize=6)
+    b.set_title("(b) where each controller works on the adhesion curve")
+    fig.suptitle(title)
+    return fig

@@ -1,0 +1,56 @@
+import json
+
+import pytest
+
+from wheelrail.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.fixture(scope="module")
+def stops():
+    """The acceptance commands of the closed loop at 300 km/h on the wet rail (a shorter map axis for speed)."""
+    out = {}
+    import io
+    from contextlib import redirect_stdout
+
+    for c in ("wsp", "none", "ideal"):
+        buf = io.StringIO()
+        with redirect_stdout(buf):
+            code = main(["stop", "--speed", "300", "--params", "wet", "--axles", "4", "--demand", "1.0",
+                         "--controller", c, "--nx", "60", "--ny", "15", "--json"])  # fmt: skip
+        assert code == 0
+        out[c] = json.loads(buf.getvalue())
+    return out
+
+
+def test_acceptance(stops):
+    keys = {"stopping_distance_m", "stopping_time_s", "mean_deceleration_mps2", "adhesion_utilisation",
+            "locked_axles", "slide_time_s", "energy_balance_error", "runtime_s"}  # fmt: skip
+    for s in stops.values():
+        assert keys <= set(s)
+        assert len(s["slide_time_s"]) == 4
+    assert stops["wsp"]["locked_axles"] == []
+    assert len(stops["none"]["locked_axles"]) >= 1
+    assert stops["ideal"]["stopping_distance_m"] <= stops["wsp"]["stopping_distance_m"]
+    v0 = 300 / 3.6
+    for name, s in stops.items():
+        # each distance agrees with its mean deceleration v0/t: closely where the deceleration is nearly constant
+        # (the controlled stops), loosely for the sliding train, whose deceleration falls with the air drag
+        tol = 0.3 if name == "none" else 0.1
+        assert s["stopping_distance_m"] == pytest.approx(v0**2 / (2 * s["mean_deceleration_mps2"]), rel=tol)
+        assert s["stopping_distance_m"] == pytest.approx(v0**2 / (2 * s["equivalent_deceleration_mps2"]), rel=1e-9)
+
+
+def test_stop_writes_data_and_figure(capsys, tmp_path):
+    code, out, err = run(capsys, "stop", "--speed", "60", "--demand", "0.5", "--controller", "wsp", "--nx", "40",
+                         "--ny", "10", "--out", str(tmp_path), "--plot", str(tmp_path / "stop.png"))  # fmt: skip
+    assert code == 0, err
+    assert (tmp_path / "stop.nc").stat().st_size > 0 and (tmp_path / "stop.png").stat().st_size > 20_000
+    summary = json.loads((tmp_path / "stop_summary.json").read_text())
+    assert summary["controller"] == "WSPController"
+    assert "stop from 60 km/h" in out
