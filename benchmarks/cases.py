@@ -102,6 +102,49 @@ def braking_cli_ratio(repeat: int = 3):
     ]
 
 
+def stop_benchmark(quick=False):
+    """A full closed-loop stop from 300 km/h of a 4-axle car with a wet-ECF map (the map built once, then cached):
+    the one-off map build, and the stop's speed over real time (aim >= 20x on one core)."""
+    import os
+    import tempfile
+    import time
+
+    from wheelrail.dynamics import MapAxes, StopScenario, StopSimulation, WSPController, build_map
+    from wheelrail.simulation import ModelSetup
+
+    lines = []
+    with tempfile.TemporaryDirectory() as d:
+        old = os.environ.get("WHEELRAIL_CACHE")
+        os.environ["WHEELRAIL_CACHE"] = d
+        try:
+            model = ModelSetup("ecf", "wet", nx=60, ny=15) if quick else ModelSetup()
+            axes = MapAxes(speed=(1.0, 20.0, 50.0, 85.0), temperature=(25.0, 90.0)) if quick else MapAxes()
+            t0 = time.perf_counter()
+            amap = build_map(model, axes=axes)
+            t_map = time.perf_counter() - t0
+            speed = 100 / 3.6 if quick else 300 / 3.6
+            sim = StopSimulation(scenario=StopScenario(initial_speed=speed), controller=WSPController(),
+                                 model=model, map_axes=axes)  # fmt: skip
+            sim.run()  # warm (numba)
+            r = sim.run()
+            s = r.summary()
+            ratio = s["stopping_time_s"] / s["simulation_runtime_s"]
+            lines.append(
+                f"adhesion map ({amap.mu.size} nodes, {model.nx}x{model.ny}): built in {t_map:.1f} s, "
+                f"max |dmu| {amap.meta['max_error']:.4f}"
+            )
+            lines.append(
+                f"stop from {speed * 3.6:.0f} km/h, 4 axles, WSP: {s['stopping_time_s']:.0f} s simulated in "
+                f"{s['simulation_runtime_s']:.2f} s: {ratio:.0f}x real time (aim >= 20x)"
+            )
+        finally:
+            if old is None:
+                os.environ.pop("WHEELRAIL_CACHE", None)
+            else:
+                os.environ["WHEELRAIL_CACHE"] = old
+    return lines
+
+
 def paper_case():
     import tempfile
 

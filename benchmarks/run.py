@@ -42,6 +42,9 @@ def main(argv=None):
         cases.RESULTS[name] = t
     for line in cases.ratios():
         print(line)
+    if not args.only or "stop" in args.only:
+        for line in cases.stop_benchmark(quick=args.quick):
+            print(line)
     if not args.only or "cli" in args.only:
         for line in cases.braking_cli_ratio(1 if args.quick else 3):
             print(line)

@@ -19,7 +19,8 @@ def files(tmp_path_factory):
     (d / "zip.toml").write_text("[zip]\nspeed_kmh = [1.0, 2.0]\nparams = ['wet']\n")
     (d / "ok.toml").write_text("[base]\nduration_s = 1.0\ntime_step_s = 0.1\n[vary]\nspeed_kmh = [300]\n")
     (d / "notasweep").mkdir()
-    (d / "gap.toml").write_text('[[section]]\nstart_m = 0\nend_m = 300\nparams = "wet"\n[[section]]\nstart_m = 400\nparams = "dry"\n')
+    gap = '[[section]]\nstart_m = 0\nend_m = 300\nparams = "wet"\n[[section]]\nstart_m = 400\nparams = "dry"\n'
+    (d / "gap.toml").write_text(gap)
     return d
 
 

@@ -16,6 +16,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
         ("contact_kp.py", "kpec", "contact_kp.png"),
         ("creep_curves.py", "max mu", "creep_curves.png"),
         ("braking_fig8.py", "| E |", "fig08_adhesion.png"),
+        ("controllers.py", "reference WSP", "controllers.png"),
     ],
 )
 def test_example_runs(tmp_path, script, needle, image):

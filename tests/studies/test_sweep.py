@@ -219,3 +219,23 @@ def test_local_cluster_and_cli_status(tmp_path, capsys):
     st = json.loads(capsys.readouterr().out)
     assert st["done"] == 3 and st["pending"] == 0
     assert (tmp_path / "p.png").stat().st_size > 5000
+
+
+def test_a_sweep_of_closed_loop_stops(tmp_path, monkeypatch):
+    monkeypatch.setenv("WHEELRAIL_CACHE", str(tmp_path / "maps"))
+    spec = {
+        "kind": "stop",
+        "base": {"demand_mps2": 0.6, "nx": 30, "ny": 8, "model": "polach", "params": "dry"},
+        "vary": {"speed_kmh": [40.0, 60.0], "controller": ["wsp", "ideal"]},
+    }
+    ds = sweep(spec, tmp_path / "s", workers=0)
+    assert ds.sizes["case"] == 4 and set(ds.controller.values) == {"wsp", "ideal"}
+    d = ds.stopping_distance_m.values
+    assert np.all(np.isfinite(d)) and np.all(d > 0)
+    fast = ds.speed_kmh.values == 60.0
+    assert d[fast].min() > d[~fast].max()  # from a higher speed the stop is longer
+    assert sweep_status(tmp_path / "s")["done"] == 4
+    idx = (tmp_path / "s" / "index.csv").read_text().splitlines()[0]
+    assert "stopping_distance_m" in idx and "controller" in idx
+    with pytest.raises(InputError, match="unknown field 'programme'"):
+        SweepSpec({"kind": "stop", "vary": {"programme": ["sine"]}})

@@ -318,7 +318,8 @@ class StopSimulation:
             ):  # fmt: skip
                 rec[key].append(np.array(val, float))
             power_hist.append((t, out["P"].copy(), v))
-            heat_acc += out["P"] * dt
+            # a locked wheel heats one spot, not its running band: the tread memory (a rotating wheel) takes no heat
+            heat_acc += np.where(locked, 0.0, out["P"]) * dt
             t += dt
             x += dist
             v = v_new

@@ -44,9 +44,8 @@ def fig_stop(result: Any, title: str = ""):
     c.set_yticks([0, 1, 2], ["fill", "hold", "dump"])
     c.set_xlabel("time t [s]")
     c.set_title("(c) WSP valve states")
-    v_mid = float(np.median(result.vehicle_speed))
-    if result.maps:
-        _curve(d, result.maps[0], v_mid, float(np.median(result.axles["T_entry"][:, 0])))
+    if result.maps:  # the adhesion curve at the initial speed and entry temperature
+        _curve(d, result.maps[0], float(result.vehicle_speed[0]), float(result.axles["T_entry"][0, 0]))
     for k in range(result.axles["mu"].shape[1]):
         d.plot(result.axles["creepage"][:, k] * 100, result.axles["mu"][:, k], ".", ms=1.5, label=f"axle {k + 1}")
     d.set_xlabel("creepage ξ [%]")
@@ -71,9 +70,9 @@ def fig_controllers(results: dict, title: str = "controllers compared"):
         a.plot(r.position, r.vehicle_speed * 3.6, lw=1.6, label=f"{label}: {s['stopping_distance_m']:.0f} m")
         b.plot(r.axles["creepage"][:, 0] * 100, r.axles["mu"][:, 0], ".", ms=1.5, label=label)
         amap = amap or (r.maps[0] if r.maps else None)
-    if amap is not None:
+    if amap is not None:  # the adhesion curve at the initial speed, surfaces entering at ambient temperature
         first = next(iter(results.values()))
-        _curve(b, amap, float(np.median(first.vehicle_speed)), float(np.median(first.axles["T_entry"][:, 0])))
+        _curve(b, amap, float(first.vehicle_speed[0]), float(first.axles["T_entry"][0, 0]))
     a.set_xlabel("distance [m]")
     a.set_ylabel("vehicle speed [km/h]")
     a.legend(fontsize=8)

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from wheelrail.errors import InputError, WheelRailError
-from wheelrail.inputs import setup_from_fields
+from wheelrail.inputs import setup_from_fields, stop_from_fields
 from wheelrail.studies.spec import SweepSpec, case_id
 from wheelrail.studies.store import (
     case_state,
@@ -34,24 +34,32 @@ def _to_netcdf_local(ds, path):
         ds.to_netcdf(path, engine="scipy")
 
 
-def run_case(fields: dict, out: str) -> dict:
+def run_case(fields: dict, out: str, kind: str = "braking") -> dict:
     """Run one case and store it (executed on a worker). Never raises for a failing case: the error is recorded."""
-    from wheelrail.simulation.braking import BrakingSimulation
-
-    cid = case_id(fields)
+    cid = case_id(fields, kind)
     out = Path(out)
     t0 = time.perf_counter()
     try:
-        sc, ct, md = setup_from_fields({**fields, "name": cid})
-        res = BrakingSimulation(sc, ct, md).run()
+        if kind == "stop":
+            from wheelrail.dynamics import StopSimulation
+
+            f = {k: v for k, v in fields.items() if v is not None}
+            res = StopSimulation(**stop_from_fields(f)).run()
+        else:
+            from wheelrail.simulation.braking import BrakingSimulation
+
+            sc, ct, md = setup_from_fields({**fields, "name": cid})
+            res = BrakingSimulation(sc, ct, md).run()
         t_store = time.perf_counter()
         summ = res.summary()
-        summ.pop("runtime_s", None)
+        for k in ("runtime_s", "simulation_runtime_s", "maps"):
+            summ.pop(k, None)
         record = {
             "case": cid,
             "status": "done",
+            "kind": kind,
             "fields": fields,
-            "metrics": metrics(summ),
+            "metrics": metrics(summ, kind),
             "summary": summ,
             "meta": {"runtime_s": time.perf_counter() - t0},
         }
@@ -102,7 +110,8 @@ def sweep(
     out = Path(out)
     prepare(out, spec)
     cases = spec.cases()
-    done, failed, pending = case_state(out, cases)
+    kind = spec.kind
+    done, failed, pending = case_state(out, cases, kind)
     if retry_failed:
         pending += failed
         failed = []
@@ -130,7 +139,7 @@ def sweep(
     if pending and workers == 0 and scheduler is None:
         report()
         for f in pending:
-            rec = run_case(f, str(out))
+            rec = run_case(f, str(out), kind)
             n_done += rec["status"] == "done"
             n_failed += rec["status"] == "failed"
             report()
@@ -156,7 +165,7 @@ def sweep(
             dash = client.dashboard_link
             report(dash)
             futs = [
-                client.submit(run_case, f, str(out.resolve()), key=f"wheelrail-{case_id(f)}", pure=False)
+                client.submit(run_case, f, str(out.resolve()), kind, key=f"wheelrail-{case_id(f, kind)}", pure=False)
                 for f in pending
             ]
             for fut in as_completed(futs):
@@ -165,13 +174,13 @@ def sweep(
                 except Exception as exc:  # worker died, etc.: record and go on
                     f = pending[futs.index(fut)]
                     rec = {
-                        "case": case_id(f),
+                        "case": case_id(f, kind),
                         "status": "failed",
                         "fields": f,
                         "error": f"{type(exc).__name__}: {exc}",
                         "meta": {"runtime_s": None},
                     }
-                    write_failed(out, case_id(f), rec)
+                    write_failed(out, case_id(f, kind), rec)
                 n_done += rec["status"] == "done"
                 n_failed += rec["status"] == "failed"
                 report(dash)

@@ -26,7 +26,7 @@ from wheelrail._io import read_text
 from wheelrail.errors import InputError
 from wheelrail.inputs import FIELDS, check_fields, field_defaults
 
-__all__ = ["SweepSpec", "SWEEP_FIELDS", "case_id"]
+__all__ = ["SweepSpec", "SWEEP_FIELDS", "STOP_FIELDS", "KINDS", "case_id"]
 
 #: the fields a sweep may set (a subset of wheelrail.inputs.FIELDS); every case records all of them
 SWEEP_FIELDS = (
@@ -52,16 +52,63 @@ SWEEP_FIELDS = (
 )
 
 
-def _defaults() -> dict:
+#: the fields of a closed-loop stop a sweep may set (``kind = "stop"``)
+STOP_FIELDS = (
+    "speed_kmh",
+    "demand_mps2",
+    "controller",
+    "target_creepage_pct",
+    "ambient_C",
+    "axle_load_t",
+    "axles",
+    "cars",
+    "inertia_kgm2",
+    "gradient_permille",
+    "ground_speed",
+    "track",
+    "method",
+    "model",
+    "params",
+    "nx",
+    "ny",
+    "thermal_memory",
+    "rail_heating",
+    "creepage_step",
+)
+#: kind -> (its fields, its metrics)
+KINDS = {
+    "braking": (
+        SWEEP_FIELDS,
+        ("mu_max", "T_max_C", "converged_fraction")
+        + tuple(f"{q}_{p}" for p in "ABCDE" for q in ("mu", "creepage_pct", "T_max_C")),
+    ),
+    "stop": (
+        STOP_FIELDS,
+        (
+            "stopping_distance_m",
+            "stopping_time_s",
+            "mean_deceleration_mps2",
+            "adhesion_utilisation",
+            "n_locked_axles",
+            "energy_balance_error",
+        ),
+    ),
+}
+
+
+def _defaults(kind="braking") -> dict:
     d = field_defaults()
-    return {k: d[k] for k in SWEEP_FIELDS}
+    return {k: d[k] for k in KINDS[kind][0]}
 
 
-def _typed(name, value, where):
-    if name not in SWEEP_FIELDS:
-        raise InputError(f"{where}: unknown field {name!r}; valid: {', '.join(SWEEP_FIELDS)}")
+def _typed(name, value, where, kind="braking"):
+    valid = KINDS[kind][0]
+    if name not in valid:
+        raise InputError(f"{where}: unknown field {name!r}; valid: {', '.join(valid)}")
+    if value is None and field_defaults()[name] is None:
+        return None  # "not set": the set-up's own default (a spec read back from its directory)
     try:
-        return check_fields({name: value})[name]
+        return check_fields({name: value}, ("scenario", "contact", "model", "stop"))[name]
     except InputError as exc:
         raise InputError(f"{where}: {exc}") from None
 
@@ -71,30 +118,34 @@ class SweepSpec:
 
     def __init__(self, data: dict, source: str = "spec"):
         self.source = source
-        known = {"name", "base", "vary", "zip"}
+        known = {"name", "kind", "base", "vary", "zip"}
         extra = set(data) - known
         if extra:
             raise InputError(
                 f"{source}: unknown section(s) {', '.join(sorted(extra))}; valid: {', '.join(sorted(known))}"
             )
         self.name = str(data.get("name", "sweep"))
-        self.base = _defaults()
+        self.kind = data.get("kind", "braking")
+        if self.kind not in KINDS:
+            raise InputError(f"{source}: unknown kind {self.kind!r}; valid: {', '.join(KINDS)}")
+        kind = self.kind
+        self.base = _defaults(kind)
         for section in ("base", "vary", "zip"):
             if not isinstance(data.get(section, {}), dict):
                 raise InputError(f"{source}: [{section}] must be a table")
         for k, v in data.get("base", {}).items():
-            self.base[k] = _typed(k, v, f"{source} [base]")
+            self.base[k] = _typed(k, v, f"{source} [base]", kind)
         self.vary = {}
         for k, v in data.get("vary", {}).items():
             if not isinstance(v, list) or not v:
                 raise InputError(f"{source}: [vary] {k} must be a non-empty list")
-            self.vary[k] = [_typed(k, x, f"{source} [vary]") for x in v]
+            self.vary[k] = [_typed(k, x, f"{source} [vary]", kind) for x in v]
         self.zipped = {}
         lengths = set()
         for k, v in data.get("zip", {}).items():
             if not isinstance(v, list) or not v:
                 raise InputError(f"{source}: [zip] {k} must be a non-empty list")
-            self.zipped[k] = [_typed(k, x, f"{source} [zip]") for x in v]
+            self.zipped[k] = [_typed(k, x, f"{source} [zip]", kind) for x in v]
             lengths.add(len(v))
         if len(lengths) > 1:
             raise InputError(f"{source}: the [zip] lists must have equal lengths, got {sorted(lengths)}")
@@ -127,15 +178,27 @@ class SweepSpec:
         return out
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "base": self.base, "vary": self.vary, "zip": self.zipped}
+        out = {"name": self.name, "base": self.base, "vary": self.vary, "zip": self.zipped}
+        if self.kind != "braking":
+            out["kind"] = self.kind
+        return out
+
+    @property
+    def fields(self) -> tuple:
+        return KINDS[self.kind][0]
+
+    @property
+    def metrics(self) -> tuple:
+        return KINDS[self.kind][1]
 
 
-def case_id(fields: dict) -> str:
-    """Stable identifier of a case: a hash of its canonical field values."""
-    canon = json.dumps({k: fields[k] for k in sorted(fields)}, sort_keys=True, separators=(",", ":"))
+def case_id(fields: dict, kind: str = "braking") -> str:
+    """Stable identifier of a case: a hash of its canonical field values (and its kind, but for braking runs)."""
+    f = dict(fields) if kind == "braking" else {**fields, "__kind__": kind}
+    canon = json.dumps({k: f[k] for k in sorted(f)}, sort_keys=True, separators=(",", ":"))
     return hashlib.sha1(canon.encode()).hexdigest()[:12]
 
 
-def field_units() -> dict:
-    """Unit and description of every sweep field."""
-    return {k: (FIELDS[k].unit, FIELDS[k].description) for k in SWEEP_FIELDS}
+def field_units(kind: str = "braking") -> dict:
+    """Unit and description of every sweep field of a kind."""
+    return {k: (FIELDS[k].unit, FIELDS[k].description) for k in KINDS[kind][0]}

@@ -12,17 +12,19 @@ from pathlib import Path
 
 from wheelrail._io import ensure_directory, write_atomic
 from wheelrail.errors import InputError
-from wheelrail.studies.spec import SWEEP_FIELDS, SweepSpec, case_id, field_units
+from wheelrail.studies.spec import KINDS, SweepSpec, case_id, field_units
 
 __all__ = ["prepare", "case_state", "sweep_status", "write_index", "open_sweep", "METRICS", "metrics"]
 
-METRICS = ("mu_max", "T_max_C", "converged_fraction") + tuple(
-    f"{q}_{p}" for p in "ABCDE" for q in ("mu", "creepage_pct", "T_max_C")
-)
+METRICS = KINDS["braking"][1]
 
 
-def metrics(summary: dict) -> dict:
-    """The scalar metrics of a braking summary stored per case."""
+def metrics(summary: dict, kind: str = "braking") -> dict:
+    """The scalar metrics of a summary stored per case."""
+    if kind == "stop":
+        m = {k: summary[k] for k in KINDS["stop"][1] if k in summary}
+        m["n_locked_axles"] = len(summary["locked_axles"])
+        return m
     m = {k: summary[k] for k in ("mu_max", "T_max_C", "converged_fraction")}
     for p in "ABCDE":
         pt = summary["points"].get(p)
@@ -41,12 +43,12 @@ def prepare(out: Path, spec: SweepSpec) -> None:
     write_atomic(spec_file, text)
 
 
-def case_state(out: Path, cases: list[dict]):
+def case_state(out: Path, cases: list[dict], kind: str = "braking"):
     """(done, failed, pending) lists of case fields."""
     done, failed, pending = [], [], []
     d = out / "cases"
     for f in cases:
-        cid = case_id(f)
+        cid = case_id(f, kind)
         if (d / f"{cid}.json").exists():
             done.append(f)
         elif (d / f"{cid}.failed.json").exists():
@@ -79,12 +81,13 @@ def sweep_status(out: str | Path) -> dict:
     if not spec_file.exists():
         raise InputError(f"{out} is not a sweep directory (no spec.json)")
     data = json.loads(spec_file.read_text())
-    spec = SweepSpec({k: data[k] for k in ("name", "base", "vary", "zip") if k in data}, str(spec_file))
-    done, failed, pending = case_state(out, spec.cases())
+    spec = SweepSpec({k: data[k] for k in ("name", "kind", "base", "vary", "zip") if k in data}, str(spec_file))
+    done, failed, pending = case_state(out, spec.cases(), spec.kind)
     errors = {}
     for f in failed:
-        rec = json.loads((out / "cases" / f"{case_id(f)}.failed.json").read_text())
-        errors[case_id(f)] = rec.get("error", "")
+        cid = case_id(f, spec.kind)
+        rec = json.loads((out / "cases" / f"{cid}.failed.json").read_text())
+        errors[cid] = rec.get("error", "")
     return {
         "name": spec.name,
         "total": len(done) + len(failed) + len(pending),
@@ -104,13 +107,19 @@ def _records(out: Path) -> list[dict]:
     return sorted(recs, key=lambda r: r["case"])
 
 
+def _kind(out: Path) -> str:
+    spec_file = out / "spec.json"
+    return json.loads(spec_file.read_text()).get("kind", "braking") if spec_file.exists() else "braking"
+
+
 def write_index(out: Path) -> None:
     """``index.csv``: one row per finished case, the fields then the metrics (the names carry their units, as in
     the spec: ``speed_kmh``, ``T_max_C``)."""
-    cols = ["case", *SWEEP_FIELDS, *METRICS, "runtime_s"]
+    fields, mets = KINDS[_kind(out)]
+    cols = ["case", *fields, *mets, "runtime_s"]
     lines = [",".join(cols)]
     for r in _records(out):
-        vals = [r["case"]] + [r["fields"][k] for k in SWEEP_FIELDS] + [r["metrics"][m] for m in METRICS]
+        vals = [r["case"]] + [r["fields"][k] for k in fields] + [r["metrics"].get(m) for m in mets]
         vals.append(r["meta"]["runtime_s"])
         lines.append(",".join("" if v is None else str(v) for v in vals))
     write_atomic(out / "index.csv", "\n".join(lines) + "\n")
@@ -125,15 +134,16 @@ def open_sweep(out: str | Path):
     if not (out / "cases").is_dir():
         raise InputError(f"{out} is not a sweep directory")
     recs = _records(out)
+    kind = _kind(out)
     ds = xr.Dataset(coords={"case": [r["case"] for r in recs]})
-    for k, (unit, desc) in field_units().items():
+    for k, (unit, desc) in field_units(kind).items():
         vals = [r["fields"][k] for r in recs]
         is_num = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals) and vals
         arr = np.array(vals, dtype=None if is_num or all(isinstance(v, bool) for v in vals) else object)
         ds = ds.assign_coords({k: ("case", arr)})
         ds[k].attrs.update(units=unit, long_name=desc)
-    for m in METRICS:
-        vals = [np.nan if r["metrics"][m] is None else r["metrics"][m] for r in recs]
+    for m in KINDS[kind][1]:
+        vals = [np.nan if r["metrics"].get(m) is None else r["metrics"][m] for r in recs]
         ds[m] = ("case", np.array(vals, float))
     ds.attrs["status"] = json.dumps(sweep_status(out)) if (out / "spec.json").exists() else ""
     return ds
