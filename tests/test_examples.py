@@ -20,7 +20,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
     ],
 )
 def test_example_runs(tmp_path, script, needle, image):
-    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(EXAMPLES.parent / "src"))
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(EXAMPLES.parent / "src"), WHEELRAIL_CACHE=str(tmp_path))
     r = subprocess.run(
         [sys.executable, str(EXAMPLES / script), str(tmp_path)], capture_output=True, text=True, env=env, timeout=300
     )

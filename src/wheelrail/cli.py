@@ -86,6 +86,7 @@ _FIELD_OF = {
     "thermal_memory": "thermal_memory",
     "max_iterations": "max_iterations",
     "demand": "demand_mps2",
+    "demand_file": "demand_file",
     "controller": "controller",
     "target_creepage": "target_creepage_pct",
     "track": "track",
@@ -583,6 +584,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = p.add_argument_group("the stop")
     g.add_argument("--speed", type=_num("speed"), default=None, help="initial speed [km/h] (default 300)")
     g.add_argument("--demand", type=_num("demand"), default=None, help="demanded deceleration [m/s^2] (default 1.0)")
+    g.add_argument("--demand-file", default=None, help="the demand over time, CSV: time [s], deceleration [m/s^2]")
     g.add_argument("--controller", choices=list(CONTROLLERS), default=None, help="wheel-slide protection (default wsp)")
     g.add_argument(
         "--target-creepage", type=_num("target-creepage"), default=None, help="ideal controller's creepage [%%]"

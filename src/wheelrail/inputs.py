@@ -81,6 +81,7 @@ FIELDS = {
     "max_iterations": Field("model", int, "1", "ECF temperature iteration cap per cell"),
     # a closed-loop stop (with speed_kmh, ambient_C, the contact and the model fields)
     "demand_mps2": Field("stop", float, "m/s^2", "demanded deceleration"),
+    "demand_file": Field("stop", str, "", "CSV of the demand over time: time [s], deceleration [m/s^2]"),
     "controller": Field("stop", str, "", "wheel-slide protection: none, wsp or ideal"),
     "target_creepage_pct": Field("stop", float, "%", "creepage the ideal controller holds (default: the peak)"),
     "track": Field("stop", str, "", "TOML file of rail conditions along the track"),
@@ -265,8 +266,12 @@ def stop_from_fields(fields: dict) -> dict:
         skw["initial_speed"] = f["speed_kmh"] / 3.6
     if "ambient_C" in f:
         skw["ambient_temperature"] = f["ambient_C"]
+    if "demand_mps2" in f and "demand_file" in f:
+        raise InputError("give the demand either as a deceleration or as a file, not both")
     if "demand_mps2" in f:
         skw["demand"] = BrakeDemand(f["demand_mps2"])
+    if "demand_file" in f:
+        skw["demand"] = BrakeDemand.from_csv(f["demand_file"])
     if "creepage_step" in f:
         skw["max_creepage_step"] = f["creepage_step"]
     scenario = StopScenario(**skw)
@@ -342,6 +347,7 @@ def field_defaults() -> dict:
         "thermal_memory": mdflt["thermal_memory"],
         "max_iterations": None,
         "demand_mps2": stop.demand.deceleration,
+        "demand_file": None,
         "controller": "wsp",
         "target_creepage_pct": None,
         "track": None,

@@ -54,3 +54,15 @@ def test_stop_writes_data_and_figure(capsys, tmp_path):
     summary = json.loads((tmp_path / "stop_summary.json").read_text())
     assert summary["controller"] == "WSPController"
     assert "stop from 60 km/h" in out
+
+
+def test_a_demand_profile_from_a_file(capsys, tmp_path):
+    f = tmp_path / "demand.csv"
+    f.write_text("time [s],deceleration [m/s^2]\n0,0\n2,0.4\n100,0.4\n")
+    code, out, err = run(capsys, "stop", "--speed", "40", "--demand-file", str(f), "--controller", "none",
+                         "--model", "polach", "--params", "dry", "--json")  # fmt: skip
+    assert code == 0, err
+    s = json.loads(out)
+    assert s["locked_axles"] == []  # 0.4 m/s^2 on a dry rail is far below the adhesion
+    v0 = 40 / 3.6
+    assert v0 / s["stopping_time_s"] < 0.4  # the demand ramps up over 2 s (and after the dead time)
