@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
-from wheelrail.errors import InputError
+from wheelrail.errors import ConvergenceError, InputError
 from wheelrail.geometry import place_wheel_on_rail
 from wheelrail.materials import STEEL, CombinedElastic, Material, combined_elastic
 from wheelrail.normal.hertz import HertzSolution, curvatures_from_radii
@@ -46,6 +46,12 @@ NORMAL_METHODS.register(
     "kp",
     "Kik–Piotrowski virtual penetration with ε = 0.55 (the reference paper's method)",
     ("PiotrowskiKik2008",),
+)
+NORMAL_METHODS.register(
+    "exact",
+    "exact",
+    "Kalker's half-space theory on a grid (FFT-accelerated conjugate gradients, Polonsky & Keer 1999)",
+    ("Kalker1990", "PolonskyKeer1999"),
 )
 NORMAL_METHODS.register(
     "kpec",
@@ -257,6 +263,7 @@ def solve_normal(
     combine_distance: float = COMBINE_DISTANCE,
     separate_angle: float = SEPARATE_ANGLE,
     coupled: bool = True,
+    element_size: float = 2e-4,
 ) -> NormalContact:
     """Solve the normal contact of a placed wheel/rail pair for a given load.
 
@@ -266,7 +273,7 @@ def solve_normal(
         From :func:`wheelrail.geometry.place_wheel_on_rail`.
     load : float
         Normal force > 0. [N]
-    method : {"hertz", "kp", "kpec"}
+    method : {"hertz", "kp", "kpec", "exact"}
         See :func:`normal_methods`.
     wheel, rail : Material
     epsilon : float
@@ -276,6 +283,8 @@ def solve_normal(
     combine_distance, separate_angle, coupled :
         How separate regions of interpenetration become patches (KP/KPEC); see
         :func:`wheelrail.normal.kik_piotrowski.kp_for_approach`. [m], [rad], [-]
+    element_size : float
+        Side of the square elements of the exact solution (method "exact"). [m]
 
     Returns
     -------
@@ -306,6 +315,9 @@ def solve_normal(
             hertz=hz,
             geometry=geometry,
         )
+    if key == "exact":
+        check.in_range("element_size", element_size, 1e-5, 2e-3, "m")
+        return _solve_exact(geometry, float(load), el, hz, element_size, kw)
     eps_fn = kpec_epsilon(s, f, R, el.contact_modulus) if key == "kpec" else None
     delta, patches = kp_for_load(
         s,
@@ -335,6 +347,63 @@ def solve_normal(
         hertz=hz,
         geometry=geometry,
     )
+
+
+def _solve_exact(geometry, load, el, hz, element, kw) -> NormalContact:
+    """The exact solution on a window sized from the KP estimate, widened while the contact touches its border."""
+    from wheelrail.normal.exact import exact_patches, solve_exact
+
+    s, f, R = geometry.s, geometry.separation, geometry.rolling_radius
+    delta_kp, kp = kp_for_load(s, f, R, load, el.contact_modulus, slope=geometry.rail_slope,
+                               approach_guess=None if hz is None else 0.97 * hz.approach, **kw)  # fmt: skip
+    reach = 1.25 * delta_kp
+    for _ in range(4):
+        inside = s[f < reach]
+        y_lo = min(inside.min(), min(p.y_limits[0] for p in kp)) - 2 * element
+        y_hi = max(inside.max(), max(p.y_limits[1] for p in kp)) + 2 * element
+        if y_lo <= s[0] or y_hi >= s[-1]:
+            raise InputError(
+                "the exact contact reaches the end of the lateral window "
+                f"({s[0] * 1e3:.1f}..{s[-1] * 1e3:.1f} mm around the contact point): reduce the load"
+            )
+        x_half = math.sqrt(2 * R * reach) + 2 * element
+        ny = int(math.ceil((y_hi - y_lo) / element))
+        nx = 2 * int(math.ceil(x_half / element))
+        y = y_lo + element * (np.arange(ny) + 0.5)
+        x = element * (np.arange(nx) - (nx - 1) / 2)
+        gap = np.interp(y, s, f)[None, :] + x[:, None] ** 2 / (2 * R)
+        sol = solve_exact(gap, x, y, el.contact_modulus, load=load, initial=_kp_pressure(kp, x, y))
+        pm = sol.pressure
+        if not (pm[0].any() or pm[-1].any() or pm[:, 0].any() or pm[:, -1].any()):
+            break
+        reach *= 1.5
+    else:
+        raise ConvergenceError("the exact contact kept reaching the border of its window", [])
+    patches = exact_patches(sol, 0, **kw, rolling_radius=R)
+    return NormalContact(
+        method="exact",
+        load=float(sum(p.load for p in patches)),
+        approach=sol.approach,
+        patches=patches,
+        contact_angle=geometry.contact_angle,
+        rolling_radius=R,
+        elastic=el,
+        hertz=hz,
+        geometry=geometry,
+    )
+
+
+def _kp_pressure(patches, x, y):
+    """The KP pressure sampled at the element centres (the exact iteration's starting point). [Pa]"""
+    p = np.zeros((x.size, y.size))
+    for q in patches:
+        xl = np.interp(y, q.y, q.half_length, left=0.0, right=0.0)
+        xc = np.interp(y, q.y, q.x_centre)
+        amp = np.interp(y, q.y, q.p_strip, left=0.0, right=0.0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            r = np.where(xl > 0, 1 - ((x[:, None] - xc[None, :]) / np.where(xl > 0, xl, 1.0)[None, :]) ** 2, 0.0)
+        p += amp[None, :] * np.sqrt(np.clip(r, 0.0, None))
+    return p
 
 
 def _check_window(patches, s, geometry):

@@ -1,0 +1,298 @@
+"""Exact normal contact on a grid: Kalker's half-space theory solved with an FFT-accelerated conjugate-gradient
+active-set method (docs/model.md §2.9).
+
+The contact plane is covered by rectangular elements of uniform pressure. The normal displacement of the two
+half-spaces at element centres is the discrete convolution u = C * p with the influence coefficients of a uniform
+pressure on a rectangle (Love 1929; Johnson §3.9),
+
+  C(x, y) = 1/(π E*) [F(x + a, y + b) − F(x − a, y + b) − F(x + a, y − b) + F(x − a, y − b)],
+  F(X, Y) = X ln(Y + √(X² + Y²)) + Y ln(X + √(X² + Y²)),
+
+evaluated with FFTs on a zero-padded grid. With the undeformed gap h(x, y) = f(y) + x²/(2R) the contact problem is
+the complementarity h + u − δ ≥ 0, p ≥ 0, p (h + u − δ) = 0, solved for a given load (δ follows) or a given
+approach by the conjugate-gradient method of Polonsky & Keer (Wear 231 (1999) 206–219,
+doi:10.1016/S0043-1648(99)00113-1), which keeps the active set and the load constraint inside the iteration.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wheelrail.errors import ConvergenceError, InputError, NoContactError
+from wheelrail.normal.patch import ContactGrid, Patch
+
+__all__ = ["ExactPatch", "influence_kernel", "solve_exact", "ExactSolution"]
+
+
+def _F(X, Y):
+    r = np.sqrt(X * X + Y * Y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1 = np.where(X == 0, 0.0, X * np.log(Y + r))
+        t2 = np.where(Y == 0, 0.0, Y * np.log(X + r))
+    return t1 + t2
+
+
+def influence_kernel(nx: int, ny: int, dx: float, dy: float, contact_modulus: float) -> np.ndarray:
+    """Displacement at element centres (i dx, j dy), |i| < nx, |j| < ny, of a unit pressure on the element at the
+    origin, both bodies together; shape (2 nx − 1, 2 ny − 1) with the origin at [nx − 1, ny − 1]. [m/Pa]"""
+    x = (np.arange(-(nx - 1), nx) * dx)[:, None]
+    y = (np.arange(-(ny - 1), ny) * dy)[None, :]
+    a, b = 0.5 * dx, 0.5 * dy
+    val = _F(x + a, y + b) - _F(x - a, y + b) - _F(x + a, y - b) + _F(x - a, y - b)
+    return val / (math.pi * contact_modulus)
+
+
+class _Convolver:
+    """u = C * p on an (nx, ny) grid by FFT (linear convolution by zero padding to fast FFT lengths)."""
+
+    def __init__(self, nx, ny, dx, dy, contact_modulus):
+        from scipy import fft
+
+        self._fft = fft
+        self.shape = (nx, ny)
+        self.pad = (fft.next_fast_len(2 * nx - 1, real=True), fft.next_fast_len(2 * ny - 1, real=True))
+        k = influence_kernel(nx, ny, dx, dy, contact_modulus)
+        full = np.zeros(self.pad)
+        # circulant embedding: the kernel at lag (i, j) goes to index (i mod P, j mod Q)
+        ii = np.arange(-(nx - 1), nx) % self.pad[0]
+        jj = np.arange(-(ny - 1), ny) % self.pad[1]
+        full[np.ix_(ii, jj)] = k
+        # single precision in the transforms: the coefficients' own accuracy is far coarser than 1e-7
+        self.kf = fft.rfft2(full.astype(np.float32))
+        self.self_coefficient = float(k[nx - 1, ny - 1])
+
+    def __call__(self, p):
+        nx, ny = self.shape
+        f = self._fft
+        return f.irfft2(f.rfft2(p.astype(np.float32), self.pad) * self.kf, self.pad)[:nx, :ny].astype(float)
+
+
+@dataclass(frozen=True)
+class ExactSolution:
+    """Pressure on the element grid (shape (nx, ny): x along axis 0), the approach and the iteration record."""
+
+    x: np.ndarray
+    y: np.ndarray
+    pressure: np.ndarray
+    approach: float
+    load: float
+    iterations: int
+    residual: float
+
+
+def solve_exact(
+    gap,
+    x,
+    y,
+    contact_modulus: float,
+    load: float | None = None,
+    approach: float | None = None,
+    tolerance: float = 1e-6,
+    max_iterations: int = 2000,
+    initial=None,
+) -> ExactSolution:
+    """Solve the normal contact on a regular grid for a given load or a given approach.
+
+    Parameters
+    ----------
+    gap : ndarray, shape (nx, ny)
+        Undeformed gap h at the element centres. [m]
+    x, y : ndarray
+        Element centres along the two axes (uniform). [m]
+    contact_modulus : float
+        E* of the pair, 1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂. [Pa]
+    load : float, optional
+        Prescribed normal force. [N]
+    approach : float, optional
+        Prescribed approach δ (instead of the load). [m]
+    tolerance : float
+        Relative change of the pressure (Σ|Δp|/Σp) at which the iteration stops. [-]
+    max_iterations : int
+        [-]
+    initial : ndarray, optional
+        A starting pressure (e.g. the Kik–Piotrowski one), shape (nx, ny). [Pa]
+
+    Returns
+    -------
+    ExactSolution
+    """
+    if (load is None) == (approach is None):
+        raise InputError("give either the load or the approach of the exact normal contact")
+    h = np.asarray(gap, float)
+    nx, ny = h.shape
+    dx, dy = float(x[1] - x[0]), float(y[1] - y[0])
+    area = dx * dy
+    conv = _Convolver(nx, ny, dx, dy, contact_modulus)
+    hmin = float(h.min())
+    if initial is not None and load is not None and np.any(initial > 0):
+        p = np.maximum(np.asarray(initial, float), 0.0)
+        p *= load / (area * p.sum())
+    elif load is not None:
+        p = np.where(h <= hmin + 0.25 * (np.median(h) - hmin), 1.0, 0.0)
+        p *= load / (area * p.sum())
+    else:
+        if approach <= hmin:
+            raise NoContactError(f"no contact: approach {approach * 1e6:.3g} µm below the smallest gap")
+        p = np.where(h < approach, (approach - h) / conv.self_coefficient, 0.0) * 0.5
+    t = np.zeros_like(p)
+    g_old = 1.0
+    conj = False
+    res = math.inf
+    for it in range(1, max_iterations + 1):
+        u = conv(p)
+        g = u + h
+        active = p > 0
+        if not active.any():
+            raise ConvergenceError("exact contact: the active set emptied", [res])
+        if load is not None:
+            g = g - g[active].mean()
+        else:
+            g = g - approach
+        G = float(np.sum(g[active] ** 2))
+        t = np.where(active, g + (G / g_old if conj else 0.0) * t, 0.0)
+        g_old = G
+        r = conv(t)
+        if load is not None:
+            r = r - r[active].mean()
+        denom = float(np.sum(r[active] * t[active]))
+        tau = float(np.sum(g[active] * t[active])) / denom if denom != 0 else 0.0
+        p_old = p
+        p = np.where(active, p - tau * t, 0.0)
+        p = np.maximum(p, 0.0)
+        overlap = (p == 0) & (g < 0)
+        if overlap.any():
+            conj = False
+            p = np.where(overlap, p - tau * g, p)
+        else:
+            conj = True
+        if load is not None:
+            total = area * p.sum()
+            if total <= 0:
+                raise ConvergenceError("exact contact: the pressure vanished", [res])
+            p *= load / total
+        res = float(np.sum(np.abs(p - p_old)) / max(np.sum(p), 1e-300))
+        if res < tolerance:
+            break
+    else:
+        raise ConvergenceError(
+            f"exact normal contact did not converge in {max_iterations} iterations (residual {res:.2e})", [res]
+        )
+    u = conv(p)
+    act = p > 0
+    delta = float(np.mean(u[act] + h[act])) if load is not None else float(approach)
+    return ExactSolution(np.asarray(x, float), np.asarray(y, float), p, delta, float(area * p.sum()), it, res)
+
+
+@dataclass(frozen=True, eq=False)
+class ExactPatch(Patch):
+    """A patch of the exact solution: the rows (strips) of the element grid with contact, and their pressure.
+
+    ``pressure_map`` has shape (n_rows, n_x) on the element centres ``x_nodes`` (rolling direction) and ``y``
+    (lateral, the rows). The strip description of :class:`Patch` (half-lengths, centres) is the rows' contact
+    extent; the pressure is the grid's own, not semi-elliptic.
+    """
+
+    pressure_map: np.ndarray | None = None
+    x_nodes: np.ndarray | None = None
+
+    @property
+    def _cell(self) -> float:
+        return float((self.x_nodes[1] - self.x_nodes[0]) * self._dyf)
+
+    @property
+    def load(self) -> float:
+        """Σ p ΔA. [N]"""
+        return float(self.pressure_map.sum() * self._cell)
+
+    @property
+    def area(self) -> float:
+        """Elements in contact × element area. [m²]"""
+        return float(np.count_nonzero(self.pressure_map > 0) * self._cell)
+
+    @property
+    def p_max(self) -> float:
+        """[Pa]"""
+        return float(self.pressure_map.max())
+
+    def grid(self, nx: int = 100, ny: int = 25) -> ContactGrid:
+        """Strip-adapted grid (as :meth:`Patch.grid`) with the exact pressure interpolated bilinearly from the
+        element grid and scaled so that Σ p ΔA equals the patch load."""
+        if not (isinstance(nx, (int, np.integer)) and nx >= 2 and isinstance(ny, (int, np.integer)) and ny >= 1):
+            raise InputError(f"grid size nx={nx!r}, ny={ny!r}: need integers nx ≥ 2 and ny ≥ 1")
+        lo, hi = self.y_limits
+        dy = (hi - lo) / ny
+        yc = lo + dy * (np.arange(ny) + 0.5)
+        rows = np.flatnonzero(self.half_length > 0)
+        lead = np.interp(yc, self.y[rows], (self.x_centre + self.half_length)[rows])
+        trail = np.interp(yc, self.y[rows], (self.x_centre - self.half_length)[rows])
+        xl = 0.5 * (lead - trail)
+        xc = 0.5 * (lead + trail)
+        dxs = 2 * xl / nx
+        x = (xc - xl)[:, None] + dxs[:, None] * (np.arange(nx) + 0.5)[None, :]
+        # bilinear interpolation of the element pressures
+        j = np.clip(np.searchsorted(self.y, yc) - 1, 0, len(self.y) - 2)
+        w = np.clip((yc - self.y[j]) / (self.y[j + 1] - self.y[j]), 0.0, 1.0)
+        p = np.empty((ny, nx))
+        for s in range(ny):
+            a = np.interp(x[s], self.x_nodes, self.pressure_map[j[s]], left=0.0, right=0.0)
+            b = np.interp(x[s], self.x_nodes, self.pressure_map[j[s] + 1], left=0.0, right=0.0)
+            p[s] = (1 - w[s]) * a + w[s] * b
+        p = np.maximum(p, 0.0)
+        total = float(np.sum(p * (dxs * dy)[:, None]))
+        if total > 0:
+            p *= self.load / total
+        return ContactGrid(y=yc, dy=dy, x=x, dx=dxs, x_lead=xc + xl, half_length=xl, pressure=p, patch=self)
+
+
+def exact_patches(sol: ExactSolution, origin_index: int, **kw) -> list[ExactPatch]:
+    """Split the solution into patches: runs of rows with contact (separated by rows without). Largest load first."""
+    p = sol.pressure.T  # rows (y) first
+    dxe = float(sol.x[1] - sol.x[0])
+    inside = p > 0
+    has = inside.any(axis=1)
+    patches = []
+    j = 0
+    n = len(sol.y)
+    while j < n:
+        if not has[j]:
+            j += 1
+            continue
+        k = j
+        while k < n and has[k]:
+            k += 1
+        rows = slice(max(j - 1, 0), min(k + 1, n))  # one empty row on each side bounds the lateral extent
+        pm = p[rows]
+        ins = pm > 0
+        hl = np.zeros(pm.shape[0])
+        xc = np.zeros(pm.shape[0])
+        for r in range(pm.shape[0]):
+            idx = np.flatnonzero(ins[r])
+            if idx.size:
+                lead = sol.x[idx[-1]] + 0.5 * dxe
+                trail = sol.x[idx[0]] - 0.5 * dxe
+                hl[r] = 0.5 * (lead - trail)
+                xc[r] = 0.5 * (lead + trail)
+        yrows = sol.y[rows]
+        jmax = int(np.argmax(pm.max(axis=1)))
+        patches.append(
+            ExactPatch(
+                y=yrows,
+                half_length=hl,
+                x_centre=xc,
+                p_strip=pm.max(axis=1),
+                origin=float(yrows[jmax]),
+                approach=sol.approach,
+                method="exact",
+                pressure_map=pm,
+                x_nodes=sol.x,
+                extra={"regions": 1, "iterations": sol.iterations},
+                **kw,
+            )
+        )
+        j = k
+    if not patches:
+        raise NoContactError("no contact: the exact solution carries no pressure")
+    return sorted(patches, key=lambda q: -q.load)
