@@ -1,4 +1,5 @@
 import json
+import math
 
 import pytest
 
@@ -42,7 +43,8 @@ def test_kp_ten_kilonewton_json(capsys, tmp_path):
     assert code == 0
     s = json.loads(out)
     assert s["n_patches"] == 1
-    assert s["normal_load_N"] == pytest.approx(1e4, rel=1e-8)
+    assert s["vertical_load_N"] == pytest.approx(1e4, rel=1e-8)  # the load given is the vertical wheel load
+    assert s["normal_load_N"] == pytest.approx(1e4 / math.cos(s["contact_angle_rad"]), rel=1e-8)
     assert png.stat().st_size > 10_000
 
 

@@ -60,5 +60,5 @@ def test_fastsim_is_bounded_by_coulomb(load_kn, creepage, mu):
 @pytest.mark.parametrize("load_kn", [1.0, 200.0])
 def test_contact_solves_over_the_load_range(load_kn):
     nc = solve_contact(load_kn * 1e3)
-    assert nc.load == pytest.approx(load_kn * 1e3, rel=1e-8)
+    assert nc.summary()["vertical_load_N"] == pytest.approx(load_kn * 1e3, rel=1e-8)
     assert np.isfinite(nc.p_max) and nc.p_max > 0

@@ -69,6 +69,10 @@ _FIELD_OF = {
     "rail": "rail",
     "dy": "dy_mm",
     "roll": "roll_mrad",
+    "roll_axis": "roll_axis",
+    "yaw": "yaw_mrad",
+    "load_direction": "load_direction",
+    "element": "element_mm",
     "method": "method",
     "epsilon": "epsilon",
     "smooth": "smooth_m3",
@@ -125,7 +129,22 @@ def _add_profile_options(p):
     g.add_argument("--wheel", default=None, help="wheel profile: built-in name or file (default S1002)")
     g.add_argument("--rail", default=None, help="rail profile: built-in name or file (default UIC60, stored canted)")
     g.add_argument("--dy", type=_num("dy"), default=None, help="lateral wheelset shift [mm] (default 0)")
-    g.add_argument("--roll", type=_num("roll"), default=None, help="wheel roll relative to the rail [mrad] (default 0)")
+    g.add_argument(
+        "--roll", type=_num("roll"), default=None, help="wheelset roll relative to the rail [mrad] (default 0)"
+    )
+    g.add_argument(
+        "--roll-axis", choices=["wheelset", "datum"], default=None, help="roll about the wheelset centre (default)"
+    )
+    g.add_argument(
+        "--yaw", type=_num("yaw"), default=None, help="wheelset yaw [mrad] (neglected by the normal contact)"
+    )
+    g.add_argument(
+        "--load-direction",
+        choices=["vertical", "normal"],
+        default=None,
+        help="the load is the vertical wheel load (default) or normal to the contact plane",
+    )
+    g.add_argument("--element", type=_num("element"), default=None, help="element size of --method exact [mm] (0.2)")
     g.add_argument("--gauge", default=None, help=f"track gauge [mm] (default {_default('gauge_mm')})")
     g.add_argument("--gauge-height", default=None, help="gauge measuring depth below top of rail [mm] (default 14)")
     g.add_argument(
@@ -223,7 +242,10 @@ def _hertz_from_radii(args):
 
 
 def _print_contact(s):
-    print(f"normal contact ({s['method']}), wheel load {s['normal_load_N'] / 1e3:.3f} kN")
+    print(
+        f"normal contact ({s['method']}), normal load {s['normal_load_N'] / 1e3:.3f} kN "
+        f"(vertical {s['vertical_load_N'] / 1e3:.3f} kN)"
+    )
     print(f"  approach            {s['approach_m'] * 1e6:10.3f} µm")
     print(f"  contact area        {s['area_m2'] * 1e6:10.2f} mm²   ({s['n_patches']} patch(es))")
     print(f"  length L x width W  {s['length_m'] * 1e3:6.3f} x {s['width_m'] * 1e3:.3f} mm (main patch)")

@@ -178,6 +178,7 @@ def place_wheel_on_rail(
     spacing: float = 2e-5,
     window: float = 0.04,
     smooth: float | None = None,
+    roll_axis: str = "wheelset",
 ) -> ContactGeometry:
     """Place a wheel over its rail and find the contact point and the undeformed separation.
 
@@ -188,7 +189,7 @@ def place_wheel_on_rail(
     dy : float
         Lateral shift of the wheelset towards the field side of this (right) rail. [m]
     roll : float
-        Roll of the wheel relative to the rail, positive lifting the field side of the wheel. [rad]
+        Roll of the wheelset relative to the rail, positive lifting the field side of the wheel. [rad]
     track : TrackGeometry, optional
         Gauge, cant, flange-back distance, nominal radius.
     spacing : float
@@ -197,6 +198,9 @@ def place_wheel_on_rail(
         Half width of the contact-plane window around the contact point. [m]
     smooth : float, optional
         Smoothing of both surfaces (see :meth:`Profile.surface`). [m³]
+    roll_axis : {"wheelset", "datum"}
+        Roll about the wheelset centre, the nominal radius above the track centre (default, CONTACT's convention),
+        or about the wheel's tread datum (which differs by a lateral shift of about R0·θ).
 
     Returns
     -------
@@ -223,9 +227,16 @@ def place_wheel_on_rail(
     z_datum = float(np.interp(y_datum, wheel.y, wheel.z))
     yw = wheel.y - y_datum
     zw = wheel.z - z_datum
+    if roll_axis not in ("wheelset", "datum"):
+        raise InputError(f"unknown roll axis {roll_axis!r}; valid: wheelset, datum")
+    y_d = 0.5 * track.flange_back_distance + track.datum_offset + dy  # the tread datum in track y
+    shift = 0.0
     if roll:
         yw, zw = _rotate(yw, zw, -roll)
-    yw = yw + 0.5 * track.flange_back_distance + track.datum_offset + dy
+        if roll_axis == "wheelset":  # the datum turns with the wheelset about its centre (0, -R0), z down
+            th = -roll
+            shift = y_d * (math.cos(th) - 1.0) + track.nominal_radius * math.sin(th)
+    yw = yw + y_d + shift
     lo, hi = max(yr.min(), yw.min()), min(yr.max(), yw.max())
     if hi - lo < 10 * spacing:
         raise NoContactError(
@@ -257,7 +268,7 @@ def place_wheel_on_rail(
     gamma = -math.atan(slope)
     yc, zc = float(yg[ic]), float(zrg[ic])
     # rolling radius: nominal radius plus the wheel's z at the contact point (z down)
-    y_w_local = yc - (0.5 * track.flange_back_distance + track.datum_offset + dy) + y_datum
+    y_w_local = yc - (y_d + shift) + y_datum
     r_contact = track.nominal_radius + float(np.interp(y_w_local, wheel.y, wheel.z)) - z_datum
     # contact plane: rotate both surfaces about the contact point so that the tangent is horizontal
     sel = np.abs(yg - yc) <= window * 1.5 + 10 * spacing

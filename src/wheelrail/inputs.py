@@ -61,7 +61,11 @@ FIELDS = {
     "wheel": Field("contact", str, "", "wheel profile: built-in name or file"),
     "rail": Field("contact", str, "", "rail profile: built-in name or file"),
     "dy_mm": Field("contact", float, "mm", "lateral wheelset shift"),
-    "roll_mrad": Field("contact", float, "mrad", "wheel roll relative to the rail"),
+    "roll_mrad": Field("contact", float, "mrad", "wheelset roll relative to the rail"),
+    "roll_axis": Field("contact", str, "", "roll about the wheelset centre (wheelset) or the tread datum (datum)"),
+    "yaw_mrad": Field("contact", float, "mrad", "wheelset yaw angle (carried; the 2-D normal contact neglects it)"),
+    "load_direction": Field("contact", str, "", "the load is vertical (default) or normal to the contact plane"),
+    "element_mm": Field("contact", float, "mm", "element size of the exact normal contact"),
     "method": Field("contact", str, "", "normal-contact method"),
     "epsilon": Field("contact", float, "1", "KP virtual-penetration factor"),
     "smooth_m3": Field("contact", float, "m^3", "profile smoothing-spline parameter lambda"),
@@ -198,6 +202,13 @@ def contact_from_fields(fields: dict) -> ContactSetup:
         kw["dy"] = f["dy_mm"] * 1e-3
     if "roll_mrad" in f:
         kw["roll"] = f["roll_mrad"] * 1e-3
+    if "yaw_mrad" in f:
+        kw["yaw"] = f["yaw_mrad"] * 1e-3
+    if "element_mm" in f:
+        kw["element_size"] = f["element_mm"] * 1e-3
+    for key in ("roll_axis", "load_direction"):
+        if key in f:
+            kw[key] = f[key]
     if "smooth_m3" in f:
         kw["smooth"] = f["smooth_m3"]
     if "semi_axes_mm" in f:
@@ -330,6 +341,10 @@ def field_defaults() -> dict:
         "rail": ct.rail,
         "dy_mm": ct.dy * 1e3,
         "roll_mrad": ct.roll * 1e3,
+        "roll_axis": ct.roll_axis,
+        "yaw_mrad": ct.yaw * 1e3,
+        "load_direction": ct.load_direction,
+        "element_mm": ct.element_size * 1e3,
         "method": ct.method,
         "epsilon": ct.epsilon,
         "smooth_m3": None,

@@ -98,7 +98,7 @@ def test_exact_beside_kp_on_the_builtin_pair(geo):
 def test_tangential_models_run_on_the_exact_patch(geo):
     nc = solve_contact(68670.0, method="exact")
     g = nc.main.grid(60, 15)
-    assert g.load == pytest.approx(68670.0, rel=1e-9)  # the grid carries the patch's load
+    assert g.load == pytest.approx(nc.load, rel=1e-9)  # the grid carries the patch's load
     ds = creep_curve("ecf", [0.006, 0.04], 300 / 3.6, nc, params="wet", nx=60, ny=15)
     assert np.all(np.isfinite(ds.mu.values)) and bool(ds.converged.all())
     assert float(ds.tau_max[1]) > 0

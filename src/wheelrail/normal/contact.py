@@ -48,16 +48,17 @@ NORMAL_METHODS.register(
     ("PiotrowskiKik2008",),
 )
 NORMAL_METHODS.register(
-    "exact",
-    "exact",
-    "Kalker's half-space theory on a grid (FFT-accelerated conjugate gradients, Polonsky & Keer 1999)",
-    ("Kalker1990", "PolonskyKeer1999"),
-)
-NORMAL_METHODS.register(
     "kpec",
     "kpec",
     "Kik–Piotrowski with ellipse correction ε(y) (CONTACT's KPEC; gives Hertz on elliptic gaps)",
     ("PiotrowskiKik2008", "CONTACT"),
+)
+
+NORMAL_METHODS.register(
+    "exact",
+    "exact",
+    "Kalker's half-space theory on a grid (FFT-accelerated conjugate gradients, Polonsky & Keer 1999)",
+    ("Kalker1990", "PolonskyKeer1999"),
 )
 
 
@@ -126,6 +127,7 @@ class NormalContact:
         out = {
             "method": self.method,
             "normal_load_N": self.load,
+            "vertical_load_N": self.load * math.cos(self.contact_angle),
             "approach_m": self.approach,
             "area_m2": self.area,
             "length_m": m.length,
@@ -431,6 +433,8 @@ def solve_contact(
     epsilon: float = EPSILON_KP,
     spacing: float = 2e-5,
     smooth: float | None = None,
+    load_direction: str = "vertical",
+    roll_axis: str = "wheelset",
     **options,
 ) -> NormalContact:
     """Place a wheel on its rail and solve the normal contact (the common one-call case).
@@ -454,6 +458,11 @@ def solve_contact(
         Lateral grid spacing of the separation. [m]
     smooth : float, optional
         Profile smoothing λ. [m³]
+    load_direction : {"vertical", "normal"}
+        ``load`` is the vertical wheel load (default: what 14 t per axle means; CONTACT's FZ), so the normal force in
+        the contact plane is load / cos γ with the contact angle γ; or it is that normal force itself.
+    roll_axis : {"wheelset", "datum"}
+        See :func:`wheelrail.geometry.place_wheel_on_rail`.
     **options
         Further keywords of :func:`solve_normal` (``combine_distance``, ``coupled``, …).
 
@@ -468,8 +477,12 @@ def solve_contact(
     (1, 554)
     """
     load = _check_load(load)
-    geo = place_wheel_on_rail(wheel, rail, dy=dy, roll=roll, track=track, spacing=spacing, smooth=smooth)
-    return solve_normal(geo, load, method, wheel_material, rail_material, epsilon, **options)
+    check.choice("load direction", load_direction, ("vertical", "normal"))
+    geo = place_wheel_on_rail(
+        wheel, rail, dy=dy, roll=roll, track=track, spacing=spacing, smooth=smooth, roll_axis=roll_axis
+    )
+    normal = load / math.cos(geo.contact_angle) if load_direction == "vertical" else load
+    return solve_normal(geo, normal, method, wheel_material, rail_material, epsilon, **options)
 
 
 def ellipse_contact(a: float, b: float, load: float, wheel: Material = STEEL, rail: Material = STEEL) -> NormalContact:

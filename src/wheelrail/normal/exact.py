@@ -141,7 +141,9 @@ def solve_exact(
     g_old = 1.0
     conj = False
     res = math.inf
-    for it in range(1, max_iterations + 1):
+    it = 0
+    while it < max_iterations:
+        it += 1
         u = conv(p)
         g = u + h
         active = p > 0
@@ -176,7 +178,7 @@ def solve_exact(
         res = float(np.sum(np.abs(p - p_old)) / max(np.sum(p), 1e-300))
         if res < tolerance:
             break
-    else:
+    if res >= tolerance:
         raise ConvergenceError(
             f"exact normal contact did not converge in {max_iterations} iterations (residual {res:.2e})", [res]
         )

@@ -270,7 +270,7 @@ def kp_for_load(
     method="kp",
     epsilon_of_approach=None,
     rtol: float = 1e-9,
-    max_iter: int = 60,
+    max_iter: int = 120,
     min_strips: int = 3,
     coupled: bool = True,
     combine_distance: float = COMBINE_DISTANCE,
@@ -322,7 +322,8 @@ def kp_for_load(
     Notes
     -----
     N(δ) grows about as δ^(3/2); the root is found by the secant method on (ln δ, ln N), safeguarded by
-    bisection inside a bracket.
+    bisection inside a bracket. Where N(δ) jumps (a region appears or merges: KPEC's correction changes there) and
+    the load lies inside the jump, the bracket closes on it and the error names both sides.
     """
     if not (isinstance(load, (int, float)) and math.isfinite(load) and load > 0):
         raise InputError(f"normal load {load!r} N is not allowed: must be a finite positive force")
@@ -347,7 +348,9 @@ def kp_for_load(
         raise NoContactError(
             f"no contact patch forms for any approach up to {d * 1e3:.3g} mm: check the profiles and the grid window"
         )
-    lo = hi = None  # bracket in ln δ
+    name = method.upper()
+    lo = hi = None  # bracket in ln δ, with the loads at its ends
+    n_lo = n_hi = None
     x, y = math.log(d), math.log(n / load)
     hist = [abs(n / load - 1)]
     xp = yp = None
@@ -355,9 +358,22 @@ def kp_for_load(
         if abs(n / load - 1) <= rtol:
             return math.exp(x), _patches(core, h, rolling_radius, method, patch_kw)
         if y < 0:
-            lo = x if lo is None or x > lo else lo
-        else:
-            hi = x if hi is None or x < hi else hi
+            if lo is None or x > lo:
+                lo, n_lo = x, n
+        elif hi is None or x < hi:
+            hi, n_hi = x, n
+        if lo is not None and hi is not None and hi - lo < 1e-9:
+            # N(δ) steps here; a step at the grid's resolution (< 0.1 % of the load) is accepted at its closer side
+            best = min((abs(n_lo / load - 1), lo), (abs(n_hi / load - 1), hi))
+            if best[0] < 1e-3:
+                n, core = n_of(math.exp(best[1]))
+                return math.exp(best[1]), _patches(core, h, rolling_radius, method, patch_kw)
+            raise ConvergenceError(
+                f"{name}: the load {load / 1e3:.4g} kN falls in a jump of N(δ): δ = {math.exp(lo) * 1e6:.6g} µm "
+                f"carries {n_lo / 1e3:.4g} kN, δ = {math.exp(hi) * 1e6:.6g} µm carries {n_hi / 1e3:.4g} kN "
+                "(a region appears or merges there); choose a load outside the jump",
+                hist,
+            )
         if xp is None or yp == y:
             xn = x - y / 1.5
         else:
@@ -374,5 +390,6 @@ def kp_for_load(
         y = math.log(n / load)
         hist.append(abs(n / load - 1))
     raise ConvergenceError(
-        f"KP load iteration did not converge: |N/N_target − 1| = {hist[-1]:.2e} after {max_iter} evaluations", hist
+        f"{name} load iteration did not converge: |N/N_target − 1| = {hist[-1]:.2e} after {max_iter} evaluations",
+        hist,
     )

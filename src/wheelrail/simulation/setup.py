@@ -47,6 +47,16 @@ class ContactSetup:
         Profile smoothing λ. [m³]
     semi_axes : (float, float), optional
         An explicit Hertz ellipse (a, b) instead of profiles. [m]
+    load_direction : {"vertical", "normal"}
+        ``normal_load`` is the vertical wheel load (default; the normal force is N / cos γ) or the force normal to
+        the contact plane.
+    roll_axis : {"wheelset", "datum"}
+        Roll about the wheelset centre (default, CONTACT's) or about the tread datum.
+    yaw : float
+        Wheelset yaw angle. wheelrail's normal contact works on the 2-D profile section and neglects yaw (a
+        second-order effect below about 10 mrad); it is carried for the creepages of a yawed wheelset. [rad]
+    element_size : float
+        Elements of the exact normal contact. [m]
     """
 
     normal_load: float = PAPER_WHEEL_LOAD
@@ -59,6 +69,10 @@ class ContactSetup:
     epsilon: float = EPSILON_KP
     smooth: float | None = None
     semi_axes: tuple[float, float] | None = None
+    load_direction: str = "vertical"
+    roll_axis: str = "wheelset"
+    yaw: float = 0.0
+    element_size: float = 2e-4
 
     def __post_init__(self):
         object.__setattr__(self, "normal_load", check.positive("normal load", self.normal_load, "N"))
@@ -68,6 +82,12 @@ class ContactSetup:
         if not isinstance(self.track, TrackGeometry):
             raise InputError("track must be a TrackGeometry")
         check.in_range("epsilon", self.epsilon, 0.0, 1.0, "-", low_open=True)
+        object.__setattr__(
+            self, "load_direction", check.choice("load direction", self.load_direction, ("vertical", "normal"))
+        )
+        object.__setattr__(self, "roll_axis", check.choice("roll axis", self.roll_axis, ("wheelset", "datum")))
+        object.__setattr__(self, "yaw", check.in_range("yaw", self.yaw, -0.1, 0.1, "rad"))
+        check.in_range("element_size", self.element_size, 1e-5, 2e-3, "m")
         if self.smooth is not None:
             check.non_negative("smooth", self.smooth, "m^3")
         if self.semi_axes is not None:
@@ -90,6 +110,9 @@ class ContactSetup:
             track=self.track,
             epsilon=self.epsilon,
             smooth=self.smooth,
+            load_direction=self.load_direction,
+            roll_axis=self.roll_axis,
+            **({"element_size": self.element_size} if self.method == "exact" else {}),
         )
 
     def describe(self) -> dict:
@@ -108,6 +131,9 @@ class ContactSetup:
             roll_rad=self.roll,
             epsilon=self.epsilon,
             smooth_m3=self.smooth,
+            load_direction=self.load_direction,
+            roll_axis=self.roll_axis,
+            yaw_rad=self.yaw,
             track={k: getattr(self.track, k) for k in self.track.__dataclass_fields__},
         )
         return out
