@@ -25,6 +25,12 @@ def _normal_cases():
             "CONTACT KPEC+FASTSIM ~9 ms",
         ),
         ("normal: Hertz from profile curvature", lambda: solve_normal(geo, load, "hertz"), 500, ""),
+        (
+            "normal: exact, 0.2 mm elements (S1002/UIC60)",
+            lambda: solve_normal(geo, load, "exact"),
+            20,
+            "aim <= 50 ms; CONTACT's exact solver ~1 s",
+        ),
         ("geometry: place S1002 on UIC60", lambda: place_wheel_on_rail(), 50, "profile placement + f(s)"),
     ]
 

@@ -118,7 +118,8 @@ def test_curve_fastsim_on_explicit_ellipse(capsys):
     )
     assert code == 0
     d = json.loads(out)
-    assert d["mu"][0] == pytest.approx(0.33, rel=1e-9)  # full sliding at 5 %
+    # full sliding at 5 %: mu0 times the parabolic bound's load over the grid's (equal to the grid's accuracy)
+    assert d["mu"][0] == pytest.approx(0.33, rel=2e-3)
     assert d["T_max_C"] == [None] and d["converged"] == [True]  # FASTSIM has no temperature: null, not NaN
 
 
@@ -185,10 +186,13 @@ def test_braking_cli_writes_figures_only_on_request(capsys, tmp_path):
 
 
 def test_paper_cli_subset(capsys, tmp_path):
-    code, o, err = run(capsys, "paper", "--out", str(tmp_path), "--cases", "fig8,fig11")
+    code, o, err = run(capsys, "paper", "--out", str(tmp_path), "--cases", "fig8,fig11,fig8_exact")
     assert code == 0
     rep = (tmp_path / "report.md").read_text()
     assert "Table 1" in rep and "| B | T_max_C | 104.3 |" in rep
+    exact = json.loads((tmp_path / "data" / "fig8_exact_summary.json").read_text())
+    p_exact = exact["setup"]["contact"]["method"]
+    assert p_exact == "exact" and "## The paper's case on the exact normal pressure" in rep
     import xarray as xr
 
     ds = xr.open_dataset(tmp_path / "data" / "fig8.nc", engine="scipy")

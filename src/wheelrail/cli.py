@@ -285,7 +285,12 @@ def _cmd_curve(args):
     params = None
     if args.mu is not None or args.falling is not None:
         params = _friction(args)
-    model = model_from_fields(_fields(args, "model"), params=params)
+    options = None
+    if args.bound is not None:
+        if args.model != "fastsim":
+            raise WheelRailError("--bound sets FASTSIM's traction bound: use it with --model fastsim")
+        options = {"bound": args.bound}
+    model = model_from_fields(_fields(args, "model"), params=params, options=options)
     contact = contact_from_fields(_fields(args, "contact"))
     creepages = [x / 100 for x in parse_range(args.creepage, "creepage")]
     ds = creep_curve(
@@ -556,6 +561,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--mu", type=_num("mu"), default=None, help="FASTSIM friction coefficient mu0 [-] (default 0.3)")
     p.add_argument("--falling", default=None, help="FASTSIM falling friction A,B (B in s/m), Polach's form")
+    from wheelrail.tangential.fastsim import FASTSIM_BOUNDS
+
+    p.add_argument(
+        "--bound",
+        choices=list(FASTSIM_BOUNDS),
+        default=None,
+        help="FASTSIM traction bound: parabolic (Kalker's, default) or pressure (the grid's own)",
+    )
     p.add_argument("--semi-axes", default=None, help="explicit Hertz ellipse a,b [mm] instead of profiles")
     _add_profile_options(p)
     _add_model_options(p)

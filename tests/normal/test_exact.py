@@ -107,3 +107,14 @@ def test_tangential_models_run_on_the_exact_patch(geo):
 def test_bad_element_size(geo):
     with pytest.raises(InputError, match="element_size"):
         solve_normal(geo, 68670.0, "exact", element_size=0.0)
+
+
+def test_the_docs_table_is_the_codes():
+    # docs/normal-contact.md's side-by-side table is produced by wheelrail.normal.compare (examples/contact_exact.py)
+    from pathlib import Path
+
+    from wheelrail.normal.compare import compare_methods, methods_table
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "normal-contact.md").read_text()
+    for line in methods_table(compare_methods()).splitlines():
+        assert line in doc, line

@@ -15,7 +15,7 @@ def test_curve_is_a_dataset_with_units():
     assert list(ds.creepage.values) == [0.0005, 0.001, 0.05]
     assert ds.creepage.attrs["units"] == "1" and ds.Fx.attrs["units"] == "N" and ds.T_max.attrs["units"] == "degC"
     assert ds.attrs["model"] == "fastsim" and ds.attrs["normal_load"] == pytest.approx(106.7e3)
-    assert np.all(np.diff(ds.mu.values) > 0) and float(ds.mu[-1]) == pytest.approx(0.33, rel=1e-9)
+    assert np.all(np.diff(ds.mu.values) > 0) and float(ds.mu[-1]) == pytest.approx(0.33, rel=2e-3)
     assert np.all(np.isnan(ds.T_max.values))  # FASTSIM has no temperature
 
 

@@ -10,7 +10,7 @@ def run_fastsim(
     mu=0.3,
     falling=None,
     speed=1.0,
-    bound="elliptic",
+    bound="parabolic",
     ellipse=None,
     engine="numba",
 ):

@@ -31,7 +31,10 @@ def test_saturation_at_mu_n(eurosprinter):
     _, patch = eurosprinter
     g = patch.grid(60, 40)
     res = run_fastsim(g, patch.flexibilities, creepage=0.05, mu=0.33)
-    assert res.force_x == pytest.approx(0.33 * g.load, rel=1e-12)
+    bound = parabolic_bound(g, patch.ellipse)  # the standard (parabolic) traction bound saturates
+    assert res.force_x == pytest.approx(0.33 * float(np.sum(bound * g.area)), rel=1e-12)
+    on_pressure = run_fastsim(g, patch.flexibilities, creepage=0.05, mu=0.33, bound="pressure")
+    assert on_pressure.force_x == pytest.approx(0.33 * g.load, rel=1e-12)
     assert np.all(~res.elastic[g.pressure > 0][5:])  # essentially full slip
 
 
@@ -78,7 +81,7 @@ def test_eurosprinter_fastsim_curve(eurosprinter, reference_dir):
     cgrid = _contact_grid_like(patch, h)
     for r in rows:
         xi, ref = float(r["cksi"]), -float(r["fx"])
-        on_contact_grid = run_fastsim(cgrid, patch.flexibilities, creepage=xi, mu=0.33, bound="elliptic")
+        on_contact_grid = run_fastsim(cgrid, patch.flexibilities, creepage=xi, mu=0.33, bound="pressure")
         assert on_contact_grid.force_x == pytest.approx(ref, rel=0.01)
         converged = run_fastsim(fine, patch.flexibilities, creepage=xi, mu=0.33, bound="parabolic", ellipse=(h.a, h.b))
         if xi >= 0.0036:
@@ -130,3 +133,27 @@ def test_spin_gives_lateral_force_and_moment(eurosprinter):
     res = run_fastsim(patch.grid(60, 40), patch.flexibilities, spin=0.5, mu=0.3)
     assert abs(res.force_y) > 0
     assert res.force_x == pytest.approx(0.0, abs=1e-6 * abs(res.force_y))
+
+
+def test_cli_fastsim_on_the_eurosprinter_ellipse_is_contacts_fastsim(capsys, reference_dir):
+    # issue 10's acceptance: `wheelrail curve --model fastsim --semi-axes 6.304,12.607 --load 106.7kN --mu 0.33`
+    # uses Kalker's parabolic bound by default and agrees with CONTACT's FASTSIM curve within CONTACT's grid error
+    # (its first-order marching is stiffer at small creepage)
+    import json
+
+    from wheelrail.cli import main
+
+    with open(reference_dir / "tractcurv_ref.csv") as fh:
+        rows = list(csv.DictReader(fh))[60:90]
+    xis = [float(r["cksi"]) for r in rows]
+    ref = [-float(r["fx"]) / float(r["fn"]) for r in rows]
+    argv = ["curve", "--model", "fastsim", "--semi-axes", "6.304,12.607", "--load", "106.7kN", "--mu", "0.33",
+            "--speed", "36", "--nx", "100", "--ny", "100", "--creepage", ",".join(f"{x * 100:.8g}" for x in xis),
+            "--json"]  # fmt: skip
+    assert main(argv) == 0
+    mu = json.loads(capsys.readouterr().out)["mu"]
+    for xi, m, r in zip(xis, mu, ref):
+        if xi >= 0.0036:
+            assert m == pytest.approx(r, rel=0.01)
+        else:
+            assert -0.035 < m / r - 1 < 0.0

@@ -41,3 +41,36 @@ def test_odd_and_sets():
     assert wet.coefficients["mu0"] < dry.coefficients["mu0"]
     assert "Polach" in wet.provenance["source"]
     assert falling_friction(0.0, 0.3, 0.4, 0.09) == pytest.approx(0.3)
+
+
+@pytest.mark.parametrize("name", ["wet", "dry"])
+@pytest.mark.parametrize("speed", [10.0, 40.0, 83.3])
+def test_published_sets_never_exceed_the_friction(name, speed):
+    # Polach (2005): with kS <= kA the force stays below mu(w) N, hence below mu0 N (the old wet set with
+    # kS = 0.75 > kA peaked at 0.338 > mu0 = 0.30)
+    c = ParameterSet(name, "polach").coefficients
+    assert c["kS"] <= c["kA"]
+    xi = np.linspace(1e-5, 0.6, 4000)
+    f = _case(xi, speed, kA=c["kA"], kS=c["kS"], mu0=c["mu0"], A=c["A"], B=c["B"])
+    mu_w = falling_friction(xi * speed, c["mu0"], c["A"], c["B"])
+    assert np.all(f <= mu_w * (1 + 1e-12)) and f.max() < c["mu0"]
+
+
+def test_polach_wet_set_is_the_published_one():
+    c = ParameterSet("wet", "polach").coefficients
+    assert (c["mu0"], c["A"], c["B"], c["kA"], c["kS"]) == (0.30, 0.40, 0.20, 0.30, 0.10)
+
+
+def test_ks_above_ka_is_refused(tmp_path):
+    from wheelrail.errors import InputError
+    from wheelrail.tangential.polach import PolachParameters
+
+    with pytest.raises(InputError, match="kS <= kA"):
+        PolachParameters(0.3, 0.4, 0.2, 0.3, 0.75)
+    f = tmp_path / "bad.toml"
+    f.write_text(
+        'description = "x"\nstatus = "literature"\nsource = "test"\n[coefficients]\n'
+        "mu0 = 0.3\nA = 0.4\nB = 0.2\nkA = 0.3\nkS = 0.75\n"
+    )
+    with pytest.raises(InputError, match="kS <= kA"):
+        ParameterSet(str(f), "polach")

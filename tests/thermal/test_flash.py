@@ -62,3 +62,18 @@ def test_ertz_knothe_full_sliding(reference_dir):
     assert contact_like[0] == pytest.approx(164.4, abs=1.0)
     assert contact_like[0] > contact_like[1] > contact_like[2] > 150.3
     assert float(case1["tmax"]) > contact_like[0]
+
+
+def test_effusivity_partition_uses_the_rolling_speed_as_contact():
+    # docs/model.md §6.3: CONTACT's kernel for a fixed partition has the rolling speed V = (v_w + v_0)/2
+    import math
+
+    from wheelrail.materials import STEEL
+
+    vw, v0 = 0.775 * 80.0, 80.0
+    alpha = float(heat_partition(vw, v0, mode="effusivity"))
+    K = kernel_constant(vw, v0, mode="effusivity")
+    assert alpha == pytest.approx(0.5)
+    assert K == pytest.approx(2 * alpha / (math.sqrt(math.pi) * STEEL.effusivity * math.sqrt(0.5 * (vw + v0))))
+    # within a few per cent of the equal-temperature partition (the default) at 22.5 % creepage
+    assert K / kernel_constant(vw, v0) == pytest.approx(1.0, abs=0.02)

@@ -33,6 +33,10 @@ PAPER_CASES = {
         "as fig15 with the wheel's thermal memory",
         {"speed_kmh": 300.0, "programme": "eq23", "limit_pct": 2.0, "thermal_memory": True},
     ),
+    "fig8_exact": (
+        "as fig8 on the exact (half-space) normal pressure instead of KP",
+        {"speed_kmh": 300.0, "method": "exact"},
+    ),
 }
 
 #: the cases of Fig. 12 with their initial speeds [km/h]

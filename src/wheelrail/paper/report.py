@@ -191,6 +191,7 @@ def report_markdown(results: Any, runtime: float) -> str:
                 f"![Fig. {n}](figures/fig{n}_programme.png)",
                 "",
             ]
+    L += _exact_section(results)
     L += _dwell_section(results)
     L += _memory_section(results)
     L += [
@@ -254,6 +255,46 @@ def _fig8_section(r, wet) -> list[str]:
         "positions and heights of A, B and C.",
         f"* **The wet-to-dry transition** of the `wet` set lies at {t_tr:g} °C, well below boiling, because the "
         f"stated heat model warms the contact only to {tb} at B.",
+        "",
+    ]
+    return L
+
+
+def _exact_section(results) -> list[str]:
+    if not ("fig8" in results and "fig8_exact" in results):
+        return []
+    kp, ex = results["fig8"], results["fig8_exact"]
+    ck, ce = kp.meta["contact"], ex.meta["contact"]
+    tk = {r["point"]: r for r in kp.point_table()}
+    te = {r["point"]: r for r in ex.point_table()}
+    L = [
+        "## The paper's case on the exact normal pressure",
+        "",
+        f"KP (ε = 0.55, the paper's method) gives a patch of {ck['area_m2'] * 1e6:.0f} mm² with p_max "
+        f"{ck['p_max_Pa'] / 1e6:.0f} MPa; the exact half-space solution on the same profiles and load gives "
+        f"{ce['area_m2'] * 1e6:.0f} mm² and {ce['p_max_Pa'] / 1e6:.0f} MPa (docs/normal-contact.md). The same `wet` "
+        "set (calibrated on the KP patch) then gives:",
+        "",
+        "| point | μ KP | μ exact | τ_max KP [MPa] | τ_max exact [MPa] | T_max KP [°C] | T_max exact [°C] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for p in "ABCDE":
+        a, b = tk.get(p), te.get(p)
+
+        def v(r, q, fmt):
+            return "—" if r is None or r[q] is None else format(r[q], fmt)
+
+        L.append(
+            f"| {p} | {v(a, 'mu', '.4f')} | {v(b, 'mu', '.4f')} | {v(a, 'tau_max_MPa', '.1f')} | "
+            f"{v(b, 'tau_max_MPa', '.1f')} | {v(a, 'T_max_C', '.1f')} | {v(b, 'T_max_C', '.1f')} |"
+        )
+    miss = ex.points.get("missing", {})
+    L += [
+        "",
+        "The higher, more concentrated pressure raises τ_max and the flash temperature; because the layer's strength "
+        "is proportional to p and softens with T, the curve shape the wet set was fitted to moves"
+        + (f" (missing on the exact pressure: {', '.join(miss)})" if miss else "")
+        + ". A set meant for the exact pressure needs a calibration of its own on that pressure.",
         "",
     ]
     return L

@@ -189,3 +189,6 @@ def _validate(data, model, name):
     missing = [k for k in schema if k not in data["coefficients"]]
     if missing:
         raise InputError(f"{where}: missing coefficient(s) {', '.join(missing)}")
+    c = data["coefficients"]
+    if model == "polach" and c["kS"] > c["kA"]:
+        raise InputError(f"{where}: Polach's method needs kS <= kA (kS = {c['kS']}, kA = {c['kA']})")

@@ -92,7 +92,7 @@ def creep_curve(
     --------
     >>> ds = creep_curve("fastsim", [0.001, 0.01], 30.0, ContactSetup(semi_axes=(6e-3, 6e-3)), params={"mu0": 0.3})
     >>> [round(float(m), 3) for m in ds.mu]
-    [0.159, 0.299]
+    [0.146, 0.3]
     """
     import xarray as xr
 

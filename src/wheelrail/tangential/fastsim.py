@@ -34,6 +34,15 @@ from wheelrail.tangential.state import RollingState
 __all__ = ["fastsim", "FastsimOptions", "FASTSIM_BOUNDS", "parabolic_bound"]
 
 
+def _parabolic_cached(grid, ellipse):
+    """The parabolic bound of a grid, computed once per grid and ellipse."""
+    cache = grid.__dict__.setdefault("_parabolic", {})
+    key = None if ellipse is None else tuple(ellipse)
+    if key not in cache:
+        cache[key] = parabolic_bound(grid, ellipse)
+    return cache[key]
+
+
 def parabolic_bound(grid: ContactGrid, ellipse: tuple[float, float] | None = None):
     """Kalker's parabolic traction bound p = 2N/(πab)(1 − x²/a² − y²/b²) for an ellipse, else per strip
     a parabola in x carrying the strip's load; exact cell averages along x. [Pa]"""
@@ -56,8 +65,8 @@ def parabolic_bound(grid: ContactGrid, ellipse: tuple[float, float] | None = Non
 
 
 FASTSIM_BOUNDS = {
-    "elliptic": "traction bound mu p with the grid's own pressure",
-    "parabolic": "Kalker's parabolic traction bound (as CONTACT's FASTSIM)",
+    "parabolic": "Kalker's parabolic traction bound (standard FASTSIM, as CONTACT's; default)",
+    "pressure": "traction bound mu p with the grid's own pressure (semi-elliptic, KP or exact)",
 }
 
 
@@ -67,14 +76,16 @@ class FastsimOptions:
 
     Parameters
     ----------
-    bound : {"elliptic", "parabolic"}
-        Traction bound μ p with the grid's pressure, or Kalker's parabolic pressure (as CONTACT's FASTSIM).
+    bound : {"parabolic", "pressure"}
+        Kalker's parabolic traction bound (default: standard FASTSIM, as CONTACT's) or μ p with the grid's own
+        pressure.
     ellipse : (a, b), optional
-        Ellipse for the parabolic bound (2-D parabola); without it each strip carries a parabola in x. [m]
+        Ellipse of the parabolic bound (a 2-D parabola). Default: the patch's own ellipse for a Hertz patch; on other
+        patches each strip carries a parabola in x with the strip's load. [m]
     engine : {"numba", "numpy"}
     """
 
-    bound: str = "elliptic"
+    bound: str = "parabolic"
     ellipse: tuple | None = None
     engine: str = "numba"
 
@@ -145,7 +156,11 @@ def fastsim(
     cite("Kalker1982")
     if law.falling:
         cite("Polach2005")
-    p = grid.pressure if opts.bound == "elliptic" else parabolic_bound(grid, opts.ellipse)
+    if opts.bound == "pressure":
+        p = grid.pressure
+    else:
+        ellipse = opts.ellipse or getattr(getattr(grid, "patch", None), "ellipse", None)
+        p = _parabolic_cached(grid, ellipse)
     rev = (slice(None), slice(None, None, -1))
     xf = np.ascontiguousarray(grid.x[rev])
     pf = np.ascontiguousarray(p[rev])

@@ -55,6 +55,8 @@ class PolachParameters:
         check.non_negative("B", self.B, "s/m")
         check.in_range("kA", self.kA, 0.0, 1.0, "-", low_open=True)
         check.in_range("kS", self.kS, 0.0, 1.0, "-", low_open=True)
+        if self.kS > self.kA:
+            raise InputError(f"Polach's method needs kS <= kA (kS = {self.kS}, kA = {self.kA})")
 
     @classmethod
     def from_values(cls, values: dict) -> PolachParameters:

@@ -144,8 +144,9 @@ def kernel_constant(
 
     Notes
     -----
-    K = 2/(√π(β_w√v_w + β_r√v_0)) for the speed-dependent partition. For another partition α the wheel's
-    temperature is used: K = 2α/(√π β_w √v_w).
+    K = 2/(√π(β_w√v_w + β_r√v_0)) for the speed-dependent partition. For another partition α (``effusivity``,
+    CONTACT's, or ``half``) the kernel is CONTACT's: the wheel's share crosses the patch at the rolling speed
+    V = (v_w + v_0)/2, K = 2α/(√π β_w √V) (docs/model.md §6.3).
     """
     if isinstance(wheel_speed, float) and isinstance(rail_speed, float) and wheel_speed > 0 and rail_speed > 0:
         vw, vr = wheel_speed, rail_speed
@@ -154,7 +155,8 @@ def kernel_constant(
     if mode == "speed":
         return 2.0 / (math.sqrt(math.pi) * (wheel.effusivity * math.sqrt(vw) + rail.effusivity * math.sqrt(vr)))
     alpha = float(heat_partition(vw, vr, wheel, rail, mode))
-    return 2.0 * alpha / (math.sqrt(math.pi) * wheel.effusivity * math.sqrt(vw))
+    V = 0.5 * (vw + vr)  # CONTACT's kernel: both surfaces cross the patch at the rolling speed
+    return 2.0 * alpha / (math.sqrt(math.pi) * wheel.effusivity * math.sqrt(V))
 
 
 def kernel_weights(n: int, dx: float, own_weight: float = 1.0) -> np.ndarray:
