@@ -109,3 +109,45 @@ def test_unknown_method_lists_valid(geo):
 def test_pressure_is_symmetric_in_rolling_direction(geo):
     g = solve_normal(geo, N14, "kp").main.grid(40, 10)
     assert np.allclose(g.pressure, g.pressure[:, ::-1], rtol=0, atol=1e-7 * g.pressure.max())
+
+
+def test_kpec_converges_where_regions_merge_and_keeps_the_flange_root():
+    # N(delta) of KPEC steps where a second region merges (dy = 0.5 mm, 10 kN): the root is bracketed and found
+    nc = solve_contact(1e4, dy=0.5e-3, method="kpec")
+    assert nc.summary()["vertical_load_N"] == pytest.approx(1e4, rel=1e-3)
+    # at dy = 5 mm the flange-root region 10 mm from the first contact point is kept (regions of the patch)
+    far = solve_contact(68670.0, dy=5e-3, method="kpec").summary()
+    assert far["n_regions"] >= 2 and far["width_m"] > 10e-3
+
+
+def test_load_iteration_messages_name_the_method(geo):
+    from wheelrail.errors import ConvergenceError
+    from wheelrail.materials import combined_elastic
+    from wheelrail.normal.kik_piotrowski import kp_for_load
+    from wheelrail.normal.kpec import kpec_epsilon
+
+    el = combined_elastic()
+    eps = kpec_epsilon(geo.s, geo.separation, geo.rolling_radius, el.contact_modulus)
+    with pytest.raises(ConvergenceError, match="^KPEC"):
+        kp_for_load(geo.s, geo.separation, geo.rolling_radius, 5e4, el.contact_modulus, method="kpec",
+                    epsilon_of_approach=eps, max_iter=2)  # fmt: skip
+
+
+def test_vertical_load_and_roll_about_the_wheelset_centre():
+    import math
+
+    from wheelrail.geometry import TrackGeometry
+
+    v = solve_contact(N14, dy=5e-3, method="kp")
+    n = solve_contact(N14, dy=5e-3, method="kp", load_direction="normal")
+    gamma = v.contact_angle
+    assert v.load == pytest.approx(N14 / math.cos(gamma), rel=1e-6) and n.load == pytest.approx(N14, rel=1e-6)
+    # rolling the wheelset by theta about its centre = rolling the wheel about its tread datum and shifting it by
+    # y_d (cos theta - 1) - R0 sin theta
+    theta = 2e-3
+    tr = TrackGeometry()
+    y_d = 0.5 * tr.flange_back_distance + tr.datum_offset
+    shift = y_d * (math.cos(-theta) - 1) + tr.nominal_radius * math.sin(-theta)
+    a = place_wheel_on_rail(roll=theta, roll_axis="wheelset")
+    b = place_wheel_on_rail(roll=theta, roll_axis="datum", dy=shift)
+    assert a.y_contact == pytest.approx(b.y_contact, abs=2e-5) and a.contact_angle == pytest.approx(b.contact_angle)
