@@ -76,6 +76,9 @@ CATALOGUE = [
     (["stop", "--track", "{gap.toml}"], "gap between 300 m and 400 m"),
     (["stop", "--controller", "wsp", "--target-creepage", "5"], "ideal controller only"),
     (["stop", "--max-creepage", "5"], "unrecognized arguments"),
+    (["contact", "--method", "exact", "--element", "0"], "element_size"),
+    (["curve", "--bound", "pressure"], "--model fastsim"),
+    (["contact", "--roll-axis", "axle"], "invalid choice"),
 ]
 
 

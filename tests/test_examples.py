@@ -17,6 +17,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
         ("creep_curves.py", "max mu", "creep_curves.png"),
         ("braking_fig8.py", "| E |", "fig08_adhesion.png"),
         ("controllers.py", "reference WSP", "controllers.png"),
+        ("contact_exact.py", "| exact |", "contact_exact.png"),
     ],
 )
 def test_example_runs(tmp_path, script, needle, image):
