@@ -7,7 +7,7 @@ from pathlib import Path
 
 from wheelrail.errors import InputError
 
-__all__ = ["ensure_directory", "write_atomic", "read_text", "write_csv"]
+__all__ = ["ensure_directory", "write_atomic", "read_text", "write_csv", "is_number"]
 
 
 def ensure_directory(path) -> Path:
@@ -86,3 +86,12 @@ def write_csv(path, columns, fmt: str = ".8g") -> None:
         fh.write(header + "\n")
         for i in range(n):
             fh.write(",".join(cell(a[i]) for a in arrays) + "\n")
+
+
+def is_number(text: str) -> bool:
+    """``text`` parses as a float (a header line of a numeric table does not)."""
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False

@@ -131,6 +131,15 @@ def check_fields(fields: dict, groups: tuple = ("scenario", "contact", "model"))
     return out
 
 
+def _mapped(f: dict, table: dict) -> dict:
+    """Keyword arguments from fields: field -> (argument, factor to SI; None keeps the value)."""
+    out = {}
+    for name, (arg, factor) in table.items():
+        if name in f:
+            out[arg] = f[name] if factor is None else f[name] * factor
+    return out
+
+
 def _take(fields, group):
     every = ("scenario", "contact", "model", "stop")
     return {k: v for k, v in check_fields(fields, every).items() if FIELDS[k].group == group}
@@ -139,17 +148,16 @@ def _take(fields, group):
 def scenario_from_fields(fields: dict) -> BrakingScenario:
     """The :class:`BrakingScenario` of the scenario fields (others are ignored)."""
     f = _take(fields, "scenario")
-    kw = {}
-    if "speed_kmh" in f:
-        kw["initial_speed"] = f["speed_kmh"] / 3.6
-    if "deceleration_mps2" in f:
-        kw["deceleration"] = f["deceleration_mps2"]
-    if "ambient_C" in f:
-        kw["ambient_temperature"] = f["ambient_C"]
-    if "time_step_s" in f:
-        kw["time_step"] = f["time_step_s"]
-    if "name" in f:
-        kw["name"] = f["name"]
+    kw = _mapped(
+        f,
+        {
+            "speed_kmh": ("initial_speed", 1 / 3.6),
+            "deceleration_mps2": ("deceleration", None),
+            "ambient_C": ("ambient_temperature", None),
+            "time_step_s": ("time_step", None),
+            "name": ("name", None),
+        },
+    )
     prog_keys = {"programme", "max_creepage_pct", "duration_s", "limit_pct", "limit_mode"}
     if prog_keys & set(f):
         d = SineProgramme()
@@ -195,22 +203,24 @@ def contact_from_fields(fields: dict) -> ContactSetup:
         if not f["axle_load_t"] > 0:
             raise InputError(f"axle_load_t={f['axle_load_t']!r} t must be positive")
         kw["normal_load"] = axle_load_to_wheel_load(f["axle_load_t"])
-    for key, attr in (("wheel", "wheel"), ("rail", "rail"), ("method", "method"), ("epsilon", "epsilon")):
-        if key in f:
-            kw[attr] = f[key]
-    if "dy_mm" in f:
-        kw["dy"] = f["dy_mm"] * 1e-3
-    if "roll_mrad" in f:
-        kw["roll"] = f["roll_mrad"] * 1e-3
-    if "yaw_mrad" in f:
-        kw["yaw"] = f["yaw_mrad"] * 1e-3
-    if "element_mm" in f:
-        kw["element_size"] = f["element_mm"] * 1e-3
-    for key in ("roll_axis", "load_direction"):
-        if key in f:
-            kw[key] = f[key]
-    if "smooth_m3" in f:
-        kw["smooth"] = f["smooth_m3"]
+    kw.update(
+        _mapped(
+            f,
+            {
+                "wheel": ("wheel", None),
+                "rail": ("rail", None),
+                "method": ("method", None),
+                "epsilon": ("epsilon", None),
+                "dy_mm": ("dy", 1e-3),
+                "roll_mrad": ("roll", 1e-3),
+                "yaw_mrad": ("yaw", 1e-3),
+                "element_mm": ("element_size", 1e-3),
+                "roll_axis": ("roll_axis", None),
+                "load_direction": ("load_direction", None),
+                "smooth_m3": ("smooth", None),
+            },
+        )
+    )
     if "semi_axes_mm" in f:
         try:
             a, b = (float(v) * 1e-3 for v in str(f["semi_axes_mm"]).split(","))
@@ -262,21 +272,17 @@ def stop_from_fields(fields: dict) -> dict:
         raise InputError(f"field(s) {', '.join(stray)} do not apply to a closed-loop stop")
     contact = contact_from_fields(f)
     model = model_from_fields(f)
-    vkw = {"axle_mass": 2 * contact.normal_load / GRAVITY}
-    if "axles" in f:
-        vkw["axles_per_car"] = f["axles"]
-    if "cars" in f:
-        vkw["cars"] = f["cars"]
-    if "inertia_kgm2" in f:
-        vkw["axle_inertia"] = f["inertia_kgm2"]
-    if "gradient_permille" in f:
-        vkw["gradient"] = f["gradient_permille"] / 1000.0
-    vehicle = Vehicle(**vkw)
-    skw = {}
-    if "speed_kmh" in f:
-        skw["initial_speed"] = f["speed_kmh"] / 3.6
-    if "ambient_C" in f:
-        skw["ambient_temperature"] = f["ambient_C"]
+    vkw = _mapped(
+        f,
+        {
+            "axles": ("axles_per_car", None),
+            "cars": ("cars", None),
+            "inertia_kgm2": ("axle_inertia", None),
+            "gradient_permille": ("gradient", 1e-3),
+        },
+    )
+    vehicle = Vehicle(axle_mass=2 * contact.normal_load / GRAVITY, **vkw)
+    skw = _mapped(f, {"speed_kmh": ("initial_speed", 1 / 3.6), "ambient_C": ("ambient_temperature", None)})
     if "demand_mps2" in f and "demand_file" in f:
         raise InputError("give the demand either as a deceleration or as a file, not both")
     if "demand_mps2" in f:

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from wheelrail import _validate as check
-from wheelrail._io import read_text
+from wheelrail._io import is_number, read_text
 from wheelrail.errors import InputError
 
 __all__ = ["BrakeDemand", "BrakeActuator", "Valve"]
@@ -68,7 +68,7 @@ class BrakeDemand:
         """Read ``time [s], deceleration [m/s^2]`` rows (a header line is allowed)."""
         path = Path(path)
         rows = [r for r in csv.reader(read_text(path, "demand file").splitlines()) if r and not r[0].startswith("#")]
-        if rows and not _number(rows[0][0]):
+        if rows and not is_number(rows[0][0]):
             rows = rows[1:]
         t, a = [], []
         for i, r in enumerate(rows, 1):
@@ -81,14 +81,6 @@ class BrakeDemand:
 
 
 _HOLD, _DUMP = int(Valve.HOLD), int(Valve.DUMP)
-
-
-def _number(s):
-    try:
-        float(s)
-        return True
-    except ValueError:
-        return False
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
-from wheelrail._io import read_text
+from wheelrail._io import is_number, read_text
 from wheelrail.errors import InputError
 
 __all__ = [
@@ -174,7 +174,7 @@ class TabulatedProgramme(Programme):
         path = Path(path)
         text = read_text(path, "programme file")
         rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
-        if rows and not _is_number(rows[0][0]):
+        if rows and not is_number(rows[0][0]):
             header = [h.strip().lower() for h in rows[0]]
             rows = rows[1:]
             scale = 0.01 if any("pct" in h or "%" in h for h in header[1:2]) else 1.0
@@ -200,14 +200,6 @@ class TabulatedProgramme(Programme):
 
     def describe(self):
         return f"tabulated, {len(self.times)} samples over {self.duration:g} s"
-
-
-def _is_number(s):
-    try:
-        float(s)
-        return True
-    except ValueError:
-        return False
 
 
 @dataclass(frozen=True)
