@@ -179,12 +179,29 @@ def _add_model_options(p, models=True):
     g.add_argument("--max-iterations", type=_int("max-iterations"), default=None, help="ECF iteration cap per cell")
 
 
-def _writable(path):
+#: figure formats the CLI writes (by the file's extension)
+FIGURE_FORMATS = ("png", "pdf", "svg", "eps", "ps", "jpg", "jpeg")
+
+
+def _writable(path, figure: bool = False):
+    """Refuse, before any work, an output path that cannot be written (one readable line)."""
+    import os
     from pathlib import Path
 
-    parent = Path(path).resolve().parent
+    p = Path(path)
+    if p.is_dir():
+        raise WheelRailError(f"cannot write {path}: it is a directory; give a file name")
+    parent = p.resolve().parent
     if not parent.is_dir():
         raise WheelRailError(f"cannot write {path}: directory {parent} does not exist")
+    if not os.access(parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise WheelRailError(f"cannot write {path}: permission denied")
+    if figure:
+        ext = p.suffix.lower().lstrip(".")
+        if ext not in FIGURE_FORMATS:
+            raise WheelRailError(
+                f"cannot write the figure {path}: unknown format {ext or '(none)'!r}; use {', '.join(FIGURE_FORMATS)}"
+            )
 
 
 def _progress(label, every=1):
@@ -208,6 +225,8 @@ def _progress(label, every=1):
 def _cmd_contact(args):
     from wheelrail.inputs import contact_from_fields
 
+    if args.plot:
+        _writable(args.plot, figure=True)
     if args.wheel_radius is not None or args.rail_crown_radius is not None:
         nc = _hertz_from_radii(args)
     else:
@@ -216,7 +235,6 @@ def _cmd_contact(args):
     if args.plot:
         from wheelrail.plotting.contact import plot_contact
 
-        _writable(args.plot)
         plot_contact(nc, args.plot, nx=args.plot_nx, ny=args.plot_ny)
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -279,9 +297,10 @@ def _cmd_curve(args):
     from wheelrail.simulation import creep_curve, curve_to_csv, curve_to_json
     from wheelrail.units import parse_range
 
-    for path in (args.out, args.plot):
-        if path:
-            _writable(path)
+    if args.out:
+        _writable(args.out)
+    if args.plot:
+        _writable(args.plot, figure=True)
     params = None
     if args.mu is not None or args.falling is not None:
         params = _friction(args)
@@ -340,6 +359,14 @@ def _cmd_braking(args):
     from wheelrail.inputs import setup_from_fields
     from wheelrail.simulation import BrakingSimulation
 
+    formats = ()
+    if args.figures:
+        formats = tuple(f.strip().lower() for f in args.figures.split(",") if f.strip())
+        bad = [f for f in formats if f not in FIGURE_FORMATS]
+        if bad or not formats:
+            raise WheelRailError(f"--figures {args.figures!r}: formats are {', '.join(FIGURE_FORMATS)}")
+        if not args.out:
+            raise WheelRailError("--figures needs --out DIR")
     sc, ct, md = setup_from_fields(_fields(args, "scenario", "contact", "model"))
     sc = replace(sc, name=f"{sc.initial_speed * 3.6:g} km/h, {sc.programme.describe()}, {md.params or 'wet'}")
     if args.out:
@@ -350,8 +377,8 @@ def _cmd_braking(args):
     summary = res.summary()
     if args.out:
         res.save(args.out, stem="braking")
-        if args.figures:
-            res.save_figures(args.out, tuple(args.figures.split(",")))
+        if formats:
+            res.save_figures(args.out, formats)
     bad = 1 - summary["converged_fraction"]
     if bad > 0:
         print(
@@ -386,9 +413,8 @@ def _cmd_stop(args):
         fields["thermal_memory"] = False
     if args.no_rail_heating:
         fields["rail_heating"] = False
-    for path in (args.plot,):
-        if path:
-            _writable(path)
+    if args.plot:
+        _writable(args.plot, figure=True)
     if args.out:
         from wheelrail._io import ensure_directory
 
@@ -497,6 +523,8 @@ def _cmd_sweep(args):
         raise WheelRailError("give a SPEC.toml to run, or --status DIR")
     if not args.out:
         raise WheelRailError("--out DIR is required for a sweep")
+    if args.plot:
+        _writable(args.plot, figure=True)
     ds = studies.sweep(
         args.spec,
         args.out,
@@ -703,14 +731,18 @@ def main(argv=None) -> int:
         msg = str(exc).replace("\n", " ")
         print(f"wheelrail: error: {msg}", file=sys.stderr)
         return 2
+    except OSError as exc:  # a full disk, a closed stdout, a file that vanished: one line, never a traceback
+        if isinstance(exc, BrokenPipeError):
+            import os
+
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 0
+        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"wheelrail: error: cannot read or write{where}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("wheelrail: interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:  # output piped into a command that stopped reading (e.g. head)
-        import os
-
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

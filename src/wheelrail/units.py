@@ -35,19 +35,19 @@ def parse_load(text) -> float:
         m = _LOAD.match(str(text))
         if not m:
             raise InputError(f"load {text!r} is not understood: give e.g. 68670, 68.67kN or 14t-axle")
-        value, unit = float(m.group(1)), m.group(2).lower()
-    factors = {
-        "": 1.0,
-        "n": 1.0,
-        "kn": 1e3,
-        "mn": 1e6,
-        "t": 1000.0 * STANDARD_GRAVITY_RAIL,
-        "t-axle": 500.0 * STANDARD_GRAVITY_RAIL,
-        "t-wheel": 1000.0 * STANDARD_GRAVITY_RAIL,
-    }
-    if unit not in factors:
-        raise InputError(f"load unit {unit!r} is not known: use N, kN, MN, t (per wheel) or t-axle")
-    load = value * factors[unit]
+        value, unit = float(m.group(1)), m.group(2)
+    # SI prefixes are case-sensitive (mN is not MN); tonnes may be written in either case
+    factors = {"": 1.0, "N": 1.0, "kN": 1e3, "MN": 1e6}
+    tonnes = {"t": 1000.0 * STANDARD_GRAVITY_RAIL, "t-axle": 500.0 * STANDARD_GRAVITY_RAIL,
+              "t-wheel": 1000.0 * STANDARD_GRAVITY_RAIL}  # fmt: skip
+    if unit in factors:
+        factor = factors[unit]
+    elif unit.lower() in tonnes:
+        factor = tonnes[unit.lower()]
+    else:
+        hint = " (SI prefixes are case-sensitive: kN, MN)" if unit.lower() in ("kn", "mn", "n") else ""
+        raise InputError(f"load unit {unit!r} is not known{hint}: use N, kN, MN, t (per wheel) or t-axle")
+    load = value * factor
     if not math.isfinite(load) or load <= 0:
         raise InputError(f"load {text!r} is not allowed: must be a finite positive force (e.g. 68.67kN)")
     return load
@@ -61,17 +61,18 @@ def parse_range(text: str, name: str = "range") -> list[float]:
             parts = [float(p) for p in s.split(":")]
             if len(parts) != 3:
                 raise ValueError
-            a, b, st = parts
-            if not (st > 0 and b >= a):
-                raise InputError(f"{name} {text!r}: need start:stop:step with stop ≥ start and step > 0")
-            n = int(math.floor((b - a) / st + 0.5)) + 1
-            if n > 100000:
-                raise InputError(f"{name} {text!r} has {n} points; at most 100000 are allowed")
-            vals = [a + i * st for i in range(n)]
         else:
             vals = [float(p) for p in s.split(",") if p.strip()]
     except ValueError:
         raise InputError(f"{name} {text!r} is not understood: give start:stop:step or a comma list") from None
+    if ":" in s:
+        a, b, st = parts
+        if not (st > 0 and b >= a and all(math.isfinite(v) for v in parts)):
+            raise InputError(f"{name} {text!r}: need start:stop:step with stop ≥ start and step > 0")
+        n = int(math.floor((b - a) / st + 0.5)) + 1
+        if n > 100000:
+            raise InputError(f"{name} {text!r} has {n} points; at most 100000 are allowed")
+        vals = [a + i * st for i in range(n)]
     if not vals or not all(math.isfinite(v) for v in vals):
         raise InputError(f"{name} {text!r} must contain finite numbers")
     return vals

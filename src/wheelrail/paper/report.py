@@ -44,6 +44,7 @@ def run_paper(out: str | Path, progress: Callable | None = None, cases: list[str
     from wheelrail.plotting import braking as fig
 
     out = ensure_directory(out)
+    (out / "summary.json").unlink(missing_ok=True)  # the completion marker of an earlier run goes first
     ensure_directory(out / "data")
     figs = ensure_directory(out / "figures")
     t0 = _time.perf_counter()
