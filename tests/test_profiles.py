@@ -64,7 +64,7 @@ def test_envelope_takes_the_top_of_an_undercut():
         ("empty.txt", "", "empty.txt"),
         ("bad.txt", "0 0\n1 0.1\n2 abc\n3 0.2\n", r"bad.txt:3"),  # the malformed line is named
         ("nan.txt", "0 0\n1 nan\n2 0.2\n", r"nan.txt:2"),
-        ("zigzag.txt", "0 0\n1 0.01\n2 0.02\n1.5 0.03\n3 0.04\n", r"zigzag.txt:4.*not monotone"),
+        ("zigzag.txt", "0 0\n10 0.01\n20 0.02\n15 0.03\n30 0.04\n", r"zigzag.txt:4.*not monotone"),
     ],
 )
 def test_malformed_tables_name_file_and_line(tmp_path, name, text, needle):

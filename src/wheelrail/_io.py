@@ -2,12 +2,25 @@
 
 from __future__ import annotations
 
+import contextlib
+import math
 import os
+import re
+from dataclasses import dataclass
 from pathlib import Path
 
 from wheelrail.errors import InputError
 
-__all__ = ["ensure_directory", "write_atomic", "read_text", "write_csv", "is_number"]
+__all__ = [
+    "directory_lock",
+    "ensure_directory",
+    "write_atomic",
+    "read_text",
+    "read_columns",
+    "Column",
+    "write_csv",
+    "is_number",
+]
 
 
 def ensure_directory(path) -> Path:
@@ -53,12 +66,130 @@ def write_atomic(path, content) -> Path:
 
 
 def read_text(path, what: str = "file") -> str:
-    """Read a text file; one readable error (naming ``what`` and the path) when it cannot be read."""
+    """Read a text file; one readable error (naming ``what`` and the path) when it cannot be read.
+
+    A byte-order mark is honoured and removed (UTF-8, UTF-16); undecodable bytes become U+FFFD, so that a
+    binary file fails on its content with the reader's own message.
+    """
     path = Path(path)
     try:
-        return path.read_text(errors="replace")
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise InputError(f"{what} {path} not found") from None
     except OSError as exc:
         raise InputError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        return raw.decode("utf-16", errors="replace")
+    return raw.decode("utf-8-sig", errors="replace")
+
+
+@dataclass(frozen=True)
+class Column:
+    """A column a numeric CSV must hold: header names that identify it, and its units with factors to SI.
+
+    ``units`` maps a unit as written in the header (``time [s]``, ``t_s``, ``creepage (%)``) to the factor
+    into the value the caller wants; the first unit is the one assumed for a file without a header.
+    """
+
+    names: tuple
+    units: dict
+
+
+def _header_unit(header: str, units: dict):
+    """The unit a header cell states: ``name [u]``, ``name (u)``, ``name_u`` or ``name u``; None if none."""
+    h = header.strip().lower()
+    m = re.search(r"[\[(]\s*([^\])]*?)\s*[\])]\s*$", h)
+    if m:
+        return m.group(1) if m.group(1) in units else "?" + m.group(1)
+    for u in sorted(units, key=len, reverse=True):
+        if h.endswith(("_" + u, " " + u)):
+            return u
+    return None
+
+
+def read_columns(path, what: str, columns: list) -> tuple[list, str]:
+    """Read a numeric CSV (``,``, ``;`` or tab separated; ``#`` comments; a byte-order mark is skipped).
+
+    Parameters
+    ----------
+    path : str or Path
+    what : str
+        What the file is, for messages ("programme file").
+    columns : list of Column
+        The columns to read. With a header they are found by name and their units must be stated (an
+        ambiguous unit is refused, never guessed); without a header the file must have exactly these columns,
+        in these units (the first of each).
+
+    Returns
+    -------
+    values : list of list of float
+        One list per column, in SI (the factors of ``Column.units``).
+    description : str
+        Which column and unit was read, e.g. ``"'time [s]' as s, 'creepage [%]' as %"``.
+    """
+    import csv
+
+    path = Path(path)
+    text = read_text(path, what)
+    lines = [
+        (no, line) for no, line in enumerate(text.splitlines(), 1) if line.strip() and not line.lstrip().startswith("#")
+    ]
+    if not lines:
+        raise InputError(f"{path}: the {what} holds no data rows")
+    sample = lines[0][1]
+    delimiter = ";" if sample.count(";") > sample.count(",") else "\t" if "\t" in sample and "," not in sample else ","
+    rows = [(no, [c.strip() for c in next(csv.reader([line], delimiter=delimiter))]) for no, line in lines]
+    first_no, first = rows[0]
+    picks, factors, said = [], [], []
+    if not all(is_number(c) for c in first if c):
+        header = first
+        rows = rows[1:]
+        low = [h.strip().lower() for h in header]
+        for col in columns:
+            hits = [
+                i
+                for i, h in enumerate(low)
+                if any(h == n or h.startswith((n + " ", n + "_", n + "[", n + "(")) for n in col.names)
+            ]
+            if len(hits) != 1:
+                found = "no" if not hits else f"{len(hits)}"
+                raise InputError(
+                    f"{path}:{first_no}: {found} column named {col.names[0]!r} in the header {', '.join(header)!r}"
+                )
+            i = hits[0]
+            unit = _header_unit(header[i], col.units)
+            if unit is None or unit.startswith("?"):
+                shown = "no unit" if unit is None else f"unit {unit[1:]!r}"
+                raise InputError(
+                    f"{path}:{first_no}: column {header[i]!r} states {shown}; write it as "
+                    f"{' or '.join(repr(f'{col.names[0]} [{u}]') for u in col.units)}"
+                )
+            picks.append(i)
+            factors.append(col.units[unit])
+            said.append(f"{header[i]!r} as {unit}")
+    else:
+        if len(first) != len(columns):
+            raise InputError(
+                f"{path}:{first_no}: {len(first)} columns without a header; give a header naming "
+                f"{', '.join(c.names[0] for c in columns)} with their units"
+            )
+        for i, col in enumerate(columns):
+            unit = next(iter(col.units))
+            picks.append(i)
+            factors.append(col.units[unit])
+            said.append(f"column {i + 1} as {col.names[0]} [{unit}]")
+    out = [[] for _ in columns]
+    for no, r in rows:
+        try:
+            vals = [float(r[i]) for i in picks]
+        except (ValueError, IndexError):
+            expected = ", ".join(s.split(" as ")[0] for s in said)
+            raise InputError(f"{path}:{no}: expected numbers ({expected}), got {','.join(r)!r}") from None
+        if not all(math.isfinite(v) for v in vals):
+            raise InputError(f"{path}:{no}: non-finite value in {','.join(r)!r}")
+        for k, (v, f) in enumerate(zip(vals, factors)):
+            out[k].append(v * f)
+    return out, ", ".join(said)
 
 
 def write_csv(path, columns, fmt: str = ".8g") -> None:
@@ -70,8 +201,6 @@ def write_csv(path, columns, fmt: str = ".8g") -> None:
     columns : list of (name, unit, values)
         ``unit`` "1" for dimensionless quantities; booleans are written as 0/1, NaN as an empty field.
     """
-    import math
-
     header = ",".join(f"{name} [{unit}]" for name, unit, _ in columns)
     arrays = [list(values) for _, _, values in columns]
     n = len(arrays[0]) if arrays else 0
@@ -95,3 +224,35 @@ def is_number(text: str) -> bool:
         return True
     except ValueError:
         return False
+
+
+@contextlib.contextmanager
+def directory_lock(out, what: str = "run"):
+    """Hold ``out/.lock`` while writing results into ``out``; another writer gets one clear line.
+
+    The lock is an advisory ``flock`` on the file, released by the operating system if the process dies, so a
+    killed sweep never leaves a store locked.
+    """
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX: no lock
+        yield
+        return
+    path = Path(out) / ".lock"
+    fh = open(path, "a+")
+    try:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.seek(0)
+            who = fh.read().strip() or "another process"
+            raise InputError(
+                f"{out} is being written by another {what} ({who}); wait for it to finish or use another --out"
+            ) from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"pid {os.getpid()}")
+        fh.flush()
+        yield
+    finally:
+        fh.close()

@@ -251,12 +251,38 @@ def _hertz_from_radii(args):
         raise WheelRailError("--wheel-radius/--rail-crown-radius give a pure Hertz case: use --method hertz")
     if args.wheel_radius is None or args.rail_crown_radius is None:
         raise WheelRailError("a pure Hertz case needs both --wheel-radius and --rail-crown-radius [m]")
+    ignored = [f"--{d.replace('_', '-')}" for d in _HERTZ_IGNORES if getattr(args, d, None) is not None]
+    if ignored:
+        raise WheelRailError(
+            f"{', '.join(ignored)} would be ignored: a pure Hertz case from radii has no profiles or track "
+            "(drop them, or drop --wheel-radius/--rail-crown-radius)"
+        )
+    radii = {}
+    for opt, lo, hi in (
+        ("wheel_radius", 0.1, 1.5),
+        ("rail_crown_radius", 0.01, 10.0),
+        ("wheel_profile_radius", 0.01, 1e3),
+    ):
+        v = parse_length(getattr(args, opt), "m", opt.replace("_", "-"))
+        if v is not None and math.isfinite(v) and not lo <= abs(v) <= hi:
+            hint = " (the radii are in m: did you give mm?)" if abs(v) > hi else ""
+            raise WheelRailError(
+                f"--{opt.replace('_', '-')} {v:g} m is outside a wheel-rail contact's {lo:g}-{hi:g} m{hint}"
+            )
+        radii[opt] = v
     return hertz_from_radii(
         parse_load(args.load if args.load is not None else _default("load")),
-        parse_length(args.wheel_radius, "m", "wheel-radius"),
-        parse_length(args.rail_crown_radius, "m", "rail-crown-radius"),
-        parse_length(args.wheel_profile_radius, "m", "wheel-profile-radius"),
+        radii["wheel_radius"],
+        radii["rail_crown_radius"],
+        radii["wheel_profile_radius"],
     )
+
+
+#: contact options that a pure Hertz case from radii cannot use
+_HERTZ_IGNORES = (
+    "wheel", "rail", "dy", "roll", "roll_axis", "yaw", "load_direction", "element", "epsilon", "gauge",
+    "gauge_height", "cant", "flange_back", "flange_back_pos", "nominal_radius", "smooth",
+)  # fmt: skip
 
 
 def _print_contact(s):
@@ -273,12 +299,19 @@ def _print_contact(s):
     print(f"  flexibilities L1 L2 L3  {s['L1_m_per_Pa']:.4g} {s['L2_m_per_Pa']:.4g} {s['L3_m_per_Pa']:.4g} m/Pa")
     print(f"  contact angle       {math.degrees(s['contact_angle_rad']):10.3f}°")
     print(f"  rolling radius      {s['rolling_radius_m'] * 1e3:10.2f} mm")
+    if "contact_region" in s:
+        print(f"  wheel region        {s['contact_region']}")
+        print(f"  rail cant applied   {_slope_text(s['cant_applied'])} ({s['cant_source']})")
     if s["n_patches"] > 1:
         for k, p in enumerate(s["patches"]):
             print(
                 f"  patch {k + 1}: s = {p['y_min_m'] * 1e3:.2f}..{p['y_max_m'] * 1e3:.2f} mm, "
                 f"load {p['normal_load_N'] / 1e3:.3f} kN, p_max {p['p_max_Pa'] / 1e6:.0f} MPa"
             )
+
+
+def _slope_text(v):
+    return "0" if not v else f"1:{1 / v:.4g}"
 
 
 def _warn_unconverged(n_bad, n, where):
@@ -293,7 +326,7 @@ def _warn_unconverged(n_bad, n, where):
 def _cmd_curve(args):
     import numpy as np
 
-    from wheelrail.inputs import contact_from_fields, model_from_fields
+    from wheelrail.inputs import check_fields, contact_from_fields, model_from_fields
     from wheelrail.simulation import creep_curve, curve_to_csv, curve_to_json
     from wheelrail.units import parse_range
 
@@ -311,6 +344,7 @@ def _cmd_curve(args):
         options = {"bound": args.bound}
     model = model_from_fields(_fields(args, "model"), params=params, options=options)
     contact = contact_from_fields(_fields(args, "contact"))
+    check_fields({"speed_kmh": args.speed, "ambient_C": args.temperature}, ("scenario",))
     creepages = [x / 100 for x in parse_range(args.creepage, "creepage")]
     ds = creep_curve(
         model,
@@ -485,7 +519,12 @@ def _cmd_paper(args):
 
 
 def _status_line(st):
-    return f"sweep {st['name']}: {st['done']} done, {st['failed']} failed, {st['pending']} pending of {st['total']}"
+    if st["total"] is None:  # the spec is damaged: only the intact finished cases can be counted
+        return f"sweep (spec damaged): {st['done']} intact finished case(s); {st['damaged']['spec.json']}"
+    bad = f", {len(st['damaged'])} damaged (to run again)" if st.get("damaged") else ""
+    return (
+        f"sweep {st['name']}: {st['done']} done, {st['failed']} failed, {st['pending']} pending of {st['total']}{bad}"
+    )
 
 
 def _sweep_progress(info, stream=None):
@@ -518,6 +557,9 @@ def _cmd_sweep(args):
             print(_status_line(st))
             for cid, err in st["errors"].items():
                 print(f"  failed {cid}: {err}")
+            for cid, why in st.get("damaged", {}).items():
+                if cid != "spec.json":
+                    print(f"  damaged {cid}: {why}")
         return 0
     if not args.spec:
         raise WheelRailError("give a SPEC.toml to run, or --status DIR")
@@ -715,10 +757,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings as one line each on stderr (package warnings without their source line)."""
+    text = str(message).replace("\n", " ")
+    print(f"wheelrail: warning: {text}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     """Entry point of the ``wheelrail`` command."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    import warnings
+
+    warnings.showwarning = _show_warning
     try:
         code = args.func(args)
         if args.cite:

@@ -7,7 +7,14 @@ message of a :class:`WheelRailError` as one line and exits with a non-zero statu
 
 from __future__ import annotations
 
-__all__ = ["WheelRailError", "InputError", "NoContactError", "ConvergenceError", "ProfileFormatError"]
+__all__ = [
+    "WheelRailWarning",
+    "WheelRailError",
+    "InputError",
+    "NoContactError",
+    "ConvergenceError",
+    "ProfileFormatError",
+]
 
 
 class WheelRailError(Exception):
@@ -43,3 +50,11 @@ class ConvergenceError(WheelRailError):
     def __init__(self, message: str, residuals=None):
         super().__init__(message)
         self.residuals = list(residuals) if residuals is not None else []
+
+
+class WheelRailWarning(UserWarning):
+    """Something was read or computed in a way the user did not spell out, or a result needs care.
+
+    Examples: a profile table read as metres because of its span, decimal commas, a wheel riding on its flange
+    tip. The CLI prints each as one line ``wheelrail: warning: ...``.
+    """

@@ -25,7 +25,14 @@ from wheelrail.errors import InputError, NoContactError
 from wheelrail.profiles import Profile, load_profile
 from wheelrail.profiles.io import envelope
 
-__all__ = ["TrackGeometry", "ContactGeometry", "place_wheel_on_rail", "DEFAULT_WHEEL", "DEFAULT_RAIL"]
+__all__ = [
+    "TrackGeometry",
+    "ContactGeometry",
+    "place_wheel_on_rail",
+    "wheel_region",
+    "DEFAULT_WHEEL",
+    "DEFAULT_RAIL",
+]
 
 DEFAULT_WHEEL = "S1002"
 DEFAULT_RAIL = "UIC60"
@@ -108,6 +115,12 @@ class ContactGeometry:
     dy : float
         Lateral shift of the wheelset. [m]
     wheel, rail : Profile
+    cant : float
+        Rail cant applied to the rail profile (0 for a rail stored canted). [-]
+    region : str
+        Where the wheel touches (:func:`wheel_region`): ``"tread"``, ``"flange"`` (root and face, up to the
+        steepest flange angle), ``"flange tip"`` (past the steepest angle: flange climbing, or the wheel up on
+        its flange) or ``"flange back"``.
     """
 
     y_track: np.ndarray
@@ -125,6 +138,8 @@ class ContactGeometry:
     wheel: Profile
     rail: Profile
     track: TrackGeometry
+    cant: float = 0.0
+    region: str = "tread"
 
     @cached_property
     def rail_slope(self) -> np.ndarray:
@@ -217,7 +232,7 @@ def place_wheel_on_rail(
     _finite("roll", roll, -0.1, 0.1, "rad")
     wheel = load_profile(wheel, kind="wheel")
     rail = load_profile(rail, kind="rail")
-    yr, zr, _ = place_rail(rail, track, spacing)
+    yr, zr, cant = place_rail(rail, track, spacing)
     fb = (
         track.flange_back
         if track.flange_back is not None
@@ -299,4 +314,46 @@ def place_wheel_on_rail(
         wheel=wheel,
         rail=rail,
         track=track,
+        cant=float(cant),
+        region=wheel_region(wheel, y_w_local, gamma),
     )
+
+
+#: contact angles above this on the flange side count as flange contact [rad]
+FLANGE_ANGLE = math.radians(20.0)
+
+
+def wheel_region(wheel: Profile, y_local: float, contact_angle: float) -> str:
+    """Which part of a right-side wheel profile touches the rail.
+
+    Parameters
+    ----------
+    wheel : Profile
+        Flange at negative y (the convention of :mod:`wheelrail.profiles`).
+    y_local : float
+        Contact point in the wheel profile's coordinates. [m]
+    contact_angle : float
+        [rad]
+
+    Returns
+    -------
+    str
+        ``"flange back"`` (beyond the flange tip, towards the back), ``"flange tip"`` (between the tip and the
+        steepest point of the flange face, with a contact angle more than 3° below the steepest flange angle:
+        the angle falls again as the wheel climbs), ``"flange"``
+        (the face or root with a contact angle above :data:`FLANGE_ANGLE`), else ``"tread"``.
+    """
+    y, z = wheel.y, wheel.z
+    i_tip = int(np.argmax(z))
+    if i_tip == 0 or i_tip == len(y) - 1 or z[i_tip] - z.min() < 0.010:
+        return "flange" if abs(contact_angle) > FLANGE_ANGLE else "tread"  # no flange inside the profile
+    y_tip = float(y[i_tip])
+    face = slice(i_tip, len(y))
+    slope = np.gradient(z[face], y[face])
+    k = int(np.argmin(slope))  # steepest descent from the tip towards the tread
+    y_steep, steepest = float(y[face][k]), math.atan(-float(slope[k]))
+    if y_local < y_tip - 0.5e-3:
+        return "flange back"
+    if y_local < y_steep and contact_angle < steepest - math.radians(3.0):
+        return "flange tip"
+    return "flange" if contact_angle > FLANGE_ANGLE else "tread"

@@ -41,26 +41,30 @@ class Field:
     type: type
     unit: str
     description: str
+    #: allowed range in the field's unit (``None``: unbounded); ``open`` excludes the ends
+    low: float | None = None
+    high: float | None = None
+    open: bool = False
 
 
 FIELDS = {
     # what is done to the wheelset
-    "speed_kmh": Field("scenario", float, "km/h", "initial vehicle speed"),
+    "speed_kmh": Field("scenario", float, "km/h", "initial vehicle speed", 0, 1000, True),
     "deceleration_mps2": Field("scenario", float, "m/s^2", "train deceleration"),
-    "ambient_C": Field("scenario", float, "degC", "ambient temperature of wheel and rail"),
-    "time_step_s": Field("scenario", float, "s", "time step"),
+    "ambient_C": Field("scenario", float, "degC", "ambient temperature of wheel and rail", -273.15, 1000),
+    "time_step_s": Field("scenario", float, "s", "time step", 0, 10, True),
     "programme": Field("scenario", str, "", "creepage programme: sine, cosine, eq23 or a CSV file"),
-    "max_creepage_pct": Field("scenario", float, "%", "maximum creepage of the programme"),
-    "duration_s": Field("scenario", float, "s", "programme duration"),
-    "limit_pct": Field("scenario", float, "%", "cap of the eq23 programme (0: none)"),
+    "max_creepage_pct": Field("scenario", float, "%", "maximum creepage of the programme", 0, 100, True),
+    "duration_s": Field("scenario", float, "s", "programme duration", 0, 3600, True),
+    "limit_pct": Field("scenario", float, "%", "cap of the eq23 programme (0: none)", 0, 100),
     "limit_mode": Field("scenario", str, "", "cap (dwell at the limit) or scale"),
     "name": Field("scenario", str, "", "label of the run"),
     # the contact
     "load": Field("contact", str, "N, kN, t or t-axle", "wheel load (e.g. 68.67kN or 14t-axle)"),
-    "axle_load_t": Field("contact", float, "t", "axle load (wheel load = m g / 2)"),
+    "axle_load_t": Field("contact", float, "t", "axle load (wheel load = m g / 2)", 0, 100, True),
     "wheel": Field("contact", str, "", "wheel profile: built-in name or file"),
     "rail": Field("contact", str, "", "rail profile: built-in name or file"),
-    "dy_mm": Field("contact", float, "mm", "lateral wheelset shift"),
+    "dy_mm": Field("contact", float, "mm", "lateral wheelset shift", -100, 100),
     "roll_mrad": Field("contact", float, "mrad", "wheelset roll relative to the rail"),
     "roll_axis": Field("contact", str, "", "roll about the wheelset centre (wheelset) or the tread datum (datum)"),
     "yaw_mrad": Field("contact", float, "mrad", "wheelset yaw angle (carried; the 2-D normal contact neglects it)"),
@@ -79,18 +83,20 @@ FIELDS = {
     # the model
     "model": Field("model", str, "", "tangential model"),
     "params": Field("model", str, "", "parameter set (name or .toml file)"),
-    "nx": Field("model", int, "1", "cells per strip"),
-    "ny": Field("model", int, "1", "strips"),
+    "nx": Field("model", int, "1", "cells per strip", 2, 5000),
+    "ny": Field("model", int, "1", "strips", 1, 2000),
     "thermal_memory": Field("model", bool, "", "the wheel's slow tread temperature"),
-    "max_iterations": Field("model", int, "1", "ECF temperature iteration cap per cell"),
+    "max_iterations": Field("model", int, "1", "ECF temperature iteration cap per cell", 1, 100000),
     # a closed-loop stop (with speed_kmh, ambient_C, the contact and the model fields)
-    "demand_mps2": Field("stop", float, "m/s^2", "demanded deceleration"),
+    "demand_mps2": Field("stop", float, "m/s^2", "demanded deceleration", 0, 20, True),
     "demand_file": Field("stop", str, "", "CSV of the demand over time: time [s], deceleration [m/s^2]"),
     "controller": Field("stop", str, "", "wheel-slide protection: none, wsp or ideal"),
-    "target_creepage_pct": Field("stop", float, "%", "creepage the ideal controller holds (default: the peak)"),
+    "target_creepage_pct": Field(
+        "stop", float, "%", "creepage the ideal controller holds (default: the peak)", 0, 100, True
+    ),
     "track": Field("stop", str, "", "TOML file of rail conditions along the track"),
-    "axles": Field("stop", int, "1", "axles per car"),
-    "cars": Field("stop", int, "1", "cars in the train"),
+    "axles": Field("stop", int, "1", "axles per car", 1, 64),
+    "cars": Field("stop", int, "1", "cars in the train", 1, 100),
     "inertia_kgm2": Field("stop", float, "kg m^2", "rotational inertia of a wheelset"),
     "gradient_permille": Field("stop", float, "permille", "track gradient (positive uphill)"),
     "ground_speed": Field("stop", bool, "", "the WSP uses the true speed (a ground-speed sensor)"),
@@ -100,6 +106,23 @@ FIELDS = {
 
 
 def _typed(name, value):
+    v = _typed_only(name, value)
+    f = FIELDS[name]
+    if f.low is not None and v is not None:
+        lo_ok = v > f.low if f.open else v >= f.low
+        hi_ok = v < f.high if f.open else v <= f.high
+        if not (lo_ok and hi_ok):
+            brackets = "()" if f.open else "[]"
+            unit = "" if f.unit == "1" else f" {f.unit}"
+            shown = v if isinstance(v, int) else f"{v:g}"
+            raise InputError(
+                f"{name} ({f.description}) = {shown}{unit} is outside "
+                f"{brackets[0]}{f.low:g}, {f.high:g}{brackets[1]}{unit}"
+            )
+    return v
+
+
+def _typed_only(name, value):
     f = FIELDS[name]
     if f.type is bool:
         if not isinstance(value, bool):

@@ -3,16 +3,14 @@
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 from enum import IntEnum
-from pathlib import Path
 
 import numpy as np
 
 from wheelrail import _validate as check
-from wheelrail._io import is_number, read_text
+from wheelrail._io import Column, read_columns
 from wheelrail.errors import InputError
 
 __all__ = ["BrakeDemand", "BrakeActuator", "Valve"]
@@ -65,20 +63,19 @@ class BrakeDemand:
 
     @classmethod
     def from_csv(cls, path) -> BrakeDemand:
-        """Read ``time [s], deceleration [m/s^2]`` rows (a header line is allowed)."""
-        path = Path(path)
-        rows = [r for r in csv.reader(read_text(path, "demand file").splitlines()) if r and not r[0].startswith("#")]
-        if rows and not is_number(rows[0][0]):
-            rows = rows[1:]
-        t, a = [], []
-        for i, r in enumerate(rows, 1):
-            try:
-                t.append(float(r[0]))
-                a.append(float(r[1]))
-            except (ValueError, IndexError):
-                raise InputError(f"{path}: row {i}: expected 'time [s], deceleration [m/s^2]'") from None
+        """Read ``time [s], deceleration [m/s^2]`` rows.
+
+        With a header the columns are found by name (``time``/``t``, ``deceleration``/``demand``/``a``) and must
+        state their units (``[s]``/``[ms]``; ``[m/s^2]``); without one, two columns in s and m/s².
+        """
+        (t, a), _ = read_columns(path, "demand file", _DEMAND_COLUMNS)
         return cls(deceleration=max(a) if a else 1.0, times=tuple(t), decelerations=tuple(a))
 
+
+_DEMAND_COLUMNS = [
+    Column(("time", "t"), {"s": 1.0, "ms": 1e-3}),
+    Column(("deceleration", "demand", "a"), {"m/s^2": 1.0, "m/s2": 1.0, "m/s²": 1.0, "mps2": 1.0}),
+]
 
 _HOLD, _DUMP = int(Valve.HOLD), int(Valve.DUMP)
 

@@ -147,6 +147,11 @@ class NormalContact:
             "contact_angle_rad": self.contact_angle,
             "rolling_radius_m": self.rolling_radius,
         }
+        geo = self.geometry
+        if geo is not None and hasattr(geo, "region"):
+            out["contact_region"] = geo.region
+            out["cant_applied"] = geo.cant
+            out["cant_source"] = _cant_source(geo)
         out["patches"] = [
             {
                 "normal_load_N": p.load,
@@ -163,6 +168,15 @@ class NormalContact:
             for p in self.patches
         ]
         return out
+
+
+def _cant_source(geo) -> str:
+    if geo.track.cant is not None:
+        return "as given"
+    if geo.rail.canted:
+        who = geo.rail.meta.get("canted_source", "the caller")
+        return f"the rail profile is stored canted, says {who}"
+    return "the default: the rail profile does not say it is stored canted"
 
 
 def hertz_patch(
@@ -481,6 +495,18 @@ def solve_contact(
     geo = place_wheel_on_rail(
         wheel, rail, dy=dy, roll=roll, track=track, spacing=spacing, smooth=smooth, roll_axis=roll_axis
     )
+    if geo.region in ("flange tip", "flange back"):
+        import warnings
+
+        from wheelrail.errors import WheelRailWarning
+
+        warnings.warn(
+            f"the wheel touches the rail on its {geo.region} at dy = {dy * 1e3:g} mm (contact angle "
+            f"{math.degrees(geo.contact_angle):.1f}°, rolling radius {geo.rolling_radius * 1e3:.1f} mm): beyond "
+            "flange climbing, not an ordinary tread or flange contact",
+            WheelRailWarning,
+            stacklevel=2,
+        )
     normal = load / math.cos(geo.contact_angle) if load_direction == "vertical" else load
     return solve_normal(geo, normal, method, wheel_material, rail_material, epsilon, **options)
 

@@ -14,7 +14,7 @@ from functools import cached_property
 
 import numpy as np
 
-from wheelrail.errors import InputError
+from wheelrail import _validate as check
 from wheelrail.kalker import Flexibilities, KalkerCoefficients, flexibilities, kalker_coefficients
 
 __all__ = ["Patch", "ContactGrid"]
@@ -209,9 +209,9 @@ class Patch:
         Parameters
         ----------
         nx : int
-            Cells per strip in the rolling direction (≥ 2). [-]
+            Cells per strip in the rolling direction (2–5000, as :class:`~wheelrail.simulation.ModelSetup`). [-]
         ny : int
-            Number of strips (≥ 1). [-]
+            Number of strips (1–2000). [-]
 
         Returns
         -------
@@ -219,8 +219,7 @@ class Patch:
             Pressure is the exact cell average of the semi-elliptic strip pressure along x, sampled at the strip
             centre laterally.
         """
-        if not (isinstance(nx, (int, np.integer)) and nx >= 2 and isinstance(ny, (int, np.integer)) and ny >= 1):
-            raise InputError(f"grid size nx={nx!r}, ny={ny!r}: need integers nx ≥ 2 and ny ≥ 1")
+        nx, ny = check.whole("nx", nx, 2, 5000), check.whole("ny", ny, 1, 2000)
         lo, hi = self.y_limits
         dy = (hi - lo) / ny
         yc = lo + dy * (np.arange(ny) + 0.5)

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import wheelrail.paper.compare as compare
-from wheelrail._io import ensure_directory, write_atomic
+from wheelrail._io import directory_lock, ensure_directory, write_atomic
 from wheelrail.errors import InputError
 from wheelrail.inputs import setup_from_fields
 from wheelrail.paper._markdown import markdown_to_html
@@ -41,10 +41,17 @@ def run_paper(out: str | Path, progress: Callable | None = None, cases: list[str
     dict
         Summary (per case: the run's summary).
     """
-    from wheelrail.plotting import braking as fig
 
     out = ensure_directory(out)
-    (out / "summary.json").unlink(missing_ok=True)  # the completion marker of an earlier run goes first
+    with directory_lock(out, "paper run"):
+        return _run_paper(out, progress, cases)
+
+
+def _run_paper(out: Path, progress, cases):
+    from wheelrail.plotting import braking as fig
+
+    for stale in ("summary.json", "report.md", "report.html", "table1.md"):  # an earlier run's completion marks
+        (out / stale).unlink(missing_ok=True)
     ensure_directory(out / "data")
     figs = ensure_directory(out / "figures")
     t0 = _time.perf_counter()

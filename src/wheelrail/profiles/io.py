@@ -146,17 +146,41 @@ def envelope(y, z, spacing: float, upper: bool, y_range=None):
 
 # --------------------------------------------------------------------------------------------------- readers
 _FLOAT = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?"
+#: a wheel or rail profile spans this lateral range [m]; outside it the length unit is wrong
+SPAN_RANGE = (0.005, 0.400)
+#: length units a plain table may be written in, by name: metres per file unit
+LENGTH_UNITS = {"mm": 1e-3, "m": 1.0, "um": 1e-6, "µm": 1e-6}
+_DECIMAL_COMMA = re.compile(r"^[-+]?\d*,\d+(?:[eE][-+]?\d+)?$")
 
 
-def _parse_pair(text: str, path, lineno: int):
-    parts = [p for p in re.split(r"[\s,;]+", text.strip()) if p]
-    if len(parts) < 2:
+def _notice(message: str) -> None:
+    """A one-line notice that an input was read in a way the user did not spell out."""
+    import warnings
+
+    from wheelrail.errors import WheelRailWarning
+
+    warnings.warn(message, WheelRailWarning, stacklevel=3)
+
+
+def _tokens(text: str, decimal_comma: bool) -> list[str]:
+    if decimal_comma:
+        return [p.replace(",", ".") for p in re.split(r"[\s;]+", text.strip()) if p]
+    return [p for p in re.split(r"[\s,;]+", text.strip()) if p]
+
+
+def _parse_pair(text: str, path, lineno: int, columns=None, decimal_comma: bool = False):
+    parts = _tokens(text, decimal_comma)
+    if columns is None:
+        if len(parts) > 2:
+            raise ProfileFormatError(
+                f"{path}:{lineno}: {len(parts)} numbers on a line where a profile has two (y z): choose the "
+                f"columns (read_profile(..., columns=(i, j))) or cut the file to two columns"
+            )
+        columns = (0, 1)
+    if len(parts) <= max(columns):
         raise ProfileFormatError(f"{path}:{lineno}: expected two numbers (y z), got {text.strip()!r}")
     try:
-        yv, zv = (
-            float(parts[0].replace("D", "e").replace("d", "e")),
-            float(parts[1].replace("D", "e").replace("d", "e")),
-        )
+        yv, zv = (float(parts[c].replace("D", "e").replace("d", "e")) for c in columns)
     except ValueError:
         raise ProfileFormatError(f"{path}:{lineno}: not a number pair (y z): {text.strip()!r}") from None
     if not (math.isfinite(yv) and math.isfinite(zv)):
@@ -164,10 +188,27 @@ def _parse_pair(text: str, path, lineno: int):
     return yv, zv
 
 
-def _read_simpack(lines, path):
-    flags = {}
+def _flag_number(flags, key, path, default=None, choices=None):
+    """A numeric header field, checked: finite, positive, or one of ``choices``; one readable line otherwise."""
+    raw = flags.get(key)
+    if raw is None:
+        return default
+    try:
+        v = float(str(raw).replace("D", "e").replace("d", "e"))
+    except ValueError:
+        v = math.nan
+    ok = math.isfinite(v) and (v in choices if choices is not None else v > 0)
+    if not ok:
+        want = " or ".join(f"{c:g}" for c in choices) if choices is not None else "a finite positive number"
+        raise ProfileFormatError(f"{path}: header field {key} = {raw!r} must be {want}")
+    return v
+
+
+def _read_simpack(lines, path, columns):
+    flags, header = {}, {}
     pts, lines_no = [], []
     inside = False
+    section = ""
     for no, raw in enumerate(lines, 1):
         s = raw.split("!", 1)[0].strip()
         if not s:
@@ -179,20 +220,32 @@ def _read_simpack(lines, path):
         if low.startswith("point.end"):
             inside = False
             continue
+        if low.endswith(".begin"):
+            section = low[: -len(".begin")]
+            continue
+        if low.endswith(".end"):
+            section = ""
+            continue
         if inside:
-            pts.append(_parse_pair(s, path, no))
+            pts.append(_parse_pair(s, path, no, columns))
             lines_no.append(no)
         elif "=" in s:
             key, val = (t.strip() for t in s.split("=", 1))
-            flags[key.lower()] = val.strip("'\"")
+            val = val.strip("'\"")
+            # the file type lives in the header section; the spline section's ``type`` is the original data's
+            (header if section == "header" else flags)[key.lower()] = val
     if "point.begin" not in "".join(lines).lower():
         raise ProfileFormatError(f"{path}: no 'point.begin' section found in SIMPACK profile file")
-    scale = 1.0 / float(flags.get("units.len.f", 1000.0))  # user length per metre
-    kind = {"0": "rail", "1": "wheel"}.get(flags.get("type", "").strip())
-    return pts, lines_no, scale, flags, kind
+    factor = _flag_number(flags, "units.len.f", path, default=1000.0)  # file length units per metre
+    for key in ("mirror.y", "mirror.z"):
+        _flag_number(flags, key, path, choices=(0.0, 1.0))
+    code = _flag_number(header, "type", path, choices=(0.0, 1.0))
+    kind = None if code is None else ("wheel" if code == 1.0 else "rail")
+    meta = {**flags, **{f"header.{k}": v for k, v in header.items()}}
+    return pts, lines_no, 1.0 / factor, meta, kind
 
 
-def _read_ban(lines, path):
+def _read_ban(lines, path, columns):
     pts, lines_no, flags = [], [], {}
     for no, raw in enumerate(lines, 1):
         s = raw.strip().lstrip('"').strip()
@@ -202,22 +255,89 @@ def _read_ban(lines, path):
             key, val = s.split("=", 1)
             flags[key.strip().lower()] = val.strip()
             continue
-        pts.append(_parse_pair(s, path, no))
+        pts.append(_parse_pair(s, path, no, columns))
         lines_no.append(no)
-    return pts, lines_no, _MM, flags, None
+    return pts, lines_no, None, flags, None
 
 
-def _read_table(lines, path):
-    pts, lines_no = [], []
+def _read_table(lines, path, columns):
+    rows = []
+    flags = {}
     for no, raw in enumerate(lines, 1):
-        s = re.split(r"[#%!]", raw, maxsplit=1)[0].strip()
+        cut = re.search(r"[#%!]", raw)
+        body, comment = (raw[: cut.start()], raw[cut.end() :]) if cut else (raw, "")
+        s = body.strip()
+        m = re.match(r"^\s*([A-Za-z][\w.]*)\s*=\s*(\S.*)$", comment.strip())
+        if m:  # "# key = value" comments carry header fields (mirror.y, canted, flange.back, units.len)
+            flags[m.group(1).lower()] = m.group(2).strip().strip("'\"")
         if not s:
             continue
-        if not pts and not re.match(rf"^\s*{_FLOAT}", s):
+        if not rows and not re.match(rf"^\s*{_FLOAT}", s):
             continue  # a header line
-        pts.append(_parse_pair(s, path, no))
-        lines_no.append(no)
-    return pts, lines_no, _MM, {}, None
+        rows.append((no, s))
+    # decimal commas: every data line is two numbers with a comma each and no point, split by ; or blanks
+    decimal_comma = bool(rows) and all(
+        len(t := [p for p in re.split(r"[\s;]+", s) if p]) >= 2 and all(_DECIMAL_COMMA.match(p) for p in t)
+        for _, s in rows
+    )
+    if decimal_comma:
+        _notice(f"{path}: read with decimal commas (e.g. {rows[0][1]!r})")
+    pts = [_parse_pair(s, path, no, columns, decimal_comma) for no, s in rows]
+    return pts, [no for no, _ in rows], None, flags, None
+
+
+_CANTED = re.compile(r"\b(un|not\s+|non-?)?canted\b", re.IGNORECASE)
+
+
+def _canted_from_file(text: str, flags: dict):
+    """Whether a rail file says it is stored canted: a ``canted`` header field, or "canted" in its comments.
+
+    Returns True, False or None (the file does not say).
+    """
+    if "canted" in flags:
+        return str(flags["canted"]).strip().lower() in ("1", "yes", "true")
+    said = None
+    for m in _CANTED.finditer(text):
+        if m.group(1):
+            return False
+        said = True
+    return said
+
+
+def _length_scale(pts, scale, path, length_unit, explicit: str | None):
+    """Metres per file unit, checked against the span of a wheel or rail profile (:data:`SPAN_RANGE`).
+
+    ``scale`` is what the format says (SIMPACK ``units.len.f``) or None (plain tables: mm unless the span says
+    metres or micrometres, converted with a notice).
+    """
+    ys = [p[0] for p in pts]
+    raw = max(ys) - min(ys)
+    lo, hi = SPAN_RANGE
+    if length_unit is not None:
+        key = str(length_unit).strip().lower().replace("micrometre", "um").replace("μm", "um")
+        if key not in LENGTH_UNITS:
+            raise InputError(f"length unit {length_unit!r} is not known: use {', '.join(LENGTH_UNITS)}")
+        scale, explicit = LENGTH_UNITS[key], f"length_unit={length_unit!r}"
+    if scale is not None:
+        if not lo <= raw * scale <= hi:
+            raise ProfileFormatError(
+                f"{path}: with {explicit} the profile spans {raw * scale * 1e3:.4g} mm laterally; a wheel or rail "
+                f"profile spans {lo * 1e3:g}-{hi * 1e3:g} mm: check the length unit"
+            )
+        return scale
+    for unit, factor in (("mm", 1e-3), ("m", 1.0), ("µm", 1e-6)):
+        if lo <= raw * factor <= hi:
+            if unit != "mm":
+                _notice(f"{path}: the points span {raw:.4g} file units, so they are read as {unit}, not mm")
+            return factor
+    raise ProfileFormatError(
+        f"{path}: the points span {raw:.4g} file units laterally, which is no wheel or rail profile in mm, m or µm "
+        f"({lo * 1e3:g}-{hi * 1e3:g} mm); give length_unit= or check the columns"
+    )
+
+
+#: the kind each SIMPACK extension stands for
+_EXT_KIND = {".prw": "wheel", ".prr": "rail"}
 
 
 def read_profile(
@@ -225,57 +345,93 @@ def read_profile(
     kind: str | None = None,
     mirror_y: bool | None = None,
     name: str | None = None,
-    canted: bool = False,
+    canted: bool | None = None,
     flange_back: float | None = None,
+    columns: tuple[int, int] | None = None,
+    length_unit: str | None = None,
 ) -> Profile:
-    """Read a profile file.
+    """Read a profile file, checking that it is a plausible wheel or rail profile before it is used.
 
     Parameters
     ----------
     path : str or Path
         File: SIMPACK ``.prw`` (wheel) / ``.prr`` (rail), MiniProf ``.ban``, or a plain two-column (y, z)
-        table in mm (whitespace, comma or semicolon separated; ``#``/``%``/``!`` comments).
+        table (whitespace, comma or semicolon separated, decimal commas with ``;`` or blank separators;
+        ``#``/``%``/``!`` comments; a byte-order mark is skipped).
     kind : {"wheel", "rail"}, optional
-        Default: from the SIMPACK header ``type`` or the extension; required for other files.
+        Default: from the SIMPACK header ``type`` or else the extension (``.prw`` wheel, ``.prr`` rail);
+        required for other files. A kind that contradicts the file's header or extension is refused.
     mirror_y : bool, optional
-        Mirror y → −y. Default: SIMPACK's ``mirror.y`` flag; no mirroring for other formats.
+        Mirror y → −y. Default: the file's ``mirror.y`` field (SIMPACK's flag; a ``mirror.y=1`` header line
+        in ``.ban`` files or ``# mirror.y = 1`` in tables); else no mirroring.
     name : str, optional
         Name to report; default the file name.
-    canted : bool
-        Rail data are stored already canted. [-]
+    canted : bool, optional
+        Rail data are stored already canted. Default: from the file: a ``canted`` header field, or the word
+        "canted" in its header or comments ("already canted"; "not canted"/"uncanted" mean not); else False.
     flange_back : float, optional
-        Wheel flange-back position in profile coordinates. [m]
+        Wheel flange-back position in profile coordinates [m]. Default: the file's ``flange.back`` field (in
+        the file's length unit), else None.
+    columns : (int, int), optional
+        Which columns (0-based) hold y and z in a table with more than two numbers per line; without it such
+        a file is refused.
+    length_unit : {"mm", "m", "um"}, optional
+        Length unit of a table. Default: mm, unless the lateral span says metres or micrometres (then read so,
+        with a notice). SIMPACK files use ``units.len.f``.
 
     Returns
     -------
     Profile
+        ``meta`` holds the header fields and ``meta["canted_source"]`` says where ``canted`` came from.
 
     Raises
     ------
     ProfileFormatError
-        Empty or malformed file, non-finite values, or points that go back and forth along y on parts that
-        are not steep (the message names file and line).
+        Empty or malformed file, non-finite values, header fields that are no valid numbers, a lateral span
+        that is no wheel or rail profile in any length unit, more than two columns, or points that go back and
+        forth along y on parts that are not steep (the message names file and line).
+    InputError
+        ``kind`` contradicts the file.
     """
     path = Path(path)
     text = read_text(path, "profile file")
     lines = text.splitlines()
     ext = path.suffix.lower()
+    if columns is not None:
+        if len(columns) != 2 or not all(isinstance(c, int) and c >= 0 for c in columns):
+            raise InputError(f"columns={columns!r} must be two column numbers (0-based), e.g. (1, 2)")
     if ext in (".prw", ".prr"):
-        pts, nos, scale, flags, hkind = _read_simpack(lines, path)
-        kind = kind or hkind or ("wheel" if ext == ".prw" else "rail")
-        if mirror_y is None:
-            mirror_y = flags.get("mirror.y", "0").strip() == "1"
-        mirror_z = flags.get("mirror.z", "0").strip() == "1"
+        pts, nos, scale, flags, file_kind = _read_simpack(lines, path, columns)
+        said = "its SIMPACK header (type)" if file_kind else f"its extension {ext}"
+        file_kind = file_kind or _EXT_KIND[ext]
+        explicit = f"units.len.f = {flags.get('units.len.f', '1000 (default)')}"
     elif ext == ".ban":
-        pts, nos, scale, flags, _ = _read_ban(lines, path)
-        mirror_z = False
+        pts, nos, scale, flags, file_kind = _read_ban(lines, path, columns)
+        said, explicit = "", None
     else:
-        pts, nos, scale, flags, _ = _read_table(lines, path)
-        mirror_z = False
+        pts, nos, scale, flags, file_kind = _read_table(lines, path, columns)
+        said, explicit = "", None
+    if kind is not None and file_kind is not None and kind != file_kind:
+        raise InputError(f"{path} is a {file_kind} profile (by {said}), but it is given as the {kind}")
+    kind = kind or file_kind
     if kind not in ("wheel", "rail"):
         raise InputError(f"{path}: say whether the profile is a 'wheel' or a 'rail' (kind=...)")
     if len(pts) < 3:
         raise ProfileFormatError(f"{path}: a profile needs at least 3 points, found {len(pts)}")
+    scale = _length_scale(pts, scale, path, length_unit, explicit)
+    if mirror_y is None:
+        mirror_y = _flag_number(flags, "mirror.y", path, default=0.0, choices=(0.0, 1.0)) == 1.0
+    mirror_z = _flag_number(flags, "mirror.z", path, default=0.0, choices=(0.0, 1.0)) == 1.0
+    if kind == "wheel":
+        canted = False
+    elif canted is None:
+        canted = _canted_from_file(text, flags)
+        flags["canted_source"] = "the file" if canted is not None else "not stated in the file"
+        canted = bool(canted)
+    else:
+        flags["canted_source"] = "the caller"
+    if flange_back is None and "flange.back" in flags:
+        flange_back = float(str(flags["flange.back"]).split()[0]) * scale
     arr = np.asarray(pts, float) * scale
     y, z = arr[:, 0], arr[:, 1]
     if mirror_y:
@@ -283,6 +439,7 @@ def read_profile(
     if mirror_z:
         z = -z
     y, z, nos = _check_order(y, z, np.asarray(nos), path)
+    _check_shape(y, z, kind, path)
     return Profile(
         y=y,
         z=z,
@@ -293,6 +450,32 @@ def read_profile(
         flange_back=flange_back,
         meta=flags,
     )
+
+
+#: a profile "looks like" the other kind when its extreme point lies inside by more than this [m]
+_SHAPE_MARGIN = 3e-3
+
+
+def _check_shape(y, z, kind, path):
+    """Refuse a rail given as a wheel (or the reverse) and a wheel table stored for the left side.
+
+    z points down. A rail head has its top (smallest z) inside and falls off to both ends; a wheel with a flange
+    has its flange tip (largest z) inside, and the flange lies at negative y on a right-side profile.
+    """
+    top_inside = min(z[0], z[-1]) - z.min() > _SHAPE_MARGIN and max(z[0], z[-1]) - z.min() > 4 * _SHAPE_MARGIN
+    tip_inside = z.max() - max(z[0], z[-1]) > _SHAPE_MARGIN
+    if kind == "wheel" and top_inside and not tip_inside:
+        raise InputError(f"{path} looks like a rail profile (its top lies inside, both ends fall away), not a wheel")
+    if kind == "rail" and tip_inside and not top_inside:
+        raise InputError(f"{path} looks like a wheel profile (a flange tip inside), not a rail")
+    if kind == "wheel" and z.max() - z.min() > 0.015:
+        # the flange is the part that reaches far below the tread; on a right-side profile it lies at negative y
+        tip = float(y[int(np.argmax(z))])
+        if tip > 0.5 * (y[0] + y[-1]):
+            raise InputError(
+                f"{path}: the flange lies on the field side (positive y): a left-side or mirrored table; "
+                "read it with mirror_y=True (or add '# mirror.y = 1')"
+            )
 
 
 def _check_order(y, z, nos, path):
@@ -324,43 +507,43 @@ _ORIGIN = (
     "(license: wheelrail/profiles/data/LICENSE-CONTACT-Apache-2.0.md)"
 )
 
-#: name -> (file, kind, options, description)
+#: name -> (file, kind, options, description); cant, mirroring and flange back come from the files (data/NOTICE.md)
 BUILTIN_PROFILES = {
     "S1002": (
         "MBench_S1002_v3.prw",
         "wheel",
-        {"flange_back": -0.070},
+        {},
         "S1002 wheel, Manchester Contact Benchmark v3 (examples/MBench_S1002_v3.prw)",
     ),
     "UIC60": (
         "MBench_UIC60_v3.prr",
         "rail",
-        {"canted": True},
+        {},
         "UIC60 rail, Manchester Contact Benchmark v3, stored canted 1:40 (examples/MBench_UIC60_v3.prr)",
     ),
     "UIC60-ban": (
         "MBench_UIC60_v3.ban",
         "rail",
-        {"canted": True, "mirror_y": True},
+        {},
         "the same UIC60 rail as MiniProf .ban, read mirrored (examples/MBench_UIC60_v3.ban)",
     ),
     "UIC60-true": (
         "uic60_true.prr",
         "rail",
-        {"canted": False},
+        {},
         "UIC60 with vertical sides, not canted (testbank/profiles/uic60_true.prr)",
     ),
     "worn-wheel": (
         "worn_high_mileage.prw",
         "wheel",
-        {"flange_back": 0.0},
+        {},
         "worn wheel, North American heavy haul, courtesy K. Oldknow (testbank/profiles/"
         "worn_high_mileage.prw); flange back taken at y = 0 (tread datum at y = 70 mm, z = 0)",
     ),
     "site-b-rail": (
         "site_b_hr.prr",
         "rail",
-        {"canted": False},
+        {},
         "measured heavy-haul rail, courtesy K. Oldknow (testbank/profiles/site_b_hr.prr); taken as not canted",
     ),
 }

@@ -19,6 +19,7 @@ import numpy as np
 
 from wheelrail._io import ensure_directory, write_atomic, write_csv
 from wheelrail.analysis.points import POINT_NAMES, classify_segments, find_points
+from wheelrail.constants import warn_if_molten
 from wheelrail.errors import InputError
 from wheelrail.simulation.scenario import BrakingScenario
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
@@ -328,6 +329,7 @@ class BrakingSimulation:
             if progress is not None:
                 progress(i + 1, len(times))
         points = find_points(rec.series["creepage"], rec.series["mu"])
+        warn_if_molten(rec.series["T_max"], "braking run")
         segments = classify_segments(points, times, rec.series["mu"])
         maps = self._maps(model, grids[0], flex[0], points, states, entries, history)
         runtime = _time.perf_counter() - t_wall

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
+from wheelrail.constants import warn_if_molten
 from wheelrail.errors import InputError
 from wheelrail.normal import NormalContact
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
@@ -137,6 +138,7 @@ def creep_curve(
         out["converged"][i] = float(all(r.converged for r in res))
         if progress:
             progress(i + 1, n)
+    warn_if_molten(out["T_max"], "creep curve")
     ds = xr.Dataset(coords={"creepage": ("creepage", xi, {"units": "1", "long_name": "creepage (v - v_w)/v"})})
     for k, (unit, desc) in CURVE_VARIABLES.items():
         ds[k] = ("creepage", out[k], {"units": unit, "long_name": desc})

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
-from wheelrail._io import is_number, read_text
+from wheelrail._io import Column, read_columns
 from wheelrail.errors import InputError
 
 __all__ = [
@@ -148,6 +148,8 @@ class TabulatedProgramme(Programme):
 
     times: tuple
     creepages: tuple
+    #: where the samples came from (file and the columns read), for reports
+    source: str = field(default="", compare=False)
 
     def __post_init__(self):
         t, x = np.asarray(self.times, float), np.asarray(self.creepages, float)
@@ -169,27 +171,18 @@ class TabulatedProgramme(Programme):
 
     @classmethod
     def from_csv(cls, path: str | Path) -> TabulatedProgramme:
-        """Read a CSV with columns ``time [s]`` and ``creepage [%]`` (also ``t_s, creepage_pct``; a header
-        ``creepage [-]`` reads fractions; two unnamed columns are s and %)."""
-        path = Path(path)
-        text = read_text(path, "programme file")
-        rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
-        if rows and not is_number(rows[0][0]):
-            header = [h.strip().lower() for h in rows[0]]
-            rows = rows[1:]
-            scale = 0.01 if any("pct" in h or "%" in h for h in header[1:2]) else 1.0
-            if len(header) < 2:
-                raise InputError(f"{path}: the header needs two columns, time [s] and creepage [%]")
-        else:
-            scale = 0.01
-        t, x = [], []
-        for i, r in enumerate(rows, 2):
-            try:
-                t.append(float(r[0]))
-                x.append(float(r[1]) * scale)
-            except (ValueError, IndexError):
-                raise InputError(f"{path}:{i}: expected 'time [s], creepage [%]', got {','.join(r)!r}") from None
-        return cls(tuple(t), tuple(x))
+        """Read a CSV of time and creepage.
+
+        With a header, the columns are found by name (``time``/``t``, ``creepage``/``xi``/``slip``) and their units
+        must be stated: ``time [s]`` or ``[ms]``; ``creepage [%]`` or ``creepage [-]`` (a fraction); also
+        ``t_s, creepage_pct``. A header that leaves the unit open is refused rather than guessed. Without a
+        header the file has two columns, in s and %. Errors name the file's own line numbers.
+        """
+        (t, x), said = read_columns(path, "programme file", _PROGRAMME_COLUMNS)
+        try:
+            return cls(tuple(t), tuple(x), source=f"{Path(path).name}: {said}")
+        except InputError as exc:
+            raise InputError(f"{path}: {exc} (read {said})") from None
 
     def to_csv(self, path: str | Path) -> None:
         with open(path, "w", newline="") as fh:
@@ -199,7 +192,8 @@ class TabulatedProgramme(Programme):
                 w.writerow([repr(float(t)), repr(float(x) * 100)])
 
     def describe(self):
-        return f"tabulated, {len(self.times)} samples over {self.duration:g} s"
+        where = f" from {self.source}" if self.source else ""
+        return f"tabulated{where}, {len(self.times)} samples over {self.duration:g} s"
 
 
 @dataclass(frozen=True)
@@ -217,6 +211,11 @@ class CallableProgramme(Programme):
             raise InputError("the programme returned a creepage outside [0, 100) % or a non-finite value")
         return out
 
+
+_PROGRAMME_COLUMNS = [
+    Column(("time", "t"), {"s": 1.0, "ms": 1e-3}),
+    Column(("creepage", "xi", "slip"), {"%": 0.01, "pct": 0.01, "percent": 0.01, "-": 1.0, "1": 1.0, "fraction": 1.0}),
+]
 
 PROGRAMMES = {
     "sine": "xi_max sin(pi t/T) (default for Eq. 22)",
@@ -237,8 +236,10 @@ def programme_from_name(
         return SineProgramme(max_creepage, duration, key)
     if key == "eq23":
         return RiseHoldFallProgramme(max_creepage, duration, limit=limit, limit_mode=limit_mode)
-    if Path(name).suffix.lower() in (".csv", ".txt") and Path(name).exists():
+    if Path(name).exists() and not Path(name).is_dir():
         return TabulatedProgramme.from_csv(name)
+    if Path(name).suffix or "/" in str(name) or "\\" in str(name):
+        raise InputError(f"creepage programme file {name!r} not found")
     raise InputError(
         f"unknown creepage programme {name!r}; valid: {', '.join(PROGRAMMES)} or a CSV file (time [s], creepage [%])"
     )
@@ -288,6 +289,15 @@ class BrakingScenario:
             )
         if dt > T:
             raise InputError(f"time step {dt:g} s exceeds the duration {T:g} s")
+        n = T / dt
+        if abs(n - round(n)) > 1e-6 * max(1.0, n):
+            nice = [c * 10.0**e for e in range(-4, 2) for c in (1, 2, 2.5, 5)]
+            ok = [c for c in nice if c <= dt and abs(T / c - round(T / c)) < 1e-9 * T / c]
+            suggestion = max(ok) if ok else T / max(1, math.ceil(n))
+            raise InputError(
+                f"time step {dt:g} s does not divide the duration {T:g} s into whole steps (the run would end at "
+                f"{round(n) * dt:g} s): use e.g. {suggestion:.6g} s"
+            )
 
     @property
     def duration(self) -> float:

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import math
+import os
+import re
+import signal
 import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from wheelrail._io import ensure_directory
 from wheelrail.errors import InputError, WheelRailError
 from wheelrail.inputs import setup_from_fields, stop_from_fields
 from wheelrail.studies.spec import SweepSpec, case_id
@@ -16,6 +20,7 @@ from wheelrail.studies.store import (
     metrics,
     open_sweep,
     prepare,
+    store_lock,
     write_dataset,
     write_failed,
     write_index,
@@ -34,9 +39,13 @@ def _to_netcdf_local(ds, path):
         ds.to_netcdf(path, engine="scipy")
 
 
-def run_case(fields: dict, out: str, kind: str = "braking") -> dict:
-    """Run one case and store it (executed on a worker). Never raises for a failing case: the error is recorded."""
-    cid = case_id(fields, kind)
+def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = None) -> dict:
+    """Run one case and store it (executed on a worker). Never raises for a failing case: the error is recorded.
+
+    ``cid`` is the case's identity as the submitting process computed it (it hashes the input files' content);
+    default: computed here.
+    """
+    cid = cid or case_id(fields, kind)
     out = Path(out)
     t0 = time.perf_counter()
     try:
@@ -105,13 +114,21 @@ def sweep(
     """
     if not isinstance(spec, SweepSpec):
         spec = SweepSpec.load(spec) if isinstance(spec, (str, Path)) else SweepSpec(spec)
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 0:
-        raise InputError(f"workers={workers!r}: must be a whole number ≥ 0 (0 runs without Dask)")
+    check_workers(workers)
+    if scheduler is not None:
+        check_scheduler(scheduler)
     out = Path(out)
-    prepare(out, spec)
+    ensure_directory(out)
+    with store_lock(out):
+        prepare(out, spec)
+        return _run(spec, out, workers, scheduler, progress, retry_failed)
+
+
+def _run(spec, out, workers, scheduler, progress, retry_failed):
     cases = spec.cases()
     kind = spec.kind
-    done, failed, pending = case_state(out, cases, kind)
+    ids = {id(f): case_id(f, kind) for f in cases}
+    done, failed, pending, _ = case_state(out, cases, kind, [ids[id(f)] for f in cases])
     if retry_failed:
         pending += failed
         failed = []
@@ -139,33 +156,39 @@ def sweep(
     if pending and workers == 0 and scheduler is None:
         report()
         for f in pending:
-            rec = run_case(f, str(out), kind)
+            rec = run_case(f, str(out), kind, ids[id(f)])
             n_done += rec["status"] == "done"
             n_failed += rec["status"] == "failed"
             report()
     elif pending:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, as_completed
 
         cluster = None
-        try:
-            if scheduler:
-                client = Client(scheduler, timeout=20)
-            else:
-                cluster = LocalCluster(
-                    n_workers=workers,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address="127.0.0.1:0",
-                    host="127.0.0.1",
+        if scheduler:
+            client = _connect(scheduler)
+        else:
+            n = min(workers, len(pending))  # never more processes than cases to run
+            cores = os.cpu_count() or 1
+            if n > cores:
+                import warnings
+
+                from wheelrail.errors import WheelRailWarning
+
+                warnings.warn(
+                    f"{n} workers on {cores} cores: each runs one case at a time, so more than {cores} only adds "
+                    "memory (about 110 MB each) and start-up time",
+                    WheelRailWarning,
+                    stacklevel=2,
                 )
-                client = Client(cluster)
-        except OSError as exc:
-            raise InputError(f"cannot reach the Dask scheduler {scheduler or ''}: {exc}") from None
+            cluster = _local_cluster(n)
+            client = Client(cluster)
         try:
             dash = client.dashboard_link
             report(dash)
             futs = [
-                client.submit(run_case, f, str(out.resolve()), kind, key=f"wheelrail-{case_id(f, kind)}", pure=False)
+                client.submit(
+                    run_case, f, str(out.resolve()), kind, ids[id(f)], key=f"wheelrail-{ids[id(f)]}", pure=False
+                )
                 for f in pending
             ]
             for fut in as_completed(futs):
@@ -174,13 +197,13 @@ def sweep(
                 except Exception as exc:  # worker died, etc.: record and go on
                     f = pending[futs.index(fut)]
                     rec = {
-                        "case": case_id(f, kind),
+                        "case": ids[id(f)],
                         "status": "failed",
                         "fields": f,
                         "error": f"{type(exc).__name__}: {exc}",
                         "meta": {"runtime_s": None},
                     }
-                    write_failed(out, case_id(f, kind), rec)
+                    write_failed(out, ids[id(f)], rec)
                 n_done += rec["status"] == "done"
                 n_failed += rec["status"] == "failed"
                 report(dash)
@@ -190,3 +213,100 @@ def sweep(
                 cluster.close()
     write_index(out)
     return open_sweep(out)
+
+
+#: local worker processes per core at most: a bound that keeps a typo (``--workers 1000``) from exhausting the
+#: machine (each worker holds about 110 MB; the count is also capped at the cases still to run)
+MAX_WORKERS_PER_CORE = 4
+
+_ADDRESS = re.compile(r"^(?:(tcp|tls)://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.-]+):(\d{1,5})$")
+
+
+def check_workers(workers) -> int:
+    """A worker count: a whole number in [0, :data:`MAX_WORKERS_PER_CORE` × cores] (at least 8)."""
+    top = max(8, MAX_WORKERS_PER_CORE * (os.cpu_count() or 1))
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 0 <= workers <= top:
+        raise InputError(
+            f"workers={workers!r}: must be a whole number in [0, {top}] on this machine "
+            f"({os.cpu_count()} cores; 0 runs without Dask)"
+        )
+    return workers
+
+
+def check_scheduler(address: str) -> str:
+    """A Dask scheduler address ``tcp://host:port`` (or ``tls://``, or ``host:port``), checked before connecting."""
+    m = _ADDRESS.match(str(address).strip())
+    if not m or not 0 < int(m.group(3)) < 65536:
+        raise InputError(
+            f"scheduler address {address!r} is not understood: give tcp://HOST:PORT (e.g. tcp://127.0.0.1:8786)"
+        )
+    return str(address).strip() if m.group(1) else f"tcp://{address.strip()}"
+
+
+#: how long connecting to a scheduler may take, the handshake included [s]
+CONNECT_TIMEOUT = 20.0
+
+
+def _connect(scheduler: str):
+    """A client of a running scheduler, or one line: unreachable, not Dask, or too slow (bounded in time).
+
+    The connection runs in a daemon thread, so a service that accepts the connection but never answers as Dask
+    does cannot hold the process past the timeout.
+    """
+    import threading
+
+    from distributed import Client
+
+    address = check_scheduler(scheduler)
+    box: dict = {}
+
+    def connect():
+        try:
+            box["client"] = Client(address, timeout=CONNECT_TIMEOUT)
+        except BaseException as exc:  # handed to the caller below
+            box["error"] = exc
+
+    t = threading.Thread(target=connect, name="wheelrail-connect", daemon=True)
+    t.start()
+    t.join(CONNECT_TIMEOUT + 5)
+    if "client" in box:
+        return box["client"]
+    exc = box.get("error")
+    if exc is None:
+        raise InputError(
+            f"no Dask scheduler answered at {address} within {CONNECT_TIMEOUT:g} s (is it a Dask scheduler?)"
+        )
+    raise InputError(f"cannot use the Dask scheduler {address}: {type(exc).__name__}: {exc}".rstrip(": "))
+
+
+def _local_cluster(n: int):
+    """A local cluster of ``n`` single-threaded worker processes that ignore Ctrl-C (SIGINT).
+
+    A terminal sends Ctrl-C to the whole process group; the workers inherit SIG_IGN from this process while it
+    starts them, so only the main process stops (quietly, closing the cluster), not every worker with a traceback.
+    """
+    import threading
+
+    from distributed import LocalCluster
+
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.getsignal(signal.SIGINT) if main else None
+    # the workers' own log: errors only (a cancelled task on Ctrl-C is no news); the user's setting wins
+    key = "DASK_LOGGING__DISTRIBUTED"
+    had = os.environ.get(key)
+    os.environ.setdefault(key, "error")
+    try:
+        if main:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+        return LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address="127.0.0.1:0",
+            host="127.0.0.1",
+        )
+    finally:
+        if main:
+            signal.signal(signal.SIGINT, previous)
+        if had is None:
+            os.environ.pop(key, None)

@@ -113,6 +113,15 @@ def _typed(name, value, where, kind="braking"):
         raise InputError(f"{where}: {exc}") from None
 
 
+def _no_repeats(values: list, where: str) -> None:
+    """Refuse a list that names one case twice (300 and 300.0 are one speed): it would be one case, not two."""
+    seen = []
+    for v in values:
+        if v in seen:
+            raise InputError(f"{where} lists {v!r} more than once; each value makes one case")
+        seen.append(v)
+
+
 class SweepSpec:
     """A parsed sweep specification (see the module docstring)."""
 
@@ -140,6 +149,7 @@ class SweepSpec:
             if not isinstance(v, list) or not v:
                 raise InputError(f"{source}: [vary] {k} must be a non-empty list")
             self.vary[k] = [_typed(k, x, f"{source} [vary]", kind) for x in v]
+            _no_repeats(self.vary[k], f"{source}: [vary] {k}")
         self.zipped = {}
         lengths = set()
         for k, v in data.get("zip", {}).items():
@@ -149,6 +159,8 @@ class SweepSpec:
             lengths.add(len(v))
         if len(lengths) > 1:
             raise InputError(f"{source}: the [zip] lists must have equal lengths, got {sorted(lengths)}")
+        if self.zipped:
+            _no_repeats(list(zip(*self.zipped.values())), f"{source}: [zip] rows")
         both = set(self.vary) & set(self.zipped)
         if both:
             raise InputError(f"{source}: field(s) {', '.join(sorted(both))} appear in both [vary] and [zip]")
@@ -192,9 +204,38 @@ class SweepSpec:
         return KINDS[self.kind][1]
 
 
+#: fields whose value may name a file the case reads: its content is part of the case's identity
+FILE_FIELDS = ("programme", "wheel", "rail", "params", "track", "demand_file")
+
+_FILE_HASHES: dict = {}
+
+
+def _content_hash(value) -> str | None:
+    """SHA-256 of the file a field names (None if it names no file: a built-in name, a number)."""
+    if not isinstance(value, str) or not value:
+        return None
+    p = Path(value)
+    try:
+        if not p.is_file():
+            return None
+        st = p.stat()
+        key = (str(p.resolve()), st.st_mtime_ns, st.st_size)
+        if key not in _FILE_HASHES:
+            _FILE_HASHES[key] = hashlib.sha256(p.read_bytes()).hexdigest()
+        return _FILE_HASHES[key]
+    except OSError:
+        return None
+
+
 def case_id(fields: dict, kind: str = "braking") -> str:
-    """Stable identifier of a case: a hash of its canonical field values (and its kind, but for braking runs)."""
+    """Stable identifier of a case: a hash of its canonical field values, the content of the files they name
+    (programme CSVs, profiles, parameter and track files: an edited file makes a new case) and its kind (but for
+    braking runs)."""
     f = dict(fields) if kind == "braking" else {**fields, "__kind__": kind}
+    for k in FILE_FIELDS:
+        digest = _content_hash(f.get(k))
+        if digest is not None:
+            f[f"__content_{k}__"] = digest
     canon = json.dumps({k: f[k] for k in sorted(f)}, sort_keys=True, separators=(",", ":"))
     return hashlib.sha1(canon.encode()).hexdigest()[:12]
 

@@ -1,20 +1,32 @@
 """The result store of a sweep: one netCDF + one JSON file per case, written atomically, and ``index.csv``.
 
-A case counts as finished only when its JSON exists, and the JSON is written after the netCDF is in place, so a
-run killed at any moment (even by SIGKILL) never leaves a partial file that looks finished. A case that raised is
-recorded in ``cases/<id>.failed.json`` with its error.
+A case counts as finished only when its JSON record reads back, names the case, and the SHA-256 checksums it
+recorded for its files (written after the netCDF is in place) match the files: a run killed at any moment (even
+by SIGKILL) never leaves a partial file that looks finished, and a file damaged later is found, reported by
+:func:`sweep_status` and run again. A case that raised is recorded in ``cases/<id>.failed.json`` with its error.
+One writer at a time: :func:`store_lock` holds ``.lock`` in the directory while a sweep runs.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
-from wheelrail._io import ensure_directory, write_atomic
+from wheelrail._io import directory_lock, ensure_directory, write_atomic
 from wheelrail.errors import InputError
 from wheelrail.studies.spec import KINDS, SweepSpec, case_id, field_units
 
-__all__ = ["prepare", "case_state", "sweep_status", "write_index", "open_sweep", "METRICS", "metrics"]
+__all__ = [
+    "prepare",
+    "case_state",
+    "sweep_status",
+    "write_index",
+    "open_sweep",
+    "store_lock",
+    "METRICS",
+    "metrics",
+]
 
 METRICS = KINDS["braking"][1]
 
@@ -33,29 +45,92 @@ def metrics(summary: dict, kind: str = "braking") -> dict:
     return m
 
 
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _read_json(path: Path):
+    """The parsed JSON object of a file, or (None, reason) when it cannot be read or is damaged."""
+    try:
+        data = json.loads(path.read_text())
+    except OSError as exc:
+        return None, f"unreadable ({exc.strerror or exc})"
+    except (ValueError, UnicodeDecodeError) as exc:
+        return None, f"damaged ({type(exc).__name__})"
+    if not isinstance(data, dict):
+        return None, "damaged (not a JSON object)"
+    return data, ""
+
+
+def verified_record(out: Path, cid: str):
+    """A finished case's record if it is complete and intact, else (None, why not)."""
+    d = out / "cases"
+    rec, why = _read_json(d / f"{cid}.json")
+    if rec is None:
+        return None, why
+    files = rec.get("files")
+    if rec.get("case") != cid or rec.get("status") != "done" or not isinstance(files, dict) or not files:
+        return None, "damaged (not a complete case record)"
+    for name, digest in files.items():
+        f = d / name
+        try:
+            ok = f.is_file() and _sha256(f) == digest
+        except OSError:
+            ok = False
+        if not ok:
+            return None, f"{name} is missing or does not match its checksum"
+    return rec, ""
+
+
 def prepare(out: Path, spec: SweepSpec) -> None:
-    """Create the store and record its spec; a directory of another spec is refused."""
+    """Create the store and record its spec; a directory of another spec is refused, a damaged spec.json
+    replaced (with a warning: the cases' identities do not depend on it)."""
     ensure_directory(out / "cases")
     spec_file = out / "spec.json"
     text = json.dumps(spec.to_dict(), indent=1, sort_keys=True)
-    if spec_file.exists() and spec_file.read_text() != text:
-        raise InputError(f"{out} holds the results of a different sweep spec; use another --out directory")
+    if spec_file.exists():
+        old, why = _read_json(spec_file)
+        if old is None:
+            import warnings
+
+            from wheelrail.errors import WheelRailWarning
+
+            warnings.warn(f"{spec_file} was {why}; written again from the spec given", WheelRailWarning, stacklevel=2)
+        elif json.dumps(old, indent=1, sort_keys=True) != text:
+            raise InputError(f"{out} holds the results of a different sweep spec; use another --out directory")
     write_atomic(spec_file, text)
 
 
-def case_state(out: Path, cases: list[dict], kind: str = "braking"):
-    """(done, failed, pending) lists of case fields."""
-    done, failed, pending = [], [], []
+def store_lock(out: Path):
+    """Hold the store's lock (``out/.lock``, see :func:`wheelrail._io.directory_lock`) while writing."""
+    return directory_lock(out, "sweep")
+
+
+def case_state(out: Path, cases: list[dict], kind: str = "braking", ids: list[str] | None = None):
+    """(done, failed, pending, damaged) of the cases: lists of case fields, and {case id: reason} of the cases
+    whose files were damaged (they are pending again)."""
+    done, failed, pending, damaged = [], [], [], {}
     d = out / "cases"
-    for f in cases:
-        cid = case_id(f, kind)
+    for k, f in enumerate(cases):
+        cid = ids[k] if ids is not None else case_id(f, kind)
         if (d / f"{cid}.json").exists():
-            done.append(f)
-        elif (d / f"{cid}.failed.json").exists():
-            failed.append(f)
-        else:
-            pending.append(f)
-    return done, failed, pending
+            rec, why = verified_record(out, cid)
+            if rec is not None:
+                done.append(f)
+                continue
+            damaged[cid] = why
+        if (d / f"{cid}.failed.json").exists():
+            rec, why = _read_json(d / f"{cid}.failed.json")
+            if rec is not None:
+                failed.append(f)
+                continue
+            damaged[cid] = f"failure record {why}"
+        pending.append(f)
+    return done, failed, pending, damaged
 
 
 def write_dataset(out: Path, cid: str, dataset_writer) -> None:
@@ -64,8 +139,9 @@ def write_dataset(out: Path, cid: str, dataset_writer) -> None:
 
 
 def write_record(out: Path, cid: str, record: dict) -> None:
-    """Store the JSON record that marks a case finished (after its netCDF)."""
+    """Store the JSON record that marks a case finished (after its netCDF), with the netCDF's checksum."""
     cases = out / "cases"
+    record = {**record, "files": {f"{cid}.nc": _sha256(cases / f"{cid}.nc")}}
     (cases / f"{cid}.failed.json").unlink(missing_ok=True)
     write_atomic(cases / f"{cid}.json", json.dumps(record, indent=1, sort_keys=True))
 
@@ -75,19 +151,38 @@ def write_failed(out: Path, cid: str, record: dict) -> None:
 
 
 def sweep_status(out: str | Path) -> dict:
-    """Counts and lists of done, failed and pending cases of a sweep directory."""
+    """Counts and lists of done, failed, pending and damaged cases of a sweep directory.
+
+    A damaged ``spec.json`` is reported (``damaged["spec.json"]``) with the intact finished cases counted; the
+    next run with the spec writes it again.
+    """
     out = Path(out)
     spec_file = out / "spec.json"
     if not spec_file.exists():
         raise InputError(f"{out} is not a sweep directory (no spec.json)")
-    data = json.loads(spec_file.read_text())
-    spec = SweepSpec({k: data[k] for k in ("name", "kind", "base", "vary", "zip") if k in data}, str(spec_file))
-    done, failed, pending = case_state(out, spec.cases(), spec.kind)
+    data, why = _read_json(spec_file)
+    try:
+        if data is None:
+            raise InputError(why)
+        spec = SweepSpec({k: data[k] for k in ("name", "kind", "base", "vary", "zip") if k in data}, str(spec_file))
+    except InputError as exc:
+        return {
+            "name": None,
+            "total": None,
+            "done": len(_records(out)),
+            "failed": None,
+            "pending": None,
+            "errors": {},
+            "damaged": {"spec.json": f"{exc}; run the sweep again with its SPEC to repair it"},
+        }
+    cases = spec.cases()
+    ids = [case_id(f, spec.kind) for f in cases]
+    done, failed, pending, damaged = case_state(out, cases, spec.kind, ids)
     errors = {}
     for f in failed:
         cid = case_id(f, spec.kind)
-        rec = json.loads((out / "cases" / f"{cid}.failed.json").read_text())
-        errors[cid] = rec.get("error", "")
+        rec, _ = _read_json(out / "cases" / f"{cid}.failed.json")
+        errors[cid] = str(rec.get("error", ""))
     return {
         "name": spec.name,
         "total": len(done) + len(failed) + len(pending),
@@ -95,21 +190,25 @@ def sweep_status(out: str | Path) -> dict:
         "failed": len(failed),
         "pending": len(pending),
         "errors": errors,
+        "damaged": damaged,
     }
 
 
 def _records(out: Path) -> list[dict]:
+    """The intact finished records of the store (damaged ones are left out; :func:`sweep_status` names them)."""
     recs = []
     for p in sorted((out / "cases").glob("*.json")):
         if p.name.endswith(".failed.json") or p.name.startswith("."):
             continue
-        recs.append(json.loads(p.read_text()))
+        rec, _ = verified_record(out, p.name[: -len(".json")])
+        if rec is not None:
+            recs.append(rec)
     return sorted(recs, key=lambda r: r["case"])
 
 
 def _kind(out: Path) -> str:
-    spec_file = out / "spec.json"
-    return json.loads(spec_file.read_text()).get("kind", "braking") if spec_file.exists() else "braking"
+    data, _ = _read_json(out / "spec.json")
+    return str(data.get("kind", "braking")) if data is not None else "braking"
 
 
 def write_index(out: Path) -> None:
