@@ -41,7 +41,9 @@ def run_paper(out: str | Path, progress: Callable | None = None, cases: list[str
     dict
         Summary (per case: the run's summary).
     """
-
+    unknown = [c for c in cases or [] if c not in PAPER_CASES]
+    if unknown:
+        raise InputError(f"unknown paper case(s) {', '.join(unknown)}; valid: {', '.join(PAPER_CASES)}")
     out = ensure_directory(out)
     with directory_lock(out, "paper run"):
         return _run_paper(out, progress, cases)
@@ -56,9 +58,6 @@ def _run_paper(out: Path, progress, cases):
     figs = ensure_directory(out / "figures")
     t0 = _time.perf_counter()
     chosen = cases or list(PAPER_CASES)
-    unknown = [c for c in chosen if c not in PAPER_CASES]
-    if unknown:
-        raise InputError(f"unknown paper case(s) {', '.join(unknown)}; valid: {', '.join(PAPER_CASES)}")
     results = {}
     for cid in chosen:
         desc, fields = PAPER_CASES[cid]
