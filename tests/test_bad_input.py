@@ -21,6 +21,22 @@ def files(tmp_path_factory):
     (d / "notasweep").mkdir()
     gap = '[[section]]\nstart_m = 0\nend_m = 300\nparams = "wet"\n[[section]]\nstart_m = 400\nparams = "dry"\n'
     (d / "gap.toml").write_text(gap)
+    # issue 11: profiles that are not what they claim, CSVs whose units are open, specs that repeat or overreach
+    from importlib import resources
+
+    from wheelrail.profiles import load_profile
+
+    prw = (resources.files("wheelrail.profiles") / "data" / "MBench_S1002_v3.prw").read_text()
+    (d / "S1002.prw").write_text(prw)
+    (d / "badunit.prw").write_text(prw.replace("+1.000000000000000e+03", "mm", 1))
+    w = load_profile("S1002")
+    rows = [f"{i} {a * 1e3:.5f} {b * 1e3:.5f}" for i, (a, b) in enumerate(zip(w.y, w.z))]
+    (d / "three.txt").write_text("\n".join(rows))
+    (d / "huge.txt").write_text("\n".join(f"{a * 3e4:.5f} {b * 3e4:.5f}" for a, b in zip(w.y, w.z)))
+    (d / "left.txt").write_text("\n".join(f"{-a * 1e3:.5f} {b * 1e3:.5f}" for a, b in zip(w.y, w.z)))
+    (d / "amb.csv").write_text("time,creepage\n0,0\n10,0.1\n")
+    (d / "dup.toml").write_text("[vary]\nspeed_kmh = [300, 300.0]\n")
+    (d / "bignx.toml").write_text("[vary]\nnx = [1000000]\n")
     return d
 
 
@@ -79,6 +95,30 @@ CATALOGUE = [
     (["contact", "--method", "exact", "--element", "0"], "element_size"),
     (["curve", "--bound", "pressure"], "--model fastsim"),
     (["contact", "--roll-axis", "axle"], "invalid choice"),
+    # issue 11: nothing silently wrong
+    (["contact", "--load", "1mN"], "case-sensitive"),
+    (["contact", "--load", "1e-3"], "below what the lateral grid resolves"),
+    (["contact", "--method", "hertz", "--wheel-radius", "430", "--rail-crown-radius", "300"], "did you give mm?"),
+    (["contact", "--wheel-radius", "0.43", "--rail-crown-radius", "0.3", "--wheel", "worn-wheel"], "would be ignored"),
+    (["contact", "--rail", "{S1002.prw}"], "is a wheel profile (by its SIMPACK header"),
+    (["contact", "--wheel", "{badunit.prw}"], "units.len.f = 'mm'"),
+    (["contact", "--wheel", "{three.txt}"], "3 numbers on a line"),
+    (["contact", "--wheel", "{huge.txt}"], "no wheel or rail profile in mm, m or µm"),
+    (["contact", "--wheel", "{left.txt}"], "mirror_y=True"),
+    (["contact", "--plot", "{plot.xyz}"], "unknown format 'xyz'"),
+    (["contact", "--plot", "{plot.png}", "--nx", "100000", "--ny", "100000"], "nx=100000 must be in [2, 5000]"),
+    (["curve", "--out", "{notasweep}"], "it is a directory"),
+    (["curve", "--creepage", "5:1:1"], "stop ≥ start and step > 0"),
+    (["curve", "--creepage", "0:1e-9:1e-14"], "at most 100000"),
+    (["curve", "--speed", "1e6"], "outside (0, 1000) km/h"),
+    (["braking", "--dt", "0.6"], "does not divide the duration 10 s"),
+    (["braking", "--programme", "{amb.csv}"], "amb.csv:1: column 'time' states no unit"),
+    (["braking", "--programme", "{missing.csv}"], "not found"),
+    (["braking", "--figures", "xyz", "--out", "{out}"], "formats are"),
+    (["sweep", "{dup.toml}", "--out", "{out}"], "more than once"),
+    (["sweep", "{bignx.toml}", "--out", "{out}"], "is outside [2, 5000]"),
+    (["sweep", "{ok.toml}", "--out", "{out}", "--workers", "100000"], "workers=100000"),
+    (["sweep", "{ok.toml}", "--out", "{out}", "--scheduler", "http://127.0.0.1:8787"], "scheduler address"),
 ]
 
 
@@ -86,6 +126,9 @@ CATALOGUE = [
 def test_bad_input(files, tmp_path, capsys, argv, needle):
     names = {p.name: str(p) for p in files.iterdir()}
     names["missing.toml"] = str(files / "missing.toml")
+    names["missing.csv"] = str(files / "missing.csv")
+    names["plot.xyz"] = str(tmp_path / "c.xyz")
+    names["plot.png"] = str(tmp_path / "c.png")
     names["out"] = str(tmp_path / "out")
     args = [
         a.format(**{k.replace(".", "_"): v for k, v in names.items()}) if "{" in a else a

@@ -222,3 +222,50 @@ def test_report_explanations_are_computed():
     i = r.points["B"]
     s = r.series
     assert s["dissipated_power"][i] <= s["Fx"][i] * (s["vehicle_speed"][i] - s["wheel_speed"][i]) * (1 + 1e-9)
+
+
+# ------------------------------------------------------------------ warnings and faults are one line each (issue 11)
+def test_a_flange_tip_contact_exits_0_with_one_warning_line_and_a_json_field(capsys):
+    assert main(["contact", "--dy", "50", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["contact_region"] == "flange tip"
+    lines = [ln for ln in captured.err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("wheelrail: warning:") and "flange tip" in lines[0]
+
+
+def test_the_contact_says_which_cant_it_applied(capsys):
+    assert main(["contact", "--rail", "UIC60-true"]) == 0
+    assert "rail cant applied   1:40 (the default" in capsys.readouterr().out
+    assert main(["contact"]) == 0
+    assert "rail cant applied   0 (the rail profile is stored canted, says the file)" in capsys.readouterr().out
+
+
+def test_a_metre_profile_runs_with_a_one_line_notice(tmp_path, capsys):
+    from wheelrail.profiles import load_profile
+
+    w = load_profile("S1002")
+    f = tmp_path / "w_m.txt"
+    f.write_text("\n".join(f"{a:.9f} {b:.9f}" for a, b in zip(w.y, w.z)))
+    assert main(["contact", "--wheel", str(f), "--flange-back-pos", "-70", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["p_max_Pa"] == pytest.approx(main_p_max(), rel=1e-4)  # points rounded to 1 nm
+    assert [ln for ln in captured.err.splitlines() if ln.strip()] == [
+        f"wheelrail: warning: {f}: the points span 0.1296 file units, so they are read as m, not mm"
+    ]
+
+
+def main_p_max():
+    from wheelrail.normal import solve_contact
+
+    return solve_contact(68670.0).p_max
+
+
+def test_a_full_disk_on_stdout_is_one_line_not_a_traceback():
+    import subprocess
+    import sys
+
+    code = "import sys; from wheelrail.cli import main; sys.exit(main(['contact', '--json']))"
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([sys.executable, "-c", code], stdout=full, stderr=subprocess.PIPE, text=True, timeout=120)
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == ["wheelrail: error: cannot read or write: No space left on device"]

@@ -67,3 +67,34 @@ def test_bad_shift(dy):
 def test_bad_track_parameter():
     with pytest.raises(InputError, match="gauge"):
         TrackGeometry(gauge=-1.0)
+
+
+# ------------------------------------------------------------------ which part of the wheel touches (issue 11)
+@pytest.mark.parametrize(
+    "dy_mm,region", [(0.0, "tread"), (-20.0, "tread"), (7.5, "flange"), (15.0, "flange tip"), (50.0, "flange tip")]
+)
+def test_the_wheel_region_follows_the_flange(dy_mm, region):
+    g = place_wheel_on_rail(dy=dy_mm * 1e-3)
+    assert g.region == region
+
+
+def test_the_flange_tip_starts_where_the_contact_angle_falls_again():
+    # flange climbing: the contact angle rises to the flange's steepest angle, then falls as the wheel lifts;
+    # every dy past the steepest angle is flagged, none before it
+    dys = np.arange(0.0, 30.0, 0.5) * 1e-3
+    geos = [place_wheel_on_rail(dy=d) for d in dys]
+    angles = np.array([g.contact_angle for g in geos])
+    k = int(np.argmax(angles))
+    assert all(g.region != "flange tip" for g in geos[: k + 1])
+    falling = [g for g, a in zip(geos[k + 1 :], angles[k + 1 :]) if a < angles[k] - np.radians(3.0)]
+    assert falling and all(g.region == "flange tip" for g in falling)
+
+
+def test_a_contact_on_the_flange_tip_warns_and_says_so_in_the_summary():
+    from wheelrail.errors import WheelRailWarning
+    from wheelrail.normal import solve_contact
+
+    with pytest.warns(WheelRailWarning, match="flange tip"):
+        nc = solve_contact(68670.0, dy=0.050)
+    assert nc.summary()["contact_region"] == "flange tip"
+    assert solve_contact(68670.0).summary()["contact_region"] == "tread"

@@ -68,3 +68,31 @@ def test_a_sweep_case_and_the_api_build_the_same_setups():
 def test_bad_fields(fields, needle):
     with pytest.raises(InputError, match=needle):
         setup_from_fields(fields)
+
+
+# ------------------------------------------------------------------ ranges in the user's units (issue 11)
+@pytest.mark.parametrize(
+    "field,value,needle",
+    [
+        ("speed_kmh", -300.0, "speed_kmh (initial vehicle speed) = -300 km/h is outside (0, 1000) km/h"),
+        ("speed_kmh", 1e6, "outside (0, 1000) km/h"),
+        ("max_creepage_pct", 150.0, "= 150 % is outside (0, 100) %"),
+        ("nx", 1000000, "nx (cells per strip) = 1000000 is outside [2, 5000]"),
+        ("ny", 0, "is outside [1, 2000]"),
+        ("dy_mm", 101.0, "outside [-100, 100] mm"),
+    ],
+)
+def test_field_ranges_are_checked_in_the_fields_units(field, value, needle):
+    with pytest.raises(InputError) as err:
+        setup_from_fields({field: value})
+    assert needle in str(err.value)
+    with pytest.raises(InputError) as err:  # a sweep spec is checked when it is loaded, in the same words
+        SweepSpec({"vary": {field: [value]}})
+    assert needle in str(err.value)
+
+
+def test_a_spec_that_names_one_case_twice_is_refused():
+    with pytest.raises(InputError, match="lists 300.0 more than once"):
+        SweepSpec({"vary": {"speed_kmh": [300, 300.0, 300]}})
+    with pytest.raises(InputError, match="zip"):
+        SweepSpec({"zip": {"speed_kmh": [300, 300], "params": ["wet", "wet"]}})

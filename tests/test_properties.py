@@ -62,3 +62,88 @@ def test_contact_solves_over_the_load_range(load_kn):
     nc = solve_contact(load_kn * 1e3)
     assert nc.summary()["vertical_load_N"] == pytest.approx(load_kn * 1e3, rel=1e-8)
     assert np.isfinite(nc.p_max) and nc.p_max > 0
+
+
+# ------------------------------------------------------------------ readers never raise an uncaught exception
+# (issue 11): random bytes and random profile-like tables give a result or a WheelRailError, nothing else
+_READER_SUFFIXES = (".txt", ".csv", ".prw", ".prr", ".ban", ".toml")
+
+
+def _read_any(path):
+    """Every reader a user's file reaches, by its extension."""
+    from wheelrail.dynamics.brake import BrakeDemand
+    from wheelrail.errors import WheelRailError
+    from wheelrail.profiles import read_profile
+    from wheelrail.simulation import TabulatedProgramme
+    from wheelrail.studies import SweepSpec
+
+    readers = [lambda: read_profile(path, kind="wheel"), lambda: read_profile(path, kind="rail")]
+    if path.suffix in (".csv", ".txt"):
+        readers += [lambda: TabulatedProgramme.from_csv(path), lambda: BrakeDemand.from_csv(path)]
+    if path.suffix == ".toml":
+        readers += [lambda: SweepSpec.load(path)]
+    import warnings
+
+    for read in readers:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                read()
+            except WheelRailError:
+                pass
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.binary(max_size=600), suffix=st.sampled_from(_READER_SUFFIXES))
+def test_random_bytes_give_a_result_or_a_readable_error(tmp_path, data, suffix):
+    f = tmp_path / f"random{suffix}"
+    f.write_bytes(data)
+    _read_any(f)
+
+
+_cell = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True, width=32).map(lambda v: f"{v:g}"),
+    st.integers(-(10**6), 10**6).map(str),
+    st.sampled_from(["", "abc", "1,5", "-0", "1e400", "nan", "#", "point.begin", "point.end", "units.len.f = 0"]),
+)
+_row = st.lists(_cell, min_size=0, max_size=4).flatmap(
+    lambda cells: st.sampled_from([" ", ",", ";", "\t"]).map(lambda sep: sep.join(cells))
+)
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(rows=st.lists(_row, max_size=40), suffix=st.sampled_from(_READER_SUFFIXES[:5]), bom=st.booleans())
+def test_random_profile_like_tables_give_a_result_or_a_readable_error(tmp_path, rows, suffix, bom):
+    f = tmp_path / f"table{suffix}"
+    f.write_text(("\ufeff" if bom else "") + "\n".join(rows))
+    _read_any(f)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    n=st.integers(3, 80),
+    span=st.floats(1e-4, 1e7),
+    wiggle=st.floats(0.0, 2.0),
+    seed=st.integers(0, 2**16),
+    kind=st.sampled_from(["wheel", "rail"]),
+)
+def test_random_plausible_profiles_read_and_solve_or_say_why(tmp_path, n, span, wiggle, seed, kind):
+    import warnings
+
+    from wheelrail.errors import WheelRailError
+    from wheelrail.normal import solve_contact
+    from wheelrail.profiles import read_profile
+
+    rng = np.random.default_rng(seed)
+    y = np.sort(rng.uniform(-0.5, 0.5, n)) * span
+    z = (0.01 * (y / span) ** 2 + wiggle * 1e-3 * rng.standard_normal(n)) * span
+    f = tmp_path / "p.txt"
+    f.write_text("\n".join(f"{a:.9g} {b:.9g}" for a, b in zip(y, z)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            prof = read_profile(f, kind=kind)
+            nc = solve_contact(68670.0, **{kind: prof})
+            assert math.isfinite(nc.p_max) and nc.p_max > 0
+        except WheelRailError:
+            pass

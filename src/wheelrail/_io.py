@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 import os
 import re
@@ -20,6 +21,7 @@ __all__ = [
     "Column",
     "write_csv",
     "is_number",
+    "to_json",
 ]
 
 
@@ -256,3 +258,27 @@ def directory_lock(out, what: str = "run"):
         yield
     finally:
         fh.close()
+
+
+def _strict(obj):
+    """``obj`` with every non-finite float (NaN, ±inf, numpy's too) replaced by None (JSON null)."""
+    import numpy as np
+
+    if isinstance(obj, dict):
+        return {k: _strict(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_strict(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _strict(obj.tolist())
+    if isinstance(obj, (np.bool_,)):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    return obj
+
+
+def to_json(obj, **kwargs) -> str:
+    """Strict JSON text (RFC 8259): NaN and infinities become ``null`` (the summaries say why a value is missing)."""
+    return json.dumps(_strict(obj), allow_nan=False, **kwargs)

@@ -21,6 +21,13 @@ def _unit(unit: str) -> str:
     return f" [{unit}]" if unit else ""
 
 
+def is_real(value) -> bool:
+    """``value`` is a real scalar (Python or numpy int/float, a 0-d array), not a bool."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
 def real(name: str, value, unit: str = "", *, finite: bool = True) -> float:
     """``value`` as a float; refuses non-real and (by default) non-finite values."""
     if isinstance(value, np.ndarray) and value.ndim == 0:

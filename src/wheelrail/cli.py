@@ -8,10 +8,10 @@ every :class:`~wheelrail.errors.WheelRailError` becomes one line on stderr and e
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
+from wheelrail._io import to_json
 from wheelrail.errors import WheelRailError
 
 __all__ = ["main", "build_parser"]
@@ -237,7 +237,7 @@ def _cmd_contact(args):
 
         plot_contact(nc, args.plot, nx=args.plot_nx, ny=args.plot_ny)
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(to_json(summary, indent=2))
     else:
         _print_contact(summary)
     return 0
@@ -363,7 +363,7 @@ def _cmd_curve(args):
     conv = ds.converged.values.astype(bool)
     _warn_unconverged(int((~conv).sum()), conv.size, "creepages")
     if args.json:
-        print(json.dumps(curve_to_json(ds)))
+        print(to_json(curve_to_json(ds)))
     else:
         i = int(np.argmax(ds.mu.values))
         print(
@@ -421,7 +421,7 @@ def _cmd_braking(args):
             file=sys.stderr,
         )
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(to_json(summary, indent=2))
     else:
         print(f"braking run {sc.name}: {summary['steps']} steps in {summary['runtime_s']:.2f} s")
         for k, p in summary["points"].items():
@@ -480,7 +480,7 @@ def _cmd_stop(args):
 
         fig_stop(res).savefig(args.plot, dpi=120)
     if args.json:
-        print(json.dumps(s, indent=2))
+        print(to_json(s, indent=2))
     else:
         locked = ", ".join(str(k + 1) for k in s["locked_axles"]) or "none"
         print(
@@ -509,7 +509,7 @@ def _cmd_paper(args):
     cases = args.cases.split(",") if args.cases else None
     summary = run_paper(args.out, progress=prog, cases=cases)
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(to_json(summary, indent=2))
     else:
         print(
             f"reproduced {len(summary['cases'])} cases of the paper in {summary['runtime_s']:.1f} s: "
@@ -552,7 +552,7 @@ def _cmd_sweep(args):
     if args.status:
         st = studies.sweep_status(args.status)
         if args.json:
-            print(json.dumps(st, indent=2))
+            print(to_json(st, indent=2))
         else:
             print(_status_line(st))
             for cid, err in st["errors"].items():
@@ -581,7 +581,7 @@ def _cmd_sweep(args):
 
         plot_sweep(ds, args.metric, args.x, args.y, args.plot)
     if args.json:
-        print(json.dumps(st, indent=2))
+        print(to_json(st, indent=2))
     else:
         print(f"{_status_line(st)}; index: {args.out}/index.csv")
     return 1 if st["failed"] else 0
@@ -769,7 +769,15 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     import warnings
 
-    warnings.showwarning = _show_warning
+    from wheelrail.errors import WheelRailWarning
+
+    with warnings.catch_warnings():  # the package's warnings: each shown once per place, as one line
+        warnings.simplefilter("default", WheelRailWarning)
+        warnings.showwarning = _show_warning
+        return _run(args)
+
+
+def _run(args) -> int:
     try:
         code = args.func(args)
         if args.cite:

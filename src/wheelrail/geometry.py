@@ -21,6 +21,7 @@ from functools import cached_property
 
 import numpy as np
 
+from wheelrail import _validate as check
 from wheelrail.errors import InputError, NoContactError
 from wheelrail.profiles import Profile, load_profile
 from wheelrail.profiles.io import envelope
@@ -39,7 +40,7 @@ DEFAULT_RAIL = "UIC60"
 
 
 def _finite(name, value, lo=-math.inf, hi=math.inf, unit=""):
-    if not isinstance(value, (int, float)) or not math.isfinite(value) or not (lo <= value <= hi):
+    if not check.is_real(value) or not math.isfinite(float(value)) or not (lo <= value <= hi):
         raise InputError(
             f"{name}={value!r} is not allowed: must be a finite number in [{lo:g}, {hi:g}] {unit}".rstrip()
         )

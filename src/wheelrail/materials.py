@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from wheelrail import _validate as check
 from wheelrail.errors import InputError
 
 __all__ = ["Material", "STEEL", "combined_elastic", "CombinedElastic"]
@@ -49,7 +50,7 @@ class Material:
         }
         for name, ok in checks.items():
             value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and ok):
+            if not (check.is_real(value) and math.isfinite(value) and ok):
                 allowed = "0 <= nu < 0.5" if name == "poisson_ratio" else "a finite positive number"
                 raise InputError(f"material {name}={value!r} is not allowed: must be {allowed}")
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import re
 
+from wheelrail import _validate as check
 from wheelrail.constants import GRAVITY
 from wheelrail.errors import InputError
 
@@ -29,7 +30,7 @@ def parse_load(text) -> float:
     InputError
         Unparseable, non-finite, zero or negative.
     """
-    if isinstance(text, (int, float)):
+    if check.is_real(text):
         value, unit = float(text), ""
     else:
         m = _LOAD.match(str(text))
@@ -83,7 +84,7 @@ _LEN = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|nan|inf)\s*(m
 
 def parse_length(text, default_unit: str = "mm", name: str = "length") -> float:
     """A length from text with an optional unit (``460``, ``460mm``, ``0.46m``, ``inf``). [m]"""
-    if isinstance(text, (int, float)):
+    if check.is_real(text):
         value, unit = float(text), default_unit
     else:
         m = _LEN.match(str(text))

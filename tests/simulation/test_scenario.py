@@ -123,3 +123,59 @@ def test_bad_programmes(tmp_path):
     f.write_text("time [s],creepage [%]\n0,0\n1,abc\n")
     with pytest.raises(InputError, match="bad.csv:3"):
         TabulatedProgramme.from_csv(f)
+
+
+# ------------------------------------------------------------------ programme CSVs say what they read (issue 11)
+def _prog(tmp_path, text, name="p.csv", encoding="utf-8"):
+    f = tmp_path / name
+    f.write_text(text, encoding=encoding)
+    return f
+
+
+@pytest.mark.parametrize(
+    "header,factor",
+    [("time [s],creepage [%]", 0.01), ("t_s,creepage_pct", 0.01), ("time [s],creepage [-]", 1.0),
+     ("time (ms),xi (%)", 0.01)],
+)  # fmt: skip
+def test_programme_columns_are_read_in_the_unit_their_header_states(tmp_path, header, factor):
+    t_scale = 1e-3 if "ms" in header else 1.0
+    p = TabulatedProgramme.from_csv(_prog(tmp_path, f"{header}\n0,0\n{5 / t_scale:g},0.2\n{10 / t_scale:g},0\n"))
+    assert p.duration == pytest.approx(10.0)
+    assert float(p.creepage(5.0)) == pytest.approx(0.2 * factor)
+    assert "as" in p.describe()  # which column and unit was read
+
+
+@pytest.mark.parametrize("header", ["time,creepage", "time [s],creepage", "time [s],creepage [mm]"])
+def test_an_ambiguous_programme_header_is_refused(tmp_path, header):
+    with pytest.raises(InputError, match="p.csv:1: column .* states"):
+        TabulatedProgramme.from_csv(_prog(tmp_path, f"{header}\n0,0\n10,0.1\n"))
+
+
+def test_a_programme_with_a_byte_order_mark_reads_its_header(tmp_path):
+    p = TabulatedProgramme.from_csv(_prog(tmp_path, "time [s],creepage [%]\n0,0\n10,5\n", encoding="utf-8-sig"))
+    assert float(p.creepage(10.0)) == pytest.approx(0.05)
+
+
+def test_programme_errors_name_the_files_own_line(tmp_path):
+    f = _prog(tmp_path, "# comment\n\nt_s,creepage_pct\n0,0\n1,abc\n")
+    with pytest.raises(InputError, match="p.csv:5:"):
+        TabulatedProgramme.from_csv(f)
+
+
+def test_a_missing_programme_file_is_named_as_missing(tmp_path):
+    with pytest.raises(InputError, match="not found"):
+        programme_from_name(str(tmp_path / "missing.csv"))
+    f = _prog(tmp_path, "0,0\n10,5\n", name="prog.dat")  # any existing file is read, whatever its extension
+    assert programme_from_name(str(f)).duration == 10.0
+
+
+@pytest.mark.parametrize("dt", [0.6, 0.013, 3.0])
+def test_a_time_step_that_does_not_divide_the_duration_is_refused(dt):
+    with pytest.raises(InputError, match="does not divide the duration"):
+        BrakingScenario(time_step=dt)
+
+
+@pytest.mark.parametrize("dt", [0.5, 0.01, 0.025, 1 / 3])
+def test_time_steps_that_divide_the_duration_end_with_the_programme(dt):
+    sc = BrakingScenario(time_step=dt)
+    assert sc.times[-1] == pytest.approx(sc.duration, abs=1e-9)

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from wheelrail import _validate as check
-from wheelrail._io import ensure_directory, write_atomic
+from wheelrail._io import ensure_directory, to_json, write_atomic
 from wheelrail.dynamics.adhesion_map import AdhesionMap, MapAxes, build_map
 from wheelrail.dynamics.brake import BrakeActuator, BrakeDemand
 from wheelrail.dynamics.controllers import Command, Measurement, NoController
@@ -133,7 +133,7 @@ class StopResult:
         d = ensure_directory(directory)
         nc, js = d / f"{stem}.nc", d / f"{stem}_summary.json"
         write_atomic(nc, lambda p: self.dataset.to_netcdf(p, engine="scipy"))
-        write_atomic(js, json.dumps(self.summary_data, indent=2))
+        write_atomic(js, to_json(self.summary_data, indent=2))
         return {"netcdf": nc, "summary": js}
 
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ellipe, ellipk
 
+from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
 
@@ -150,7 +151,7 @@ def curvatures_from_radii(
         A = 1/(2R_wx) + 1/(2R_rx), B = 1/(2R_wy) + 1/(2R_ry). [1/m]
     """
     for name, v in (("wheel_radius", wheel_radius), ("rail_crown_radius", rail_crown_radius)):
-        if not (isinstance(v, (int, float)) and v > 0 and not math.isnan(v)):
+        if not (check.is_real(v) and v > 0 and not math.isnan(v)):
             raise InputError(f"{name}={v!r} is not allowed: must be a positive radius in m")
     A = 0.5 / wheel_radius + 0.5 / rail_longitudinal_radius
     B = 0.5 / wheel_profile_radius + 0.5 / rail_crown_radius
@@ -207,7 +208,7 @@ def hertz(A: float, B: float, load: float, contact_modulus: float) -> HertzSolut
     >>> round(h.a * 1e3, 4), round(h.b * 1e3, 4), round(h.p0 / 1e6, 1)
     (6.1395, 4.8302, 1105.6)
     """
-    if not (isinstance(load, (int, float)) and math.isfinite(load) and load > 0):
+    if not (check.is_real(load) and math.isfinite(load) and load > 0):
         raise InputError(f"normal load {load!r} N is not allowed: must be a finite positive force")
     if not (A > 0 and B > 0 and math.isfinite(A) and math.isfinite(B)):
         raise InputError(f"relative curvatures A={A!r}, B={B!r} must be finite and positive [1/m]")

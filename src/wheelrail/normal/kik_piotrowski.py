@@ -16,6 +16,7 @@ import math
 import numpy as np
 from scipy.special import ellipe, ellipk
 
+from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import ConvergenceError, InputError, NoContactError
 from wheelrail.normal.patch import Patch
@@ -325,7 +326,7 @@ def kp_for_load(
     bisection inside a bracket. Where N(δ) jumps (a region appears or merges: KPEC's correction changes there) and
     the load lies inside the jump, the bracket closes on it and the error names both sides.
     """
-    if not (isinstance(load, (int, float)) and math.isfinite(load) and load > 0):
+    if not (check.is_real(load) and math.isfinite(load) and load > 0):
         raise InputError(f"normal load {load!r} N is not allowed: must be a finite positive force")
 
     cite("PiotrowskiKik2008", "ReferencePaper")
@@ -368,6 +369,13 @@ def kp_for_load(
             if best[0] < 1e-3:
                 n, core = n_of(math.exp(best[1]))
                 return math.exp(best[1]), _patches(core, h, rolling_radius, method, patch_kw)
+            if n_lo == 0 or n_lo < 1e-3 * n_hi:
+                # the first strips of the grid already carry more than the load: below the grid's resolution
+                raise InputError(
+                    f"{name}: the load {load:.4g} N is below what the lateral grid resolves (spacing "
+                    f"{(s[1] - s[0]) * 1e6:.3g} µm): the smallest patch it forms carries {n_hi:.4g} N; give a "
+                    "larger load or a finer spacing"
+                )
             raise ConvergenceError(
                 f"{name}: the load {load / 1e3:.4g} kN falls in a jump of N(δ): δ = {math.exp(lo) * 1e6:.6g} µm "
                 f"carries {n_lo / 1e3:.4g} kN, δ = {math.exp(hi) * 1e6:.6g} µm carries {n_hi / 1e3:.4g} kN "

@@ -3,14 +3,13 @@ the paper reports beside wheelrail's. Every number in the report's prose is comp
 
 from __future__ import annotations
 
-import json
 import time as _time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import wheelrail.paper.compare as compare
-from wheelrail._io import directory_lock, ensure_directory, write_atomic
+from wheelrail._io import directory_lock, ensure_directory, to_json, write_atomic
 from wheelrail.errors import InputError
 from wheelrail.inputs import setup_from_fields
 from wheelrail.paper._markdown import markdown_to_html
@@ -104,7 +103,7 @@ def _run_paper(out: Path, progress, cases):
     md = report_markdown(results, runtime)
     write_atomic(out / "report.md", md)
     write_atomic(out / "report.html", markdown_to_html(md, "wheelrail: reproduction of the reference paper"))
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2))  # last: marks the run complete
+    write_atomic(out / "summary.json", to_json(summary, indent=2))  # last: marks the run complete
     return summary
 
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
+from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
 from wheelrail.parameters.laws import DEFAULT_P_RANGE, DEFAULT_T_RANGE, LAW_SCHEMAS, ThirdBodyLaw, check_coefficients
@@ -184,7 +185,7 @@ def _validate(data, model, name):
         if key not in schema:
             raise InputError(f"{where}: unknown coefficient {key!r}; valid: {', '.join(schema)}")
         unit, lo, hi = schema[key]
-        if isinstance(value, bool) or not (isinstance(value, (int, float)) and lo <= value <= hi):
+        if isinstance(value, bool) or not (check.is_real(value) and lo <= value <= hi):
             raise InputError(f"{where}: {key} = {value!r} {unit} outside its range [{lo}, {hi}]")
     missing = [k for k in schema if k not in data["coefficients"]]
     if missing:

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import wheelrail.parameters.layout as lay
+from wheelrail import _validate as check
 from wheelrail.errors import InputError
 
 __all__ = ["ThirdBodyLaw", "LAW_SCHEMAS", "law_kinds"]
@@ -89,11 +90,11 @@ def check_coefficients(kind: str, coefficients: dict, where: str = "third-body l
             ok = (
                 isinstance(value, (list, tuple))
                 and len(value) in _LENGTHS[kind]
-                and all(isinstance(v, (int, float)) and not isinstance(v, bool) and lo <= v <= hi for v in value)
+                and all(check.is_real(v) and lo <= v <= hi for v in value)
             )
             if not ok:
                 raise InputError(f"{where}: {key} must be a {unit} finite numbers, got {value!r}")
-        elif isinstance(value, bool) or not (isinstance(value, (int, float)) and lo <= value <= hi):
+        elif isinstance(value, bool) or not (check.is_real(value) and lo <= value <= hi):
             raise InputError(f"{where}: {key} = {value!r} {unit} outside its range [{lo}, {hi}]")
 
 

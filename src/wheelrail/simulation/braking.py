@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from wheelrail._io import ensure_directory, write_atomic, write_csv
+from wheelrail._io import ensure_directory, to_json, write_atomic, write_csv
 from wheelrail.analysis.points import POINT_NAMES, classify_segments, find_points
 from wheelrail.constants import warn_if_molten
 from wheelrail.errors import InputError
@@ -185,7 +185,7 @@ class BrakingResult:
         paths["table1_md"] = d / f"{stem}_table1.md"
         write_atomic(paths["table1_md"], table_markdown(tab))
         paths["summary"] = d / f"{stem}_summary.json"
-        write_atomic(paths["summary"], json.dumps(self.summary(), indent=2))
+        write_atomic(paths["summary"], to_json(self.summary(), indent=2))
         return paths
 
     def save_figures(self, directory: str | Path, formats: tuple[str, ...] = ("png",)) -> dict:

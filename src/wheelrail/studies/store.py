@@ -13,7 +13,7 @@ import hashlib
 import json
 from pathlib import Path
 
-from wheelrail._io import directory_lock, ensure_directory, write_atomic
+from wheelrail._io import directory_lock, ensure_directory, to_json, write_atomic
 from wheelrail.errors import InputError
 from wheelrail.studies.spec import KINDS, SweepSpec, case_id, field_units
 
@@ -66,6 +66,12 @@ def _read_json(path: Path):
     return data, ""
 
 
+def _record_digest(record: dict) -> str:
+    """Checksum of a record's own content (all but this checksum), so that an edited value is found too."""
+    body = {k: v for k, v in record.items() if k != "record_sha256"}
+    return hashlib.sha256(to_json(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
 def verified_record(out: Path, cid: str):
     """A finished case's record if it is complete and intact, else (None, why not)."""
     d = out / "cases"
@@ -75,6 +81,8 @@ def verified_record(out: Path, cid: str):
     files = rec.get("files")
     if rec.get("case") != cid or rec.get("status") != "done" or not isinstance(files, dict) or not files:
         return None, "damaged (not a complete case record)"
+    if rec.get("record_sha256") != _record_digest(rec):
+        return None, "damaged (the record does not match its checksum)"
     for name, digest in files.items():
         f = d / name
         try:
@@ -142,12 +150,13 @@ def write_record(out: Path, cid: str, record: dict) -> None:
     """Store the JSON record that marks a case finished (after its netCDF), with the netCDF's checksum."""
     cases = out / "cases"
     record = {**record, "files": {f"{cid}.nc": _sha256(cases / f"{cid}.nc")}}
+    record["record_sha256"] = _record_digest(record)
     (cases / f"{cid}.failed.json").unlink(missing_ok=True)
-    write_atomic(cases / f"{cid}.json", json.dumps(record, indent=1, sort_keys=True))
+    write_atomic(cases / f"{cid}.json", to_json(record, indent=1, sort_keys=True))
 
 
 def write_failed(out: Path, cid: str, record: dict) -> None:
-    write_atomic(out / "cases" / f"{cid}.failed.json", json.dumps(record, indent=1, sort_keys=True))
+    write_atomic(out / "cases" / f"{cid}.failed.json", to_json(record, indent=1, sort_keys=True))
 
 
 def sweep_status(out: str | Path) -> dict:
