@@ -119,6 +119,8 @@ CATALOGUE = [
     (["sweep", "{bignx.toml}", "--out", "{out}"], "is outside [2, 5000]"),
     (["sweep", "{ok.toml}", "--out", "{out}", "--workers", "100000"], "workers=100000"),
     (["sweep", "{ok.toml}", "--out", "{out}", "--scheduler", "http://127.0.0.1:8787"], "scheduler address"),
+    (["curve", "--model", "fastsim", "--temperature", "100"], "the fastsim model has none"),
+    (["curve", "--out", "{notasweep}/c.csv", "--speed=-300"], "outside (0, 1000) km/h"),
 ]
 
 

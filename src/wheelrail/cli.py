@@ -343,15 +343,18 @@ def _cmd_curve(args):
             raise WheelRailError("--bound sets FASTSIM's traction bound: use it with --model fastsim")
         options = {"bound": args.bound}
     model = model_from_fields(_fields(args, "model"), params=params, options=options)
+    if args.temperature is not None and model.model != "ecf":
+        raise WheelRailError(f"--temperature sets the ECF's entry temperature; the {model.model} model has none")
     contact = contact_from_fields(_fields(args, "contact"))
-    check_fields({"speed_kmh": args.speed, "ambient_C": args.temperature}, ("scenario",))
+    temperature = 25.0 if args.temperature is None else args.temperature
+    check_fields({"speed_kmh": args.speed, "ambient_C": temperature}, ("scenario",))
     creepages = [x / 100 for x in parse_range(args.creepage, "creepage")]
     ds = creep_curve(
         model,
         creepages,
         args.speed / 3.6,
         contact,
-        entry_temperature=args.temperature,
+        entry_temperature=temperature,
         progress=_progress("curve"),
     )
     if args.out:
@@ -626,8 +629,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--temperature",
         type=_num("temperature"),
-        default=25.0,
-        help="temperature of the surfaces entering the contact [°C] (default 25)",
+        default=None,
+        help="temperature of the surfaces entering the contact [°C] (default 25; ecf only)",
     )
     p.add_argument("--mu", type=_num("mu"), default=None, help="FASTSIM friction coefficient mu0 [-] (default 0.3)")
     p.add_argument("--falling", default=None, help="FASTSIM falling friction A,B (B in s/m), Polach's form")
