@@ -570,6 +570,14 @@ def _cmd_sweep(args):
         raise WheelRailError("--out DIR is required for a sweep")
     if args.plot:
         _writable(args.plot, figure=True)
+        spec = studies.SweepSpec.load(args.spec)  # the plot's names are checked before the sweep runs
+        for what, name, valid in (
+            ("metric", args.metric, spec.metrics),
+            ("x", args.x, spec.fields),
+            ("y", args.y, spec.fields),
+        ):
+            if name not in valid:
+                raise WheelRailError(f"--{what} {name!r} is not a {spec.kind} sweep's; valid: {', '.join(valid)}")
     ds = studies.sweep(
         args.spec,
         args.out,
