@@ -81,7 +81,15 @@ def _read_any(path):
     if path.suffix in (".csv", ".txt"):
         readers += [lambda: TabulatedProgramme.from_csv(path), lambda: BrakeDemand.from_csv(path)]
     if path.suffix == ".toml":
-        readers += [lambda: SweepSpec.load(path)]
+        from wheelrail.dynamics.track import TrackConditions
+        from wheelrail.parameters import ParameterSet
+
+        readers += [
+            lambda: SweepSpec.load(path),
+            lambda: TrackConditions.from_toml(path),
+            lambda: ParameterSet(str(path)),
+            lambda: ParameterSet(str(path), model="polach"),
+        ]
     import warnings
 
     for read in readers:

@@ -65,3 +65,15 @@ def test_bad_curves(kw, needle):
     args.update(kw)
     with pytest.raises(InputError, match=needle):
         creep_curve(**args)
+
+
+@pytest.mark.parametrize(
+    "creepages,needle",
+    [([[0.01, 0.02], [0.03, 0.04]], "must be 1-D"), (["a"], "must be numbers"), ([], "non-empty"), ([None], "numbers")],
+)
+def test_creepages_of_the_wrong_shape_or_type_are_named(creepages, needle):
+    from wheelrail.errors import InputError
+    from wheelrail.simulation import creep_curve
+
+    with pytest.raises(InputError, match=needle):
+        creep_curve("fastsim", creepages, 83.3)

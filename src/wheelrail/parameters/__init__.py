@@ -17,6 +17,7 @@ from importlib import resources
 from pathlib import Path
 
 from wheelrail import _validate as check
+from wheelrail._io import read_text
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
 from wheelrail.parameters.laws import DEFAULT_P_RANGE, DEFAULT_T_RANGE, LAW_SCHEMAS, ThirdBodyLaw, check_coefficients
@@ -59,7 +60,7 @@ def _read(name, model):
     if p is not None:
         if not p.is_file():
             raise InputError(f"parameter file {name} does not exist")
-        text, where = p.read_text(encoding="utf-8"), str(p)
+        text, where = read_text(p, "parameter file"), str(p)
     else:
         if name not in _names(model):
             raise InputError(f"unknown {model} parameter set {name!r}; valid: {', '.join(_names(model))}")

@@ -41,8 +41,13 @@ CURVE_VARIABLES = {
 
 
 def _creepages(creepages):
-    xi = np.atleast_1d(np.asarray(creepages, float))
-    if xi.ndim != 1 or xi.size == 0 or not np.all(np.isfinite(xi)):
+    try:
+        xi = np.atleast_1d(np.asarray(creepages, float))
+    except (TypeError, ValueError):
+        raise InputError(f"creepages must be numbers (fractions), got {creepages!r}") from None
+    if xi.ndim != 1:
+        raise InputError(f"creepages must be 1-D (a list of fractions), got an array of shape {xi.shape}")
+    if xi.size == 0 or not np.all(np.isfinite(xi)):
         raise InputError("creepages must be a non-empty list of finite numbers")
     if np.any(xi <= -1) or np.any(xi >= 1):
         raise InputError("creepage ξ = (v − v_w)/v must lie in (−100 %, 100 %)")
