@@ -174,3 +174,14 @@ def test_no_warning_for_an_ordinary_file(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         read_profile(f, kind="wheel")
+
+
+def test_a_mirrored_canted_rail_gets_a_notice(tmp_path):
+    r = load_profile("UIC60")
+    f = tmp_path / "left.txt"
+    f.write_text("# already canted\n" + "\n".join(f"{-a * 1e3:.6f} {b * 1e3:.6f}" for a, b in zip(r.y, r.z)))
+    with pytest.warns(WheelRailWarning, match="gauge side of the head's middle"):
+        read_profile(f, kind="rail")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        read_profile(f, kind="rail", mirror_y=True)

@@ -440,6 +440,8 @@ def read_profile(
         z = -z
     y, z, nos = _check_order(y, z, np.asarray(nos), path)
     _check_shape(y, z, kind, path)
+    if kind == "rail" and canted:
+        _check_canted_side(y, z, path)
     return Profile(
         y=y,
         z=z,
@@ -450,6 +452,28 @@ def read_profile(
         flange_back=flange_back,
         meta=flags,
     )
+
+
+def _crown_offset(y, z, depth: float = 0.010):
+    """Lateral offset of a rail's top from the middle of its head ``depth`` below the top [m] (None if the
+    profile does not reach that depth on both sides)."""
+    i = int(np.argmin(z))
+    left, right = np.flatnonzero(z[:i] - z[i] >= depth), np.flatnonzero(z[i:] - z[i] >= depth)
+    if not left.size or not right.size:
+        return None
+    return float(y[i] - 0.5 * (y[left[-1]] + y[i + right[0]]))
+
+
+def _check_canted_side(y, z, path):
+    """A rail stored canted towards the track centre has its top about R·cant (7.5 mm for UIC60 at 1:40) on the
+    field side of the head's middle; on the gauge side it is likely a left-side or mirrored table. Wear can move
+    the top too, so this is a notice, not a refusal."""
+    off = _crown_offset(y, z)
+    if off is not None and off < -3e-3:
+        _notice(
+            f"{path}: the rail is stored canted but its top lies {-off * 1e3:.1f} mm on the gauge side of the head's "
+            "middle (a canted right rail has it on the field side): a left-side or mirrored table? (mirror_y=True)"
+        )
 
 
 #: a profile "looks like" the other kind when its extreme point lies inside by more than this [m]
