@@ -176,7 +176,7 @@ def _run(spec, out, workers, scheduler, progress, retry_failed):
 
                 warnings.warn(
                     f"{n} workers on {cores} cores: each runs one case at a time, so more than {cores} only adds "
-                    "memory (about 110 MB each) and start-up time",
+                    "memory (a Python process each) and start-up time",
                     WheelRailWarning,
                     stacklevel=2,
                 )
@@ -216,7 +216,7 @@ def _run(spec, out, workers, scheduler, progress, retry_failed):
 
 
 #: local worker processes per core at most: a bound that keeps a typo (``--workers 1000``) from exhausting the
-#: machine (each worker holds about 110 MB; the count is also capped at the cases still to run)
+#: machine (each worker is a Python process with wheelrail loaded; the count is also capped at the cases to run)
 MAX_WORKERS_PER_CORE = 4
 
 _ADDRESS = re.compile(r"^(?:(tcp|tls)://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.-]+):(\d{1,5})$")
