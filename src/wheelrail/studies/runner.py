@@ -39,6 +39,12 @@ def _to_netcdf_local(ds, path):
         ds.to_netcdf(path, engine="scipy")
 
 
+def _version() -> str:
+    from wheelrail import __version__
+
+    return __version__
+
+
 def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = None) -> dict:
     """Run one case and store it (executed on a worker). Never raises for a failing case: the error is recorded.
 
@@ -70,7 +76,7 @@ def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = No
             "fields": fields,
             "metrics": metrics(summ, kind),
             "summary": summ,
-            "meta": {"runtime_s": time.perf_counter() - t0},
+            "meta": {"runtime_s": time.perf_counter() - t0, "wheelrail_version": _version()},
         }
         write_dataset(out, cid, lambda tmp: _to_netcdf_local(res.dataset, tmp))
         record["meta"]["store_s"] = time.perf_counter() - t_store  # the result store's share (netCDF + JSON)
@@ -82,7 +88,7 @@ def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = No
             "status": "failed",
             "fields": fields,
             "error": msg,
-            "meta": {"runtime_s": time.perf_counter() - t0},
+            "meta": {"runtime_s": time.perf_counter() - t0, "wheelrail_version": _version()},
         }
         write_failed(out, cid, record)
     return record
