@@ -120,6 +120,9 @@ CATALOGUE = [
     (["sweep", "{ok.toml}", "--out", "{out}", "--workers", "100000"], "workers=100000"),
     (["sweep", "{ok.toml}", "--out", "{out}", "--scheduler", "http://127.0.0.1:8787"], "scheduler address"),
     (["curve", "--model", "fastsim", "--temperature", "100"], "the fastsim model has none"),
+    (["contact", "--method", "hertz", "--epsilon", "0.2"], "method 'hertz' does not use it"),
+    (["contact", "--element", "0.1"], "method 'kp' does not use it"),
+    (["curve", "--semi-axes", "6,4", "--wheel", "worn-wheel", "--dy", "5"], "wheel, dy_mm would be ignored"),
     (["curve", "--out", "{notasweep}/c.csv", "--speed=-300"], "outside (0, 1000) km/h"),
 ]
 

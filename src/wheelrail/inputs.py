@@ -244,6 +244,7 @@ def contact_from_fields(fields: dict) -> ContactSetup:
             },
         )
     )
+    _refuse_ignored(f)
     if "semi_axes_mm" in f:
         try:
             a, b = (float(v) * 1e-3 for v in str(f["semi_axes_mm"]).split(","))
@@ -252,6 +253,29 @@ def contact_from_fields(fields: dict) -> ContactSetup:
         kw["semi_axes"] = (a, b)
     kw["track"] = _track(f)
     return ContactSetup(**kw)
+
+
+#: contact fields a given Hertz ellipse (``semi_axes_mm``) makes meaningless
+_PROFILE_FIELDS = (
+    "wheel", "rail", "method", "epsilon", "dy_mm", "roll_mrad", "yaw_mrad", "element_mm", "roll_axis", "smooth_m3",
+    "gauge_mm", "gauge_height_mm", "cant", "flange_back_mm", "flange_back_pos_mm", "nominal_radius_mm",
+)  # fmt: skip
+
+
+def _refuse_ignored(f: dict) -> None:
+    """Refuse contact fields that the chosen way of solving would silently ignore."""
+    if "semi_axes_mm" in f:
+        ignored = [k for k in _PROFILE_FIELDS if k in f]
+        if ignored:
+            raise InputError(
+                f"semi_axes_mm gives the contact ellipse directly: {', '.join(ignored)} would be ignored "
+                "(drop them, or drop the semi-axes)"
+            )
+    method = f.get("method", "kp")
+    if "epsilon" in f and method != "kp":
+        raise InputError(f"epsilon is the KP virtual-penetration factor: method {method!r} does not use it")
+    if "element_mm" in f and method != "exact":
+        raise InputError(f"element_mm is the element size of the exact contact: method {method!r} does not use it")
 
 
 def model_from_fields(fields: dict, params: Any = None, options: Any = None) -> ModelSetup:
