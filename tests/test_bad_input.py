@@ -37,6 +37,8 @@ def files(tmp_path_factory):
     (d / "amb.csv").write_text("time,creepage\n0,0\n10,0.1\n")
     (d / "dup.toml").write_text("[vary]\nspeed_kmh = [300, 300.0]\n")
     (d / "bignx.toml").write_text("[vary]\nnx = [1000000]\n")
+    (d / "nomu.csv").write_text("creepage [%],speed [km/h]\n1,30\n2,30\n3,30\n")
+    (d / "meas.csv").write_text("creepage [%],mu [-]\n" + "".join(f"{i},0.2\n" for i in range(1, 9)))
     return d
 
 
@@ -120,6 +122,10 @@ CATALOGUE = [
     (["sweep", "{ok.toml}", "--out", "{out}", "--workers", "100000"], "workers=100000"),
     (["sweep", "{ok.toml}", "--out", "{out}", "--scheduler", "http://127.0.0.1:8787"], "scheduler address"),
     (["curve", "--model", "fastsim", "--temperature", "100"], "the fastsim model has none"),
+    (["calibrate", "--model", "polach", "--data", "{nomu.csv}", "--speed", "36"], "no 'mu [-]' column"),
+    (["calibrate", "--model", "polach", "--data", "{meas.csv}"], "give the speed"),
+    (["calibrate", "--model", "ecf", "--data", "{meas.csv}", "--speed", "36"], "which ECF coefficients"),
+    (["calibrate", "--model", "fastsim", "--data", "{meas.csv}", "--speed", "36", "--fit", "kA"], "no parameter 'kA'"),
     (["contact", "--method", "hertz", "--epsilon", "0.2"], "method 'hertz' does not use it"),
     (["contact", "--element", "0.1"], "method 'kp' does not use it"),
     (["curve", "--semi-axes", "6,4", "--wheel", "worn-wheel", "--dy", "5"], "wheel, dy_mm would be ignored"),

@@ -18,6 +18,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
         ("braking_fig8.py", "| E |", "fig08_adhesion.png"),
         ("controllers.py", "reference WSP", "controllers.png"),
         ("contact_exact.py", "| exact |", "contact_exact.png"),
+        ("calibration.py", "| mu0 | 0.36 |", "calibration.png"),
     ],
 )
 def test_example_runs(tmp_path, script, needle, image):

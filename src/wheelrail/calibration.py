@@ -13,12 +13,15 @@ The wet target is the reference paper's Fig. 8 at 300 km/h, 14 t axle load, 25 �
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 
 from wheelrail.analysis.extrema import loading_points
+from wheelrail.errors import InputError
 from wheelrail.parameters.laws import ThirdBodyLaw
 from wheelrail.simulation.curves import creep_curve
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
@@ -148,6 +151,504 @@ def calibrate_dry(start=None, maxiter=300):
     """Nelder–Mead fit of a one-layer law to :data:`DRY_TARGET`; returns (coefficients, result)."""
     res = _fit(dry_objective, start or DRY_START, DRY_KEYS, 100 / 3.6, maxiter)
     return dry_coefficients(dict(zip(DRY_KEYS, np.exp(res.x)))), res
+
+
+# ------------------------------------------------------------------ calibration to measured creep curves
+#: the parameters each model can fit: name -> (lower bound, upper bound, default start, unit)
+FIT_SPACES = {
+    "polach": {
+        "mu0": (0.01, 1.0, 0.3, "-"),
+        "A": (0.0, 1.0, 0.4, "-"),
+        "B": (0.0, 10.0, 0.2, "s/m"),
+        "kA": (0.01, 1.0, 0.3, "-"),
+        "kS": (0.01, 1.0, 0.1, "-"),
+    },
+    "fastsim": {
+        "mu0": (0.01, 1.0, 0.3, "-"),
+        "A": (0.0, 1.0, 0.4, "-"),
+        "B": (0.0, 10.0, 0.2, "s/m"),
+    },
+}
+
+
+@dataclass(frozen=True)
+class Measurements:
+    """Measured creep-curve points (SI), grouped into curves by speed, load and temperature.
+
+    Attributes
+    ----------
+    creepage, mu, weight : ndarray
+        [-]
+    speed, load, temperature : ndarray
+        Vehicle speed [m/s], wheel load [N] and entry temperature [°C] of each point (NaN: not given, the
+        calibration's own value is used).
+    source : str
+        Where the points come from; ``sha256`` the file's checksum (empty for arrays).
+    """
+
+    creepage: np.ndarray
+    mu: np.ndarray
+    weight: np.ndarray
+    speed: np.ndarray
+    load: np.ndarray
+    temperature: np.ndarray
+    source: str = ""
+    sha256: str = ""
+
+    def __post_init__(self):
+        n = len(self.creepage)
+        if n < 2:
+            raise InputError(f"{self.source or 'measurements'}: at least two points are needed to fit, got {n}")
+        for name in ("creepage", "mu", "weight", "speed", "load", "temperature"):
+            if len(getattr(self, name)) != n:
+                raise InputError(f"measurements: {name} has {len(getattr(self, name))} values, creepage {n}")
+        for name in ("creepage", "mu", "weight"):
+            if not np.all(np.isfinite(getattr(self, name))):
+                raise InputError(f"{self.source or 'measurements'}: {name} must be finite numbers")
+        if np.any(np.abs(self.creepage) >= 1):
+            raise InputError(f"{self.source or 'measurements'}: creepages must lie in (-100, 100) %")
+        if np.any(self.weight < 0) or not np.any(self.weight > 0):
+            raise InputError(f"{self.source or 'measurements'}: weights must be >= 0, and not all 0")
+
+    @classmethod
+    def from_arrays(cls, creepage, mu, weight=None, speed=None, load=None, temperature=None, source=""):
+        """Points from arrays (creepage and mu as fractions; speed [m/s], load [N], temperature [°C])."""
+        xi = np.asarray(creepage, float).ravel()
+        n = len(xi)
+
+        def col(v, fill):
+            return np.full(n, fill, float) if v is None else np.broadcast_to(np.asarray(v, float), (n,)).copy()
+
+        return cls(xi, col(mu, np.nan), col(weight, 1.0), col(speed, np.nan), col(load, np.nan),
+                   col(temperature, np.nan), source)  # fmt: skip
+
+    @classmethod
+    def from_csv(cls, path) -> Measurements:
+        """Read ``creepage [%]``, ``mu [-]`` and optionally ``speed [km/h]``, ``load [kN]``, ``temperature [°C]``,
+        ``weight [-]`` columns (found by name; the units must be stated as here)."""
+        import csv
+        import hashlib
+        from pathlib import Path
+
+        from wheelrail._io import read_text
+
+        path = Path(path)
+        text = read_text(path, "measurement file")
+        digest = hashlib.sha256(text.encode()).hexdigest()
+        lines = [
+            (no, ln) for no, ln in enumerate(text.splitlines(), 1) if ln.strip() and not ln.lstrip().startswith("#")
+        ]
+        if not lines:
+            raise InputError(f"{path}: the measurement file holds no rows")
+        delim = ";" if lines[0][1].count(";") > lines[0][1].count(",") else ","
+        header = [h.strip() for h in next(csv.reader([lines[0][1]], delimiter=delim))]
+        wanted = {  # column -> (accepted headers, factor to SI)
+            "creepage": (("creepage [%]", "creepage_pct"), 0.01),
+            "mu": (("mu [-]", "mu [1]", "mu"), 1.0),
+            "speed": (("speed [km/h]", "speed_kmh"), 1 / 3.6),
+            "load": (("load [kn]", "load_kn"), 1e3),
+            "temperature": (("temperature [°c]", "temperature [degc]", "temperature_c"), 1.0),
+            "weight": (("weight [-]", "weight [1]", "weight"), 1.0),
+        }
+        low = [h.lower() for h in header]
+        where = {}
+        for key, (names, _) in wanted.items():
+            hits = [i for i, h in enumerate(low) if h in names]
+            if len(hits) > 1:
+                raise InputError(f"{path}:{lines[0][0]}: two {key} columns in the header")
+            if hits:
+                where[key] = hits[0]
+        for key in ("creepage", "mu"):
+            if key not in where:
+                raise InputError(
+                    f"{path}:{lines[0][0]}: no {wanted[key][0][0]!r} column in the header {', '.join(header)!r} "
+                    "(needed: creepage [%], mu [-]; optional: speed [km/h], load [kN], temperature [°C], weight [-])"
+                )
+        cols = {k: [] for k in wanted}
+        for no, ln in lines[1:]:
+            row = [c.strip() for c in next(csv.reader([ln], delimiter=delim))]
+            for key, (_, factor) in wanted.items():
+                if key not in where:
+                    cols[key].append(1.0 if key == "weight" else math.nan)
+                    continue
+                try:
+                    v = float(row[where[key]])
+                except (ValueError, IndexError):
+                    raise InputError(f"{path}:{no}: {header[where[key]]!r} is not a number in {ln.strip()!r}") from None
+                if not math.isfinite(v):
+                    raise InputError(f"{path}:{no}: {header[where[key]]!r} is not finite in {ln.strip()!r}")
+                cols[key].append(v * factor)
+        order = ("creepage", "mu", "weight", "speed", "load", "temperature")
+        return cls(*(np.asarray(cols[k], float) for k in order), source=str(path), sha256=digest)
+
+    def curves(self, speed: float, load: float, temperature: float) -> list[tuple[dict, np.ndarray]]:
+        """(conditions, indices) of each curve: the points that share speed, load and temperature (the given
+        values fill columns that were not measured)."""
+        s = np.where(np.isnan(self.speed), speed, self.speed)
+        n = np.where(np.isnan(self.load), load, self.load)
+        t = np.where(np.isnan(self.temperature), temperature, self.temperature)
+
+        def key(a, b, c):  # NaN (not given anywhere) groups as one value
+            return tuple(None if math.isnan(x) else x for x in (a, b, c))
+
+        keys = [key(*r) for r in zip(s.tolist(), n.tolist(), t.tolist())]
+        out = []
+        for k in sorted(set(keys), key=lambda k: tuple(-math.inf if x is None else x for x in k)):
+            idx = np.array([i for i, kk in enumerate(keys) if kk == k], dtype=int)
+            cond = dict(zip(("speed", "load", "temperature"), (math.nan if x is None else x for x in k)))
+            out.append((cond, idx))
+        return out
+
+
+@dataclass
+class CalibrationResult:
+    """A fitted parameter set with its uncertainty and fit statistics (see :func:`calibrate`)."""
+
+    model: str
+    parameters: dict
+    fitted: tuple
+    fixed: dict
+    stderr: dict
+    correlation: np.ndarray
+    rms: float
+    bias: float
+    n_points: int
+    per_curve: list
+    converged: bool
+    warnings: list
+    cost: float
+    data: Measurements
+    fit_mu: np.ndarray
+    message: str = ""
+    ecf_law: dict | None = None
+
+    def summary(self) -> dict:
+        """JSON-ready: model, parameters, ci95, correlation, rms, bias, n_points, per_curve, converged, warnings."""
+        return {
+            "model": self.model,
+            "parameters": dict(self.parameters),
+            "fitted": list(self.fitted),
+            "ci95": {k: 1.96 * v for k, v in self.stderr.items()},
+            "correlation": {
+                a: {b: float(self.correlation[i, j]) for j, b in enumerate(self.fitted)}
+                for i, a in enumerate(self.fitted)
+            },  # fmt: skip
+            "rms": self.rms,
+            "bias": self.bias,
+            "n_points": self.n_points,
+            "per_curve": self.per_curve,
+            "converged": self.converged,
+            "warnings": list(self.warnings),
+            "data_sha256": self.data.sha256 or None,
+        }
+
+    def to_toml(self, name: str = "calibrated") -> str:
+        """The fitted set as a parameter-set TOML that ``--params PATH`` reads, with its provenance."""
+        import datetime
+
+        src = self.data.source or "arrays"
+        lines = [
+            f'description = "{name}: {self.model} fitted to measured creep curves"',
+            'status = "calibration"',
+            f'source = "wheelrail calibrate: {self.model} fitted to {src} (sha256 {self.data.sha256 or "n/a"}), '
+            f'{self.n_points} points, RMS {self.rms:.6g}, bias {self.bias:.3g}, fitted {", ".join(self.fitted)}"',
+            f'calibrated_to = "{len(self.per_curve)} measured creep curve(s) in {src}, {self.n_points} points"',
+            f'checked = "by the fit itself: RMS {self.rms:.6g} over {self.n_points} points"',
+            f'fitted_on = "{datetime.date.today().isoformat()}"',
+            f"model = {json.dumps(self.model)}",
+        ]
+        if self.ecf_law is not None:
+            lines.append(f"law = {json.dumps(self.ecf_law['kind'])}")
+            lines.append(
+                f"extends_description = {json.dumps('coefficients started from the ' + self.ecf_law['base'] + ' set')}"
+            )
+        lines += ["", "[coefficients]"]
+        for k, v in self.parameters.items():
+            lines.append(f"{k} = {json.dumps([float(e) for e in v]) if isinstance(v, list) else repr(float(v))}")
+        if self.ecf_law is not None and self.ecf_law["options"]:
+            lines += ["", "[options]"]
+            lines += [f"{k} = {json.dumps(v)}" for k, v in self.ecf_law["options"].items()]
+        return "\n".join(lines) + "\n"
+
+
+def _ecf_base(base_set):
+    """The ECF set a fit starts from: its law kind, options and a fit space of its coefficients (list-valued
+    coefficients of the polynomial kinds as ``name[i]``), bounded by the law's schema or ±10× the start."""
+    from wheelrail.parameters import ParameterSet
+    from wheelrail.parameters.laws import LAW_SCHEMAS
+
+    ps = base_set if isinstance(base_set, ParameterSet) else ParameterSet(base_set or "wet", "ecf")
+    kind = ps.data["law"]
+    schema = LAW_SCHEMAS[kind]
+    space = {}
+    for k, v in ps.coefficients.items():
+        if isinstance(v, (list, tuple)):
+            for i, e in enumerate(v):
+                w = 10 * abs(e) + 1e-6
+                space[f"{k}[{i}]"] = [e - w, e + w, e, schema[k][0]]
+        else:
+            unit, lo, hi = schema[k]
+            space[k] = [lo, hi, v, unit]
+    return {"kind": kind, "options": ps.options, "space": space, "name": ps.name}
+
+
+def _ecf_coefficients(values):
+    """Coefficients of a law from fit values (``name[i]`` back into lists)."""
+    out = {}
+    for k, v in values.items():
+        if k.endswith("]") and "[" in k:
+            name, i = k[:-1].split("[")
+            out.setdefault(name, {})[int(i)] = v
+        else:
+            out[k] = v
+    return {k: ([v[i] for i in sorted(v)] if isinstance(v, dict) else v) for k, v in out.items()}
+
+
+def _model_params(model, values):
+    if model == "polach":
+        v = dict(values)
+        v["kS"] = min(v["kS"], v["kA"])  # Polach's condition kS <= kA, kept on the boundary
+        return v
+    return dict(values)
+
+
+def _predict(model, values, data, contacts, curves, setup_kw):
+    """μ of the model at every measured point."""
+    params = _model_params(model, values)
+    kw = dict(setup_kw)
+    kind = kw.pop("kind", None)
+    if model == "ecf":
+        params = ThirdBodyLaw(kind, _ecf_coefficients(params))
+    mu = np.empty(len(data.creepage))
+    for cond, idx in curves:
+        setup = ModelSetup(model, params=params, **kw)
+        ds = creep_curve(setup, data.creepage[idx], cond["speed"], contacts[cond["load"]],
+                         entry_temperature=cond["temperature"])  # fmt: skip
+        mu[idx] = ds.mu.values
+    return mu
+
+
+def calibrate(
+    model: str,
+    data,
+    contact: ContactSetup | None = None,
+    speed: float | None = None,
+    temperature: float = 25.0,
+    fit: tuple | None = None,
+    fixed: dict | None = None,
+    bounds: dict | None = None,
+    start: dict | None = None,
+    starts: int = 4,
+    seed: int = 0,
+    nx: int = 100,
+    ny: int = 25,
+    base_set=None,
+) -> CalibrationResult:
+    """Fit a tangential model's parameters to measured creep curves by bounded least squares.
+
+    Parameters
+    ----------
+    model : {"polach", "fastsim", "ecf"}
+    data : Measurements or path of a CSV (:meth:`Measurements.from_csv`)
+    contact : ContactSetup, optional
+        The contact (profiles or semi-axes). A measured ``load`` column replaces its load, curve by curve.
+    speed : float, optional
+        Vehicle speed for points without one. [m/s]
+    temperature : float
+        Entry temperature for points without one. [°C]
+    fit : tuple of str, optional
+        Parameters to fit (default all of :data:`FIT_SPACES` [model] that are not fixed).
+    fixed : dict, optional
+        Parameters held at given values.
+    bounds : dict, optional
+        ``name -> (low, high)`` replacing the defaults.
+    start : dict, optional
+        Start values (default the model's published wet set).
+    starts : int
+        Number of starts (the first from ``start``, the others spread over the bounds, seeded). [-]
+    seed : int
+    nx, ny : int
+        Grid of the contact patch. [-]
+    base_set : str or ParameterSet, optional
+        ECF only: the set whose law kind, options and coefficients the fit starts from (default ``wet``); ``fit``
+        names the coefficients to fit (``name[i]`` for an element of a polynomial law's list).
+
+    Returns
+    -------
+    CalibrationResult
+        Residuals are w (μ_model − μ_measured); standard errors from the Jacobian at the optimum,
+        σ = sqrt(diag((JᵀJ)⁻¹) · SSR/(n − p)); warnings name parameters on a bound, with a relative uncertainty above
+        50 % or correlated above 0.95 with another (the data do not determine them).
+    """
+    from scipy.optimize import least_squares
+
+    ecf_base = None
+    if model == "ecf":
+        ecf_base = _ecf_base(base_set)
+        space = ecf_base["space"]
+        if not fit:
+            raise InputError(
+                f"calibrate: say which ECF coefficients to fit (fit=...); the {ecf_base['kind']} law has "
+                f"{', '.join(space)}"
+            )
+    elif model not in FIT_SPACES:
+        raise InputError(f"calibrate: model {model!r} cannot be fitted; valid: {', '.join(FIT_SPACES)}, ecf")
+    else:
+        space = {k: list(v) for k, v in FIT_SPACES[model].items()}
+    for k, (lo, hi) in (bounds or {}).items():
+        if k not in space:
+            raise InputError(f"calibrate: {model} has no parameter {k!r}; valid: {', '.join(space)}")
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise InputError(f"calibrate: bounds of {k} must be finite with low < high, got ({lo}, {hi})")
+        space[k][0], space[k][1] = float(lo), float(hi)
+    fixed = dict(fixed or {})
+    for k in fixed:
+        if k not in space:
+            raise InputError(f"calibrate: {model} has no parameter {k!r}; valid: {', '.join(space)}")
+    names = tuple(fit) if fit else tuple(k for k in space if k not in fixed)
+    for k in names:
+        if k not in space:
+            raise InputError(f"calibrate: {model} has no parameter {k!r}; valid: {', '.join(space)}")
+        if k in fixed:
+            raise InputError(f"calibrate: {k} is both fitted and fixed")
+    if not names:
+        raise InputError("calibrate: nothing to fit (every parameter is fixed)")
+    data = data if isinstance(data, Measurements) else Measurements.from_csv(data)
+    if len(data.creepage) <= len(names):
+        raise InputError(f"calibrate: {len(data.creepage)} points cannot determine {len(names)} parameters")
+    contact = contact or ContactSetup()
+    if speed is None and np.any(np.isnan(data.speed)):
+        raise InputError("calibrate: give the speed (the data have no speed column)")
+    curves = data.curves(speed if speed is not None else math.nan, contact.normal_load, temperature)
+    contacts = {}
+    for cond, _ in curves:
+        if cond["load"] not in contacts:
+            from dataclasses import replace
+
+            contacts[cond["load"]] = replace(contact, normal_load=cond["load"]).solve()
+    base = {k: v[2] for k, v in space.items()}
+    base.update(start or {})
+    base.update(fixed)
+    lo = np.array([space[k][0] for k in names])
+    hi = np.array([space[k][1] for k in names])
+    w = np.sqrt(data.weight)
+    setup_kw = {"nx": nx, "ny": ny}
+    if ecf_base is not None:
+        setup_kw["options"] = ecf_base["options"] or None
+        setup_kw["kind"] = ecf_base["kind"]
+
+    def residual(x):
+        vals = {**base, **dict(zip(names, x))}
+        return w * (_predict(model, vals, data, contacts, curves, setup_kw) - data.mu)
+
+    rng = np.random.default_rng(seed)
+    x0s = [np.clip([base[k] for k in names], lo, hi)]
+    for _ in range(max(0, starts - 1)):
+        x0s.append(lo + (hi - lo) * rng.uniform(0.05, 0.95, len(names)))
+    best = None
+    for x0 in x0s:
+        r = least_squares(residual, x0, bounds=(lo, hi), x_scale="jac", diff_step=1e-4)
+        if best is None or r.cost < best.cost:
+            best = r
+    values = {**base, **{k: float(v) for k, v in zip(names, best.x)}}
+    params = {k: float(v) for k, v in _model_params(model, values).items()}
+    mu_fit = _predict(model, values, data, contacts, curves, setup_kw)
+    res = mu_fit - data.mu
+    n, p = len(res), len(names)
+    wsum = float(np.sum(data.weight))
+    rms = float(math.sqrt(np.sum(data.weight * res**2) / wsum))
+    bias = float(np.sum(data.weight * res) / wsum)
+    J = best.jac
+    stderr, corr, notes = {}, np.full((p, p), np.nan), []
+    try:
+        cov = np.linalg.pinv(J.T @ J) * (2 * best.cost / max(n - p, 1))
+        sd = np.sqrt(np.clip(np.diag(cov), 0, None))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            corr = cov / np.outer(sd, sd)
+        stderr = {k: float(s) for k, s in zip(names, sd)}
+    except np.linalg.LinAlgError:
+        notes.append("the Jacobian is singular: no uncertainty estimate")
+    for i, k in enumerate(names):
+        span = hi[i] - lo[i]
+        if min(best.x[i] - lo[i], hi[i] - best.x[i]) < 1e-3 * span:
+            notes.append(f"{k} = {best.x[i]:.4g} lies on its bound [{lo[i]:g}, {hi[i]:g}]")
+        s = stderr.get(k)
+        if s is not None and (not math.isfinite(s) or s > 0.5 * max(abs(best.x[i]), 1e-12)):
+            notes.append(f"{k} is not determined by the data (±{1.96 * s:.3g} at 95 %)")
+        for j in range(i + 1, p):
+            if abs(corr[i, j]) > 0.95:
+                notes.append(f"{k} and {names[j]} are correlated ({corr[i, j]:+.3f}): the data fix only a combination")
+    if model == "polach" and values["kS"] > values["kA"]:
+        notes.append("kS was held at kA (Polach's condition kS <= kA)")
+    per_curve = []
+    for cond, idx in curves:
+        ww = data.weight[idx]
+        per_curve.append(
+            {
+                "speed_kmh": cond["speed"] * 3.6,
+                "load_kN": cond["load"] / 1e3,
+                "temperature_C": cond["temperature"],
+                "n_points": int(len(idx)),
+                "rms": float(math.sqrt(np.sum(ww * res[idx] ** 2) / max(np.sum(ww), 1e-300))),
+                "bias": float(np.sum(ww * res[idx]) / max(np.sum(ww), 1e-300)),
+            }
+        )
+    if ecf_base is not None:
+        params = _ecf_coefficients(params)
+    return CalibrationResult(
+        ecf_law=None
+        if ecf_base is None
+        else {"kind": ecf_base["kind"], "options": ecf_base["options"], "base": ecf_base["name"]},  # fmt: skip
+        model=model,
+        parameters=params,
+        fitted=names,
+        fixed=fixed,
+        stderr=stderr,
+        correlation=corr,
+        rms=rms,
+        bias=bias,
+        n_points=n,
+        per_curve=per_curve,
+        converged=bool(best.success),
+        warnings=notes,
+        cost=float(best.cost),
+        data=data,
+        fit_mu=mu_fit,
+        message=str(best.message),
+    )
+
+
+#: the parameters behind :func:`synthetic_measurements` (a Polach curve with falling friction, an assumption)
+SYNTHETIC_TRUTH = {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}
+
+
+def synthetic_measurements(noise: float = 0.003, seed: int = 1, speeds_kmh=(36.0, 100.0)) -> Measurements:
+    """Measured-like creep curves for trying the calibration: Polach's model with :data:`SYNTHETIC_TRUTH` on the
+    ellipse of Polach's locomotive example (a = 6.304 mm, b = 12.607 mm, 106.7 kN), at the given speeds, with
+    Gaussian scatter of standard deviation ``noise`` in μ (seeded). Not a measurement: an example whose truth is
+    known, so that the fit and its confidence intervals can be judged."""
+    xi = np.concatenate([np.linspace(0.1, 2.0, 12), np.linspace(2.5, 15.0, 12)]) / 100
+    contact = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), normal_load=106.7e3)
+    rng = np.random.default_rng(seed)
+    cx, cm, cv = [], [], []
+    for v in speeds_kmh:
+        mu = creep_curve(ModelSetup("polach", params=SYNTHETIC_TRUTH), xi, v / 3.6, contact).mu.values
+        cx.append(xi)
+        cm.append(mu + rng.normal(0.0, noise, mu.size))
+        cv.append(np.full(xi.size, v / 3.6))
+    return Measurements.from_arrays(np.concatenate(cx), np.concatenate(cm), speed=np.concatenate(cv),
+                                    source=f"synthetic Polach curves (noise {noise}, seed {seed})")  # fmt: skip
+
+
+def write_measurements(data: Measurements, path) -> None:
+    """Write points as the CSV :meth:`Measurements.from_csv` reads (speed column where known)."""
+    from wheelrail._io import write_csv
+
+    cols = [("creepage", "%", data.creepage * 100), ("mu", "-", data.mu)]
+    if np.any(np.isfinite(data.speed)):
+        cols.append(("speed", "km/h", data.speed * 3.6))
+    cols.append(("weight", "-", data.weight))
+    write_csv(path, cols)
 
 
 def main(argv=None):

@@ -151,11 +151,25 @@ def _parameters(name: str, params):
         raise InputError("Polach parameters: a set name, a ParameterSet, PolachParameters or a dict")
     if params is None:
         return FrictionLaw(), {}, None, {}
+    if isinstance(params, str) and params.lower().endswith(".toml"):  # a set written by ``wheelrail calibrate``
+        import tomllib
+
+        from wheelrail._io import read_text
+
+        try:
+            data = tomllib.loads(read_text(params, "parameter file"))
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError(f"parameter set {params}: not valid TOML ({exc})") from None
+        coeffs = data.get("coefficients")
+        if not isinstance(coeffs, dict):
+            raise InputError(f"parameter set {params}: no [coefficients] table (mu0, A, B)")
+        prov = {k: data[k] for k in ("description", "status", "source") if k in data}
+        return FrictionLaw.from_values(coeffs), {}, params, prov
     if isinstance(params, FrictionLaw):
         return params, {}, None, {}
     if isinstance(params, dict):
         return FrictionLaw.from_values(params), {}, None, {}
-    raise InputError("FASTSIM parameters: a FrictionLaw or a dict {mu0, A, B} (it has no named sets)")
+    raise InputError("FASTSIM parameters: a FrictionLaw, a dict {mu0, A, B} or a .toml file (it has no named sets)")
 
 
 def resolve(name: str, params: Any = None, options: Any = None) -> Model:

@@ -1,0 +1,163 @@
+"""Calibration to measured creep curves (issue 12): synthetic recovery for every model, honest uncertainty,
+data it cannot use refused, and a written set that ``--params`` reproduces."""
+
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+from wheelrail.calibration import Measurements, calibrate
+from wheelrail.cli import main
+from wheelrail.errors import InputError
+from wheelrail.parameters import ParameterSet
+from wheelrail.parameters.laws import ThirdBodyLaw
+from wheelrail.simulation import ContactSetup, ModelSetup, creep_curve
+
+#: the Hertz ellipse and load of Polach's locomotive example used by the acceptance command (a = 6.304 mm,
+#: b = 12.607 mm, 106.7 kN); 36 km/h
+CONTACT = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), normal_load=106.7e3)
+SPEED = 10.0
+XI = np.linspace(0.002, 0.12, 25)
+
+
+def _synthetic(model, params, xi=XI, speed=SPEED, nx=100, ny=25, options=None):
+    return creep_curve(ModelSetup(model, params=params, options=options, nx=nx, ny=ny), xi, speed, CONTACT).mu.values
+
+
+@pytest.mark.parametrize(
+    "model,true,nx,ny",
+    [
+        ("polach", {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}, 100, 25),
+        ("fastsim", {"mu0": 0.3, "A": 0.4, "B": 0.5}, 40, 20),
+    ],
+)
+def test_known_parameters_are_recovered_from_exact_synthetic_curves(model, true, nx, ny):
+    mu = _synthetic(model, true, nx=nx, ny=ny)
+    r = calibrate(model, Measurements.from_arrays(XI, mu, speed=SPEED), CONTACT, starts=2, nx=nx, ny=ny)
+    assert r.converged and r.rms < 1e-8
+    for k, v in true.items():
+        assert r.parameters[k] == pytest.approx(v, rel=1e-5, abs=1e-7), k
+
+
+def test_ecf_coefficients_are_recovered():
+    ps = ParameterSet("wet")
+    c = dict(ps.coefficients, a1_dry=0.15, theta_wet=25.0)
+    xi = np.linspace(0.002, 0.10, 20)
+    mu = _synthetic("ecf", ThirdBodyLaw("transition", c), xi=xi, speed=30.0, nx=40, ny=10, options=ps.options)
+    r = calibrate("ecf", Measurements.from_arrays(xi, mu, speed=30.0), CONTACT, fit=("a1_dry", "theta_wet"),
+                  starts=1, nx=40, ny=10)  # fmt: skip
+    assert r.parameters["a1_dry"] == pytest.approx(0.15, rel=1e-5)
+    assert r.parameters["theta_wet"] == pytest.approx(25.0, rel=1e-5)
+    assert r.parameters["T_transition"] == ps.coefficients["T_transition"]  # not fitted: kept
+
+
+def test_noisy_data_give_the_truth_inside_the_confidence_interval():
+    true = {"mu0": 0.36, "kA": 0.8, "kS": 0.4}
+    fixed = {"A": 0.38, "B": 0.7}
+    mu = _synthetic("polach", {**true, **fixed})
+    rng = np.random.default_rng(5)
+    noisy = mu + rng.normal(0.0, 0.004, mu.size)
+    r = calibrate("polach", Measurements.from_arrays(XI, noisy, speed=SPEED), CONTACT, fixed=fixed, starts=2)
+    ci = r.summary()["ci95"]
+    for k, v in true.items():
+        assert abs(r.parameters[k] - v) < ci[k] * 1.5, (k, r.parameters[k], ci[k])
+    assert r.rms == pytest.approx(0.004, rel=0.35)  # the residual is the noise
+    assert abs(r.bias) < 0.002
+
+
+def test_a_parameter_the_data_cannot_fix_is_named():
+    # points only in the linear part: the falling friction (A, B) is not determined
+    xi = np.linspace(0.0005, 0.004, 10)
+    mu = _synthetic("polach", {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}, xi=xi)
+    r = calibrate("polach", Measurements.from_arrays(xi, mu, speed=SPEED), CONTACT, starts=1)
+    text = " ".join(r.warnings)
+    assert "B" in text and ("not determined" in text or "correlated" in text or "bound" in text)
+
+
+def test_several_curves_are_fitted_together_and_reported_apart():
+    true = {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}
+    speeds = (10.0, 30.0)
+    xi = np.concatenate([XI, XI])
+    mu = np.concatenate([_synthetic("polach", true, speed=s) for s in speeds])
+    v = np.repeat(speeds, XI.size)
+    r = calibrate("polach", Measurements.from_arrays(xi, mu, speed=v), CONTACT, starts=1)
+    assert [c["speed_kmh"] for c in r.per_curve] == pytest.approx([36.0, 108.0])
+    assert r.parameters["B"] == pytest.approx(0.7, rel=1e-4)
+
+
+@pytest.mark.parametrize(
+    "text,needle",
+    [
+        ("creepage [%],mu [-]\n150,0.1\n2,0.2\n3,0.2\n", "must lie in (-100, 100) %"),
+        ("creepage [%],mu [-]\n1,0.1\n", "at least two points"),
+        ("creepage [%],mu [-]\n1,nan\n2,0.2\n3,0.2\n", "not finite"),
+        ("creepage [%],speed [km/h]\n1,30\n2,30\n", "no 'mu [-]' column"),
+        ("creepage,mu\n1,0.1\n2,0.2\n", "no 'creepage [%]' column"),
+        ("creepage [%],mu [-]\n1,abc\n2,0.2\n", "m.csv:2"),
+    ],
+)
+def test_data_it_cannot_use_are_refused_in_one_line(tmp_path, text, needle):
+    f = tmp_path / "m.csv"
+    f.write_text(text)
+    with pytest.raises(InputError, match=re.escape(needle)):
+        calibrate("polach", f, CONTACT, speed=SPEED)
+
+
+def test_fit_fixed_and_bounds_are_checked():
+    data = Measurements.from_arrays(XI, _synthetic("fastsim", {"mu0": 0.3}, nx=20, ny=10), speed=SPEED)
+    with pytest.raises(InputError, match="no parameter 'kA'"):
+        calibrate("fastsim", data, CONTACT, fit=("kA",))
+    with pytest.raises(InputError, match="both fitted and fixed"):
+        calibrate("fastsim", data, CONTACT, fit=("mu0",), fixed={"mu0": 0.3})
+    with pytest.raises(InputError, match="low < high"):
+        calibrate("fastsim", data, CONTACT, bounds={"mu0": (0.5, 0.1)})
+    with pytest.raises(InputError, match="which ECF coefficients"):
+        calibrate("ecf", data, CONTACT)
+
+
+def test_the_acceptance_command_writes_a_set_that_curve_reproduces(tmp_path, capsys):
+    true = {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}
+    speed_kmh = 36.0
+    mu = _synthetic("polach", true, speed=speed_kmh / 3.6)
+    noisy = np.round(mu + np.random.default_rng(2).normal(0.0, 0.003, mu.size), 6)  # as written below
+    data = tmp_path / "measured.csv"
+    data.write_text("creepage [%],mu [-]\n" + "\n".join(f"{x * 100:.6f},{m:.6f}" for x, m in zip(XI, noisy)))
+    out = tmp_path / "cal"
+    argv = ["calibrate", "--model", "polach", "--data", str(data), "--speed", "36", "--semi-axes", "6.304,12.607",
+            "--load", "106.7kN", "--json", "--out", str(out), "--starts", "2"]  # fmt: skip
+    assert main(argv) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert set(res) >= {"model", "parameters", "rms", "bias", "n_points", "per_curve", "converged"}
+    assert res["converged"] and res["n_points"] == XI.size
+    toml = out / "measured-polach.toml"
+    assert (out / "measured-polach.png").exists() and (out / "measured-polach_fit.csv").exists()
+    argv = ["curve", "--model", "polach", "--params", str(toml), "--speed", "36", "--semi-axes", "6.304,12.607",
+            "--load", "106.7kN", "--creepage", ",".join(f"{x * 100:.6f}" for x in XI), "--json"]  # fmt: skip
+    assert main(argv) == 0
+    mu_set = np.array(json.loads(capsys.readouterr().out)["mu"])
+    rms = math.sqrt(np.mean((mu_set - noisy) ** 2))
+    assert rms == pytest.approx(res["rms"], rel=1e-6)
+
+
+def test_a_fastsim_set_written_by_calibrate_is_read_by_params(tmp_path):
+    true = {"mu0": 0.3, "A": 0.4, "B": 0.5}
+    mu = _synthetic("fastsim", true, nx=30, ny=10)
+    r = calibrate("fastsim", Measurements.from_arrays(XI, mu, speed=SPEED), CONTACT, starts=1, nx=30, ny=10)
+    f = tmp_path / "fs.toml"
+    f.write_text(r.to_toml("fs"))
+    again = _synthetic("fastsim", str(f), nx=30, ny=10)
+    assert np.allclose(again, r.fit_mu, atol=1e-12)
+
+
+def test_the_shipped_synthetic_curves_are_fitted_with_the_truth_inside_the_intervals():
+    from wheelrail.calibration import SYNTHETIC_TRUTH, synthetic_measurements
+
+    data = synthetic_measurements()
+    assert [len(idx) for _, idx in data.curves(math.nan, math.nan, math.nan)] == [24, 24]  # two curves, by speed
+    r = calibrate("polach", data, CONTACT, starts=2)
+    ci = r.summary()["ci95"]
+    inside = [abs(r.parameters[k] - v) <= ci[k] for k, v in SYNTHETIC_TRUTH.items()]
+    assert sum(inside) >= 4  # 95 % intervals: one of five may miss
+    assert r.rms == pytest.approx(0.003, rel=0.3)
