@@ -125,6 +125,7 @@ CATALOGUE = [
     (["calibrate", "--model", "polach", "--data", "{nomu.csv}", "--speed", "36"], "no 'mu [-]' column"),
     (["calibrate", "--model", "polach", "--data", "{meas.csv}"], "give the speed"),
     (["calibrate", "--model", "ecf", "--data", "{meas.csv}", "--speed", "36"], "which ECF coefficients"),
+    (["calibrate", "--model", "polach", "--data", "{meas.csv}", "--speed", "36", "--temperature", "30"], "has none"),
     (["calibrate", "--model", "fastsim", "--data", "{meas.csv}", "--speed", "36", "--fit", "kA"], "no parameter 'kA'"),
     (["contact", "--method", "hertz", "--epsilon", "0.2"], "method 'hertz' does not use it"),
     (["contact", "--element", "0.1"], "method 'kp' does not use it"),

@@ -502,6 +502,11 @@ def calibrate(
             raise InputError(f"calibrate: bounds of {k} must be finite with low < high, got ({lo}, {hi})")
         space[k][0], space[k][1] = float(lo), float(hi)
     fixed = dict(fixed or {})
+    for k in start or {}:
+        if k not in space:
+            raise InputError(
+                f"calibrate: start value for {k!r}, which {model} does not have; valid: {', '.join(space)}"
+            )
     for k in fixed:
         if k not in space:
             raise InputError(f"calibrate: {model} has no parameter {k!r}; valid: {', '.join(space)}")

@@ -659,6 +659,8 @@ def _cmd_calibrate(args):
     if args.plot:
         _writable(args.plot, figure=True)
     cfg = _calibration_config(args)
+    if args.temperature is not None and args.model != "ecf":
+        raise WheelRailError(f"--temperature sets the ECF's entry temperature; the {args.model} model has none")
     if args.params is not None and args.model != "ecf":
         raise WheelRailError("--params names the ECF set a fit starts from; polach and fastsim start from --config")
     data = Measurements.from_csv(args.data)
