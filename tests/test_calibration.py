@@ -161,3 +161,23 @@ def test_the_shipped_synthetic_curves_are_fitted_with_the_truth_inside_the_inter
     inside = [abs(r.parameters[k] - v) <= ci[k] for k, v in SYNTHETIC_TRUTH.items()]
     assert sum(inside) >= 4  # 95 % intervals: one of five may miss
     assert r.rms == pytest.approx(0.003, rel=0.3)
+
+
+def test_the_docs_wet_robustness_table_is_the_run():
+    from pathlib import Path
+
+    from wheelrail.calibration import robustness_markdown, wet_robustness
+
+    rows = wet_robustness()
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "calibration.md").read_text()
+    block = doc.split("<!-- wet-robustness -->")[1].split("<!-- /wet-robustness -->")[0].strip()
+    assert block == robustness_markdown(rows)
+    # the claims made beside the table
+    by = {(r["speed_kmh"], r["temperature_C"]): r for r in rows}
+    assert all(by[(300.0, T)]["B"] is not None for T in (20.0, 25.0))
+    assert all(by[(300.0, T)]["B"] is None and by[(300.0, T)]["C"] is None for T in (30.0, 35.0))
+    peaks = [by[(v, 25.0)]["C"][1] for v in (200.0, 300.0, 400.0)]
+    assert max(peaks) / min(peaks) - 1 < 0.05
+    from wheelrail.calibration import planning_adhesion
+
+    assert 1 - planning_adhesion(400.0) / planning_adhesion(200.0) == pytest.approx(0.41, abs=0.005)

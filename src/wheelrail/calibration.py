@@ -4,6 +4,8 @@ Usage::
 
     python -m wheelrail.calibration wet   # refit the wet set to the paper's Fig. 8 features
     python -m wheelrail.calibration dry   # refit the dry set to typical dry-rail creep curves
+    python -m wheelrail.calibration boiling      # the wet target with the transition held at 100 °C
+    python -m wheelrail.calibration robustness   # the wet set's features over entry temperature and speed
 
 The wet target is the reference paper's Fig. 8 at 300 km/h, 14 t axle load, 25 °C, KP patch on S1002/UIC60
 (Δy = 0), 100 × 25 grid: first peak A μ ≈ 0.04 at ξ ≈ 0.6 %, dip B ≈ 0.035 near 2 %, second peak C ≈ 0.07 near
@@ -623,6 +625,51 @@ def calibrate(
     )
 
 
+# ------------------------------------------------------------------ how robust a wet set's Fig. 8 shape is
+#: planning adhesion of wet rail used for Shinkansen design, μ = 13.6/(v + 85) with v in km/h (as quoted in
+#: docs/calibration.md; a design curve for braking, not a measurement of one wheel)
+def planning_adhesion(speed_kmh):
+    """Planning wet adhesion 13.6/(v + 85) (v in km/h). [-]"""
+    return 13.6 / (np.asarray(speed_kmh, float) + 85.0)
+
+
+def wet_robustness(params="wet", temperatures=(20.0, 25.0, 30.0, 35.0), speeds_kmh=(200.0, 300.0, 400.0)):
+    """The Fig. 8 features (A, B, C, μ at 30 %) of a wet set's steady curve on the paper's contact, for several
+    rail entry temperatures (at 300 km/h) and speeds (at 25 °C).
+
+    Returns
+    -------
+    list of dict
+        ``{"case", "speed_kmh", "temperature_C", "A", "B", "C", "D"}`` with each feature (ξ, μ) or None.
+    """
+    contact = ContactSetup().solve()
+    rows = []
+    cases = [(300.0, T) for T in temperatures] + [(v, 25.0) for v in speeds_kmh if v != 300.0]
+    for v, T in cases:
+        ds = creep_curve(ModelSetup("ecf", params), WET_XI, v / 3.6, contact, entry_temperature=T)
+        f = wet_features(ds.creepage.values, ds.mu.values)
+        rows.append({"speed_kmh": v, "temperature_C": T, **f})
+    return rows
+
+
+def robustness_markdown(rows) -> str:
+    """The rows of :func:`wet_robustness` as a Markdown table (ξ in %, μ), with the planning adhesion."""
+
+    def cell(pt):
+        return "–" if pt is None else f"{pt[1]:.4f} at {pt[0] * 100:.1f} %"
+
+    out = [
+        "| speed [km/h] | rail entry [°C] | first peak A | dip B | second peak C | μ at 30 % | planning 13.6/(v+85) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        out.append(
+            f"| {r['speed_kmh']:.0f} | {r['temperature_C']:.0f} | {cell(r['A'])} | {cell(r['B'])} | {cell(r['C'])} | "
+            f"{r['D'][1]:.4f} | {float(planning_adhesion(r['speed_kmh'])):.4f} |"
+        )
+    return "\n".join(out)
+
+
 #: the parameters behind :func:`synthetic_measurements` (a Polach curve with falling friction, an assumption)
 SYNTHETIC_TRUTH = {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}
 
@@ -656,11 +703,51 @@ def write_measurements(data: Measurements, path) -> None:
     write_csv(path, cols)
 
 
+#: the transition fixed at the boiling point of water for :func:`calibrate_boiling` [°C]
+BOILING = {"T_transition": 100.0, "dT_transition": 10.0}
+
+
+def calibrate_boiling(starts: int = 3, maxiter: int = 500):
+    """Fit the ``transition`` law to :data:`WET_TARGET` with the transition held at the boiling point
+    (:data:`BOILING`): the other eight variables by Nelder–Mead from the wet start and ``starts − 1`` perturbed
+    starts (seeded). Returns (coefficients, features of the best fit, objective)."""
+    from scipy.optimize import minimize
+
+    keys = [k for k in WET_KEYS if k not in BOILING]
+    contact = ContactSetup().solve()
+
+    def objective(x):
+        c = {**dict(zip(keys, np.exp(x))), **BOILING}
+        return wet_objective(np.log([c[k] for k in WET_KEYS]), contact, 300 / 3.6)
+
+    best = None
+    for trial in range(starts):
+        x0 = np.log([WET_START[k] for k in keys])
+        if trial:
+            x0 = x0 + np.random.default_rng(trial).normal(0.0, 0.5, len(keys))
+        r = minimize(objective, x0, method="Nelder-Mead", options={"maxiter": maxiter, "xatol": 1e-4, "fatol": 1e-3})
+        if best is None or r.fun < best.fun:
+            best = r
+    c = coefficients_from_fit({**dict(zip(keys, np.exp(best.x))), **BOILING})
+    xi, mu = _curve(ThirdBodyLaw("transition", c), WET_XI, 300 / 3.6, contact)
+    return c, wet_features(xi, mu), float(best.fun)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("set", choices=["wet", "dry"])
+    ap.add_argument("set", choices=["wet", "dry", "boiling", "robustness"])
     ap.add_argument("--maxiter", type=int, default=600)
     args = ap.parse_args(argv)
+    if args.set == "robustness":
+        print(robustness_markdown(wet_robustness()))
+        return
+    if args.set == "boiling":
+        coeffs, feats, fun = calibrate_boiling()
+        print(f"# transition held at {BOILING}; objective {fun:.4g}; features {feats}")
+        print("[coefficients]")
+        for k, v in coeffs.items():
+            print(f"{k} = {v:.6g}")
+        return
     coeffs, res = (calibrate_wet if args.set == "wet" else calibrate_dry)(maxiter=args.maxiter)
     print(f"# objective {res.fun:.4g} after {res.nit} iterations")
     print("[coefficients]")
