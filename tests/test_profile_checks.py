@@ -185,3 +185,15 @@ def test_a_mirrored_canted_rail_gets_a_notice(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         read_profile(f, kind="rail", mirror_y=True)
+
+
+def test_the_cli_reads_chosen_columns(tmp_path, capsys):
+    import json
+
+    from wheelrail.cli import main
+
+    w = load_profile("S1002")
+    f = tmp_path / "three.txt"
+    f.write_text("\n".join(f"{i} {a * 1e3:.6f} {b * 1e3:.6f}" for i, (a, b) in enumerate(zip(w.y, w.z))))
+    assert main(["contact", "--wheel", str(f), "--wheel-columns", "1,2", "--flange-back-pos", "-70", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["p_max_Pa"] == pytest.approx(solve_contact(LOAD).p_max, rel=1e-4)  # 1 nm

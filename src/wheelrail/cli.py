@@ -76,6 +76,8 @@ _FIELD_OF = {
     "method": "method",
     "epsilon": "epsilon",
     "smooth": "smooth_m3",
+    "wheel_columns": "wheel_columns",
+    "rail_columns": "rail_columns",
     "semi_axes": "semi_axes_mm",
     "gauge": "gauge_mm",
     "gauge_height": "gauge_height_mm",
@@ -128,6 +130,8 @@ def _add_profile_options(p):
     )
     g.add_argument("--wheel", default=None, help="wheel profile: built-in name or file (default S1002)")
     g.add_argument("--rail", default=None, help="rail profile: built-in name or file (default UIC60, stored canted)")
+    g.add_argument("--wheel-columns", default=None, help="columns (from 0) of y and z in a --wheel table, e.g. 1,2")
+    g.add_argument("--rail-columns", default=None, help="columns (from 0) of y and z in a --rail table, e.g. 1,2")
     g.add_argument("--dy", type=_num("dy"), default=None, help="lateral wheelset shift [mm] (default 0)")
     g.add_argument(
         "--roll", type=_num("roll"), default=None, help="wheelset roll relative to the rail [mrad] (default 0)"
@@ -280,7 +284,8 @@ def _hertz_from_radii(args):
 
 #: contact options that a pure Hertz case from radii cannot use
 _HERTZ_IGNORES = (
-    "wheel", "rail", "dy", "roll", "roll_axis", "yaw", "load_direction", "element", "epsilon", "gauge",
+    "wheel", "rail", "wheel_columns", "rail_columns", "dy", "roll", "roll_axis", "yaw", "load_direction", "element",
+    "epsilon", "gauge",
     "gauge_height", "cant", "flange_back", "flange_back_pos", "nominal_radius", "smooth",
 )  # fmt: skip
 

@@ -64,6 +64,8 @@ FIELDS = {
     "axle_load_t": Field("contact", float, "t", "axle load (wheel load = m g / 2)", 0, 100, True),
     "wheel": Field("contact", str, "", "wheel profile: built-in name or file"),
     "rail": Field("contact", str, "", "rail profile: built-in name or file"),
+    "wheel_columns": Field("contact", str, "", "columns (from 0) of y and z in a wheel profile table, e.g. 1,2"),
+    "rail_columns": Field("contact", str, "", "columns (from 0) of y and z in a rail profile table, e.g. 1,2"),
     "dy_mm": Field("contact", float, "mm", "lateral wheelset shift", -100, 100),
     "roll_mrad": Field("contact", float, "mrad", "wheelset roll relative to the rail"),
     "roll_axis": Field("contact", str, "", "roll about the wheelset centre (wheelset) or the tread datum (datum)"),
@@ -245,6 +247,9 @@ def contact_from_fields(fields: dict) -> ContactSetup:
         )
     )
     _refuse_ignored(f)
+    for side in ("wheel", "rail"):
+        if f"{side}_columns" in f:
+            kw[side] = _profile_with_columns(f.get(side), side, f[f"{side}_columns"])
     if "semi_axes_mm" in f:
         try:
             a, b = (float(v) * 1e-3 for v in str(f["semi_axes_mm"]).split(","))
@@ -255,10 +260,24 @@ def contact_from_fields(fields: dict) -> ContactSetup:
     return ContactSetup(**kw)
 
 
+def _profile_with_columns(spec, side, text):
+    """A profile table read with chosen columns (``wheel_columns = "1,2"``)."""
+    from wheelrail.profiles import read_profile
+
+    if spec is None:
+        raise InputError(f"{side}_columns chooses columns of a {side} profile file: give the file too")
+    try:
+        cols = tuple(int(c) for c in str(text).split(","))
+    except ValueError:
+        raise InputError(f"{side}_columns {text!r}: give two column numbers from 0, e.g. 1,2") from None
+    return read_profile(spec, kind=side, columns=cols)
+
+
 #: contact fields a given Hertz ellipse (``semi_axes_mm``) makes meaningless
 _PROFILE_FIELDS = (
-    "wheel", "rail", "method", "epsilon", "dy_mm", "roll_mrad", "yaw_mrad", "element_mm", "roll_axis", "smooth_m3",
-    "gauge_mm", "gauge_height_mm", "cant", "flange_back_mm", "flange_back_pos_mm", "nominal_radius_mm",
+    "wheel", "rail", "wheel_columns", "rail_columns", "method", "epsilon", "dy_mm", "roll_mrad", "yaw_mrad",
+    "element_mm", "roll_axis", "smooth_m3", "gauge_mm", "gauge_height_mm", "cant", "flange_back_mm",
+    "flange_back_pos_mm", "nominal_radius_mm",
 )  # fmt: skip
 
 
@@ -392,6 +411,8 @@ def field_defaults() -> dict:
         "axle_load_t": 2 * ct.normal_load / (1000.0 * GRAVITY),
         "wheel": ct.wheel,
         "rail": ct.rail,
+        "wheel_columns": None,
+        "rail_columns": None,
         "dy_mm": ct.dy * 1e3,
         "roll_mrad": ct.roll * 1e3,
         "roll_axis": ct.roll_axis,

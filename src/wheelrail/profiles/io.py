@@ -174,7 +174,7 @@ def _parse_pair(text: str, path, lineno: int, columns=None, decimal_comma: bool 
         if len(parts) > 2:
             raise ProfileFormatError(
                 f"{path}:{lineno}: {len(parts)} numbers on a line where a profile has two (y z): choose the "
-                f"columns (read_profile(..., columns=(i, j))) or cut the file to two columns"
+                f"columns (--wheel-columns/--rail-columns i,j; read_profile(..., columns=(i, j)))"
             )
         columns = (0, 1)
     if len(parts) <= max(columns):
