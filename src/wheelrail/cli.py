@@ -418,9 +418,7 @@ def _cmd_braking(args):
     res = BrakingSimulation(sc, ct, md).run(progress=_progress("braking", every=20))
     summary = res.summary()
     if args.out:
-        res.save(args.out, stem="braking")
-        if formats:
-            res.save_figures(args.out, formats)
+        res.save(args.out, stem="braking", figures=formats)
     bad = 1 - summary["converged_fraction"]
     if bad > 0:
         print(

@@ -171,9 +171,11 @@ class BrakingResult:
             "T_max_C": _finite_or_none(np.max(s["T_max"])),
         }
 
-    def save(self, directory: str | Path, stem: str = "braking") -> dict:
-        """Write ``<stem>.nc`` (netCDF), ``<stem>_timeseries.csv``, ``<stem>_summary.json`` and ``<stem>_table1``
-        (.csv, .md), each atomically (temporary name, then rename). Returns the paths."""
+    def save(self, directory: str | Path, stem: str = "braking", figures: tuple[str, ...] = ()) -> dict:
+        """Write ``<stem>.nc`` (netCDF), ``<stem>_timeseries.csv``, ``<stem>_table1`` (.csv, .md), the figures in
+        the ``figures`` formats (none by default) and, last, ``<stem>_summary.json``: the summary marks the output
+        complete, so a run whose figures fail (a full disk) leaves its data but no summary. Each file is written
+        atomically (temporary name, then rename). Returns the paths."""
         d = ensure_directory(directory)
         paths = {"netcdf": d / f"{stem}.nc", "csv": d / f"{stem}_timeseries.csv"}
         write_atomic(paths["netcdf"], lambda p: self.dataset.to_netcdf(p, engine="scipy"))
@@ -184,6 +186,8 @@ class BrakingResult:
         write_atomic(paths["table1_csv"], lambda p: _write_table_csv(p, tab))
         paths["table1_md"] = d / f"{stem}_table1.md"
         write_atomic(paths["table1_md"], table_markdown(tab))
+        if figures:
+            paths["figures"] = self.save_figures(d, tuple(figures))
         paths["summary"] = d / f"{stem}_summary.json"
         write_atomic(paths["summary"], to_json(self.summary(), indent=2))
         return paths
