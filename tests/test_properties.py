@@ -155,3 +155,23 @@ def test_random_plausible_profiles_read_and_solve_or_say_why(tmp_path, n, span, 
             assert math.isfinite(nc.p_max) and nc.p_max > 0
         except WheelRailError:
             pass
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**16), xi=st.floats(0.002, 0.3), speed_kmh=st.floats(50.0, 400.0))
+def test_no_distribution_of_the_power_beats_the_temperature_lower_bound(seed, xi, speed_kmh):
+    from wheelrail.paper.compare import temperature_lower_bound
+    from wheelrail.thermal.flash import flash_temperature
+
+    g = _GRID
+    v = speed_kmh / 3.6
+    state = RollingState.from_creepage(v, xi)
+    rng = np.random.default_rng(seed)
+    q = rng.exponential(1.0, g.pressure.shape) * (rng.random(g.pressure.shape) < rng.uniform(0.05, 1.0))
+    q[0, 0] += 1e-9  # never all zero
+    power = float(np.sum(q * g.dx[:, None]) * g.dy)
+    T = flash_temperature(q, g.dx, state.wheel_speed, state.vehicle_speed, 25.0)
+    assert float(np.max(T)) >= temperature_lower_bound(g, power, state, 25.0) - 1e-9
+
+
+_GRID = solve_contact(68670.0).main.grid(40, 10)

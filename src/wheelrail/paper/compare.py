@@ -16,7 +16,13 @@ from wheelrail.paper.cases import PAPER_VALUES
 from wheelrail.tangential.state import RollingState
 from wheelrail.thermal.flash import flash_temperature
 
-__all__ = ["compare_rows", "full_sliding_temperature", "dwell_values", "loading_falls"]
+__all__ = [
+    "compare_rows",
+    "full_sliding_temperature",
+    "temperature_lower_bound",
+    "dwell_values",
+    "loading_falls",
+]
 
 
 def compare_rows(result: Any) -> list[dict]:
@@ -56,6 +62,36 @@ def point_bound(result: Any, grid: ContactGrid, name: str) -> float | None:
     s = result.series
     state = RollingState(float(s["vehicle_speed"][i]), float(s["wheel_speed"][i]))
     return full_sliding_temperature(grid, float(s["mu"][i]), state, float(s["T_entry"][i]))
+
+
+def temperature_lower_bound(grid: ContactGrid, power: float, state: RollingState, entry_temperature: float) -> float:
+    """The lowest largest temperature that ``power`` can make on the patch, over every way of distributing it.
+
+    The heat model of docs/model.md §6 is linear in the flux: a unit of heat per unit width put into cell k of
+    strip j raises the strip's last cell by G_jk. Whatever the distribution, strip j with heat Q_j per unit width
+    reaches at least c_j Q_j at its last cell, c_j = min_k G_jk; the largest temperature is smallest when all
+    strips reach the same c_j Q_j, so T_max ≥ T_entry + P / (Δy Σ_j 1/c_j) with P = Σ_j Q_j Δy. [°C]
+    """
+    ny, nx = grid.pressure.shape
+    unit = np.broadcast_to(np.eye(nx)[:, None, :], (nx, ny, nx))  # a unit flux in cell k of every strip
+    dx = np.broadcast_to(grid.dx, (nx, ny))
+    rise = flash_temperature(unit, dx, state.wheel_speed, state.vehicle_speed, 0.0)[..., -1]  # (k, j)
+    c = np.min(rise, axis=0) / grid.dx  # per unit heat per unit width [K m / W]
+    return float(entry_temperature + power / (grid.dy * np.sum(1.0 / c)))
+
+
+def paper_point_lower_bound(result: Any, grid: ContactGrid, name: str) -> float | None:
+    """:func:`temperature_lower_bound` of the paper's own frictional power at a point: its μ and creepage, at the
+    run's speed at that point, on the run's patch. [°C]"""
+    i = result.points.get(name)
+    ref = PAPER_VALUES.get(name, {})
+    if i is None or "creepage_pct" not in ref:
+        return None
+    s = result.series
+    v = float(s["vehicle_speed"][i])
+    state = RollingState.from_creepage(v, ref["creepage_pct"] / 100)
+    power = abs(ref["mu"] * state.sliding_speed) * grid.load
+    return temperature_lower_bound(grid, power, state, float(s["T_entry"][i]))
 
 
 def dwell_values(result: Any) -> tuple[float, float, float]:

@@ -127,10 +127,14 @@ def explanations(r: Any) -> dict:
             f"it to {bB:.1f} °C (docs/model.md §6.3)."
         )
     if bC is not None:
+        low = compare.paper_point_lower_bound(r, grid, "C")
         out[("C", "T_max_C")] = (
             f"The paper gives {PAPER_VALUES['C']['T_max_C']} °C at C, lower than its own B "
-            f"({PAPER_VALUES['B']['T_max_C']} °C) at twice B's creepage; full sliding with C's μ and creepage heats "
-            f"this patch to {bC:.1f} °C. wheelrail reports what its heat model gives."
+            f"({PAPER_VALUES['B']['T_max_C']} °C) at twice B's creepage. The paper's own frictional power at C "
+            f"(μ {PAPER_VALUES['C']['mu']} at {PAPER_VALUES['C']['creepage_pct']} %), however it is distributed over "
+            f"this patch, heats it to at least {low:.1f} °C under the stated heat model (docs/model.md Eq. 6.6), and "
+            f"full sliding with wheelrail's μ and creepage at C to {bC:.1f} °C; the paper's value cannot come from "
+            "that model on this patch. wheelrail reports what its heat model gives."
         )
     out[("D", "T_max_C")] = (
         f"The KP patch on S1002/UIC60 is large ({c['area_m2'] * 1e6:.0f} mm², p_max {c['p_max_Pa'] / 1e6:.0f} MPa), "
