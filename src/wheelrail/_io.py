@@ -22,6 +22,7 @@ __all__ = [
     "write_csv",
     "is_number",
     "to_json",
+    "file_sha256",
 ]
 
 
@@ -282,3 +283,26 @@ def _strict(obj):
 def to_json(obj, **kwargs) -> str:
     """Strict JSON text (RFC 8259): NaN and infinities become ``null`` (the summaries say why a value is missing)."""
     return json.dumps(_strict(obj), allow_nan=False, **kwargs)
+
+
+_SHA256: dict = {}
+
+
+def file_sha256(path) -> str:
+    """SHA-256 of a file's content, remembered per (path, modification time, size) so that a file read again in
+    the same process (a sweep's status, index and dataset, every case naming one profile) is hashed once."""
+    import hashlib
+
+    p = Path(path)
+    st = p.stat()
+    key = (str(p.resolve()), st.st_mtime_ns, st.st_size)
+    digest = _SHA256.get(key)
+    if digest is None:
+        h = hashlib.sha256()
+        with open(p, "rb") as fh:
+            for block in iter(lambda: fh.read(1 << 20), b""):
+                h.update(block)
+        digest = _SHA256[key] = h.hexdigest()
+        if len(_SHA256) > 100_000:
+            _SHA256.clear()
+    return digest

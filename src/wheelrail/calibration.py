@@ -497,27 +497,25 @@ def calibrate(
         raise InputError(f"calibrate: model {model!r} cannot be fitted; valid: {', '.join(FIT_SPACES)}, ecf")
     else:
         space = {k: list(v) for k, v in FIT_SPACES[model].items()}
+
+    def known(keys, what):
+        for k in keys:
+            if k not in space:
+                raise InputError(f"calibrate: {what} {k!r}: {model} has no parameter {k!r}; valid: {', '.join(space)}")
+
+    fixed = dict(fixed or {})
+    names = tuple(fit) if fit else tuple(k for k in space if k not in fixed)
+    known(bounds or {}, "bounds for")
+    known(start or {}, "a start value for")
+    known(fixed, "fixed")
+    known(names, "fit")
     for k, (lo, hi) in (bounds or {}).items():
-        if k not in space:
-            raise InputError(f"calibrate: {model} has no parameter {k!r}; valid: {', '.join(space)}")
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise InputError(f"calibrate: bounds of {k} must be finite with low < high, got ({lo}, {hi})")
         space[k][0], space[k][1] = float(lo), float(hi)
-    fixed = dict(fixed or {})
-    for k in start or {}:
-        if k not in space:
-            raise InputError(
-                f"calibrate: start value for {k!r}, which {model} does not have; valid: {', '.join(space)}"
-            )
-    for k in fixed:
-        if k not in space:
-            raise InputError(f"calibrate: {model} has no parameter {k!r}; valid: {', '.join(space)}")
-    names = tuple(fit) if fit else tuple(k for k in space if k not in fixed)
-    for k in names:
-        if k not in space:
-            raise InputError(f"calibrate: {model} has no parameter {k!r}; valid: {', '.join(space)}")
-        if k in fixed:
-            raise InputError(f"calibrate: {k} is both fitted and fixed")
+    both = [k for k in names if k in fixed]
+    if both:
+        raise InputError(f"calibrate: {', '.join(both)} both fitted and fixed")
     if not names:
         raise InputError("calibrate: nothing to fit (every parameter is fixed)")
     data = data if isinstance(data, Measurements) else Measurements.from_csv(data)

@@ -328,6 +328,12 @@ def _warn_unconverged(n_bad, n, where):
         )
 
 
+def _entry_temperature_needs_ecf(args, model: str) -> None:
+    """Only the ECF has an entry temperature: ``--temperature`` for another model would be ignored."""
+    if args.temperature is not None and model != "ecf":
+        raise WheelRailError(f"--temperature sets the ECF's entry temperature; the {model} model has none")
+
+
 def _cmd_curve(args):
     import numpy as np
 
@@ -348,8 +354,7 @@ def _cmd_curve(args):
             raise WheelRailError("--bound sets FASTSIM's traction bound: use it with --model fastsim")
         options = {"bound": args.bound}
     model = model_from_fields(_fields(args, "model"), params=params, options=options)
-    if args.temperature is not None and model.model != "ecf":
-        raise WheelRailError(f"--temperature sets the ECF's entry temperature; the {model.model} model has none")
+    _entry_temperature_needs_ecf(args, model.model)
     contact = contact_from_fields(_fields(args, "contact"))
     temperature = 25.0 if args.temperature is None else args.temperature
     check_fields({"speed_kmh": args.speed, "ambient_C": temperature}, ("scenario",))
@@ -662,8 +667,7 @@ def _cmd_calibrate(args):
     if args.plot:
         _writable(args.plot, figure=True)
     cfg = _calibration_config(args)
-    if args.temperature is not None and args.model != "ecf":
-        raise WheelRailError(f"--temperature sets the ECF's entry temperature; the {args.model} model has none")
+    _entry_temperature_needs_ecf(args, args.model)
     if args.params is not None and args.model != "ecf":
         raise WheelRailError("--params names the ECF set a fit starts from; polach and fastsim start from --config")
     data = Measurements.from_csv(args.data)

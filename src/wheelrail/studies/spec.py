@@ -22,7 +22,7 @@ import json
 import tomllib
 from pathlib import Path
 
-from wheelrail._io import read_text
+from wheelrail._io import file_sha256, read_text
 from wheelrail.errors import InputError
 from wheelrail.inputs import FIELDS, check_fields, field_defaults
 
@@ -207,22 +207,13 @@ class SweepSpec:
 #: fields whose value may name a file the case reads: its content is part of the case's identity
 FILE_FIELDS = ("programme", "wheel", "rail", "params", "track", "demand_file")
 
-_FILE_HASHES: dict = {}
-
 
 def _content_hash(value) -> str | None:
     """SHA-256 of the file a field names (None if it names no file: a built-in name, a number)."""
     if not isinstance(value, str) or not value:
         return None
-    p = Path(value)
     try:
-        if not p.is_file():
-            return None
-        st = p.stat()
-        key = (str(p.resolve()), st.st_mtime_ns, st.st_size)
-        if key not in _FILE_HASHES:
-            _FILE_HASHES[key] = hashlib.sha256(p.read_bytes()).hexdigest()
-        return _FILE_HASHES[key]
+        return file_sha256(value) if Path(value).is_file() else None
     except OSError:
         return None
 

@@ -13,7 +13,7 @@ import hashlib
 import json
 from pathlib import Path
 
-from wheelrail._io import directory_lock, ensure_directory, to_json, write_atomic
+from wheelrail._io import directory_lock, ensure_directory, file_sha256, to_json, write_atomic
 from wheelrail.errors import InputError
 from wheelrail.studies.spec import KINDS, SweepSpec, case_id, field_units
 
@@ -43,14 +43,6 @@ def metrics(summary: dict, kind: str = "braking") -> dict:
         for q in ("mu", "creepage_pct", "T_max_C"):
             m[f"{q}_{p}"] = None if pt is None else pt[q]
     return m
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def _read_json(path: Path):
@@ -86,7 +78,7 @@ def verified_record(out: Path, cid: str):
     for name, digest in files.items():
         f = d / name
         try:
-            ok = f.is_file() and _sha256(f) == digest
+            ok = f.is_file() and file_sha256(f) == digest
         except OSError:
             ok = False
         if not ok:
@@ -149,7 +141,7 @@ def write_dataset(out: Path, cid: str, dataset_writer) -> None:
 def write_record(out: Path, cid: str, record: dict) -> None:
     """Store the JSON record that marks a case finished (after its netCDF), with the netCDF's checksum."""
     cases = out / "cases"
-    record = {**record, "files": {f"{cid}.nc": _sha256(cases / f"{cid}.nc")}}
+    record = {**record, "files": {f"{cid}.nc": file_sha256(cases / f"{cid}.nc")}}
     record["record_sha256"] = _record_digest(record)
     (cases / f"{cid}.failed.json").unlink(missing_ok=True)
     write_atomic(cases / f"{cid}.json", to_json(record, indent=1, sort_keys=True))
