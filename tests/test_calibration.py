@@ -181,3 +181,74 @@ def test_the_docs_wet_robustness_table_is_the_run():
     from wheelrail.calibration import planning_adhesion
 
     assert 1 - planning_adhesion(400.0) / planning_adhesion(200.0) == pytest.approx(0.41, abs=0.005)
+
+
+def _doc_block(name):
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "calibration.md").read_text()
+    return doc.split(f"<!-- {name} -->")[1].split(f"<!-- /{name} -->")[0].strip()
+
+
+def test_the_docs_film_robustness_table_is_the_run():
+    from wheelrail.calibration import planning_adhesion, robustness_markdown, wet_robustness
+
+    rows = wet_robustness("wet-film")
+    assert _doc_block("film-robustness") == robustness_markdown(rows)
+    by = {(r["speed_kmh"], r["temperature_C"]): r for r in rows}
+    # the claims made beside the table: two peaks from 25 to 35 °C, one at 20 °C
+    assert all(None not in (by[(300.0, T)]["B"], by[(300.0, T)]["C"]) for T in (25.0, 30.0, 35.0))
+    assert by[(300.0, 20.0)]["B"] is None
+    a = {v: by[(v, 25.0)]["A"][1] for v in (200.0, 300.0, 400.0)}
+    d = {v: by[(v, 25.0)]["D"][1] for v in (200.0, 400.0)}
+    assert 1 - a[400.0] / a[200.0] == pytest.approx(1 / 3, abs=0.03)  # "falls by a third"
+    assert 1 - d[400.0] / d[200.0] == pytest.approx(0.2, abs=0.03)  # "by a fifth"
+    assert abs(a[400.0] - planning_adhesion(400.0)) < 0.005
+    assert abs(a[200.0] - 0.05) < 0.002 and abs(planning_adhesion(200.0) - 0.05) < 0.003
+    assert 1 - by[(300.0, 35.0)]["A"][1] / by[(300.0, 25.0)]["A"][1] == pytest.approx(0.5, abs=0.05)  # "by half"
+
+
+def test_the_docs_regularisation_tables_are_the_run():
+    from wheelrail.calibration import regularisation_markdown, regularisation_study
+
+    def table(rows):
+        return {
+            (r["regularisation"], r["creepage"]): sorted(
+                ((r2["grid"], r2["mu"], r2["T_max_C"]) for r2 in rows
+                 if (r2["regularisation"], r2["creepage"]) == (r["regularisation"], r["creepage"])),
+            ) for r in rows
+        }  # fmt: skip
+
+    wet = regularisation_study("wet")
+    assert _doc_block("regularisation") == regularisation_markdown(wet)
+    film = regularisation_study("wet-film")
+    assert _doc_block("film-regularisation") == regularisation_markdown(film)
+    # every cell converged except where the docs say so: wet-film with the slip memory at 4 % (100 x 25 and finer)
+    bad = {(r["regularisation"], r["creepage"], r["grid"]) for r in wet + film if r["n_unconverged"]}
+    assert not [r for r in wet if r["n_unconverged"]]
+    assert bad <= {("slip memory 10 µm", 0.04, (100, 25)), ("slip memory 10 µm", 0.04, (200, 50))}
+    w, f = table(wet), table(film)
+
+    def last_change(t, key):
+        (_, m1, T1), (_, m2, T2) = t[key][-2:]
+        return abs(m2 / m1 - 1), abs(T2 - T1)
+
+    # the claims made beside the tables
+    assert last_change(w, ("none", 0.04))[1] > 5.0
+    assert all(last_change(w, ("thermal lag 6 µs", x))[0] <= 0.005 for x in (0.006, 0.02, 0.04, 0.3))
+    assert last_change(w, ("thermal lag 6 µs", 0.04))[1] <= 0.2
+    assert last_change(w, ("slip memory 10 µm", 0.04))[1] <= 1.0
+    assert last_change(w, ("slip memory 10 µm", 0.04))[0] == pytest.approx(0.03, abs=0.005)
+    assert all(last_change(f, (r, 0.04))[1] > 7.0 for r in ("none", "thermal lag 6 µs", "slip memory 10 µm"))
+    assert all(last_change(f, (r, x))[0] <= 0.02 for r in ("none",) for x in (0.006, 0.02, 0.04, 0.3))
+    assert all(
+        last_change(f, (r, x))[0] <= 0.01
+        for r in ("thermal lag 6 µs", "slip memory 10 µm")
+        for x in (0.006, 0.02, 0.04, 0.3)
+    )
+    lag, slip = (w[(r, 0.04)][1][1] for r in ("thermal lag 6 µs", "slip memory 10 µm"))
+    assert slip < 0.75 * lag  # the slip memory changes wet's curve at 4 %
+    assert all(
+        abs(f[("slip memory 10 µm", x)][1][1] / f[("thermal lag 6 µs", x)][1][1] - 1) < 0.07
+        for x in (0.006, 0.02, 0.04, 0.3)
+    )

@@ -68,12 +68,31 @@ def test_kernel_law_matches_numpy_law():
             },
         ),
     ]
+    film = {k: v for k, v in ParameterSet("wet").data["coefficients"].items() if "T_transition" not in k}
+    film |= {"E_transition": 3.0, "dE_transition": 0.5}
+    laws += [ThirdBodyLaw("film", film), ThirdBodyLaw("film", film | {"v_c": 85.0, "v_ref": 250.0})]
     for law in laws:
         lid, coef = law.kernel_spec()
-        for p, T in [(2e8, 25.0), (6e8, 80.0), (1e9, 300.0)]:
-            ref = law.evaluate(p, T)
-            got = law_eval(lid, coef, p, T)
+        for p, T, E, V in [(2e8, 25.0, 0.0, 50.0), (6e8, 80.0, 2.9e3, 83.3), (1e9, 300.0, 8e3, 111.0)]:
+            ref = law.evaluate(p, T, E, V)
+            got = law_eval(lid, coef, p, T, E, V)
             assert np.allclose(got, ref, rtol=1e-12)
+
+
+def test_film_law_switches_on_energy_and_falls_with_speed():
+    """The film law is the wet branch below its removal energy and the dry branch above; its wet strength
+    scales as (v_ref + v_c)/(v + v_c)."""
+    c = {k: v for k, v in ParameterSet("wet").data["coefficients"].items() if "T_transition" not in k}
+    c |= {"E_transition": 3.0, "dE_transition": 0.1, "v_c": 85.0, "v_ref": 300.0}
+    law = ThirdBodyLaw("film", c)
+    p, T = 5e8, 25.0
+    wet, dry = law(p, T, 0.0, 300 / 3.6)[0], law(p, T, 10e3, 300 / 3.6)[0]
+    assert wet == pytest.approx(c["a1_wet"] * 500e6, rel=1e-9)
+    assert dry == pytest.approx(c["a1_dry"] * 500e6, rel=1e-9)
+    slow = law(p, T, 0.0, 200 / 3.6)[0]
+    assert slow / wet == pytest.approx((300 + 85) / (200 + 85), rel=1e-12)
+    with pytest.raises(InputError, match="rolling speed"):
+        law(p, T, 0.0)
 
 
 def test_bad_law():

@@ -201,3 +201,82 @@ def test_peaks_fall_with_speed(kp_contact):
         c = creep_curve("ecf", WET_XI, kmh / 3.6, kp_contact, params="wet")
         peaks.append(float(c.mu.max()))
     assert peaks[0] > peaks[1] > peaks[2]
+
+
+# ------------------------------------------------------------------ film law and slip memory (issue 12)
+def _film_law():
+    return ParameterSet("wet-film").law()
+
+
+@pytest.mark.parametrize(
+    "law_name, extra",
+    [("wet-film", {}), ("wet", {"thermal_lag_time": 0.0, "slip_memory_length": 1e-5}),
+     ("wet-film", {"thermal_lag_time": 3e-6, "slip_memory_length": 2e-5})],
+)  # fmt: skip
+def test_numpy_reference_agrees_with_film_law_and_slip_memory(kp_contact, law_name, extra):
+    p = kp_contact.main
+    g = p.grid(60, 15)
+    law = ParameterSet(law_name).law()
+    for xi in (0.006, 0.03, 0.3):
+        a = run_ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi), options=ECFOptions(**extra))
+        b = run_ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi), options=ECFOptions(engine="numpy", **extra))
+        assert b.mu == pytest.approx(a.mu, rel=1e-9)
+        assert b.temperature_max == pytest.approx(a.temperature_max, rel=1e-9)
+        assert np.allclose(b.extra["frictional_energy"], a.extra["frictional_energy"], rtol=1e-7, atol=1e-9)
+        assert b.n_unconverged == a.n_unconverged == 0
+
+
+def test_frictional_energy_adds_up_to_the_dissipated_power(kp_contact):
+    # E is the work per unit area a surface point has received ahead of each cell, Σ q Δx / V: what leaves the
+    # trailing edge of every strip (E there plus the last cell's own share), times V Δy, is the dissipated power
+    p = kp_contact.main
+    g = p.grid(80, 20)
+    r = run_ecf(g, p.flexibilities.L1, _film_law(), V0, V0 * 0.97)
+    V = 0.5 * (V0 + V0 * 0.97)
+    E, q = r.extra["frictional_energy"], r.heat_flux  # grid order: the trailing edge is column 0
+    leaving = E[:, 0] + q[:, 0] * g.dx / V
+    assert float(np.sum(leaving * V * g.dy)) == pytest.approx(r.dissipated_power, rel=1e-9)
+    assert np.all(np.diff(E[:, ::-1], axis=1) >= -1e-12)  # never decreases along the strip
+
+
+def test_slip_memory_limits(kp_contact):
+    # d_c -> 0: once it slips the layer follows the surface at once, the literal model (no lag; at 2 % the wet
+    # set's literal model has several roots, so the limit is taken where it has one); d_c much longer than the
+    # slip across the patch: the layer keeps the entry temperature's state (temperature_dependence = false)
+    p = kp_contact.main
+    g = p.grid(60, 15)
+    for name in ("wet", "dry", "wet-film"):
+        law = ParameterSet(name).law()
+        for xi in (0.006, 0.02, 0.3):
+            args = (g, p.flexibilities.L1, law, V0, V0 * (1 - xi))
+            if not (name == "wet" and xi == 0.02):
+                literal = run_ecf(*args, options=ECFOptions(thermal_lag_time=0.0))
+                tiny = run_ecf(*args, options=ECFOptions(thermal_lag_time=0.0, slip_memory_length=1e-12))
+                assert tiny.mu == pytest.approx(literal.mu, rel=1e-9)
+            if xi < 0.1:
+                frozen = run_ecf(*args, options=ECFOptions(thermal_lag_time=0.0, temperature_dependence=False))
+                long = run_ecf(*args, options=ECFOptions(thermal_lag_time=0.0, slip_memory_length=1e-2))
+                assert long.mu == pytest.approx(frozen.mu, rel=5e-3)
+
+
+def test_film_set_reproduces_fig8_features_and_falls_with_speed_like_the_planning_curve(kp_contact):
+    # the wet-film set's target is the wet set's (reference paper Fig. 8); its wet strengths scale with
+    # (v_ref + 85)/(v + 85) km/h, the shape of the planning curve 13.6/(v + 85): the first peak falls with speed
+    from wheelrail.calibration import planning_adhesion
+
+    first = {}
+    for kmh in (200.0, 300.0, 400.0):
+        c = creep_curve("ecf", WET_XI, kmh / 3.6, kp_contact, params="wet-film")
+        xi, mu = c.creepage.values, c.mu.values
+        pts = loading_points(xi, mu)
+        assert None not in pts.values()
+        first[kmh] = mu[pts["A"]]
+        if kmh == 300.0:
+            assert mu[pts["A"]] == pytest.approx(0.040, abs=0.005) and xi[pts["A"]] == pytest.approx(0.006, abs=0.002)
+            assert mu[pts["B"]] == pytest.approx(0.035, abs=0.005) and xi[pts["B"]] == pytest.approx(0.02, abs=0.01)
+            assert mu[pts["C"]] == pytest.approx(0.070, abs=0.005) and xi[pts["C"]] == pytest.approx(0.04, abs=0.01)
+            assert mu[-1] == pytest.approx(0.030, abs=0.005)
+            assert np.all(c.converged == 1)
+    planning = planning_adhesion(400.0) / planning_adhesion(200.0)
+    assert first[200.0] > first[300.0] > first[400.0]
+    assert first[400.0] / first[200.0] == pytest.approx(planning, abs=0.1)

@@ -17,7 +17,9 @@ def test_compiled_kernel_equals_its_python_source(kp_contact):
     code, coef = law.kernel_spec()
     state = RollingState.from_creepage(83.3, 0.04)
     u = np.ascontiguousarray(((state.sliding_speed / state.rolling_speed) * g.distance_from_leading_edge)[:, ::-1])
-    s = EcfScalars(p.flexibilities.L1, 1.0, 2e-5, 25.0, state.rolling_speed, code, True, 2, 1.0, 1e-2, 100, 5e-4, g.dy)
+    s = EcfScalars(
+        p.flexibilities.L1, 1.0, 2e-5, 25.0, state.rolling_speed, code, True, 2, 1.0, 1e-2, 100, 5e-4, g.dy, 0.0
+    )
     args = (u, g.pressure_from_leading_edge, np.ascontiguousarray(g.dx), coef, s)
     fast = ecf_kernel(*args)
     slow = ecf_kernel.py_func(*args)

@@ -80,9 +80,10 @@ def temperature_lower_bound(grid: ContactGrid, power: float, state: RollingState
     return float(entry_temperature + power / (grid.dy * np.sum(1.0 / c)))
 
 
-def paper_point_lower_bound(result: Any, grid: ContactGrid, name: str) -> float | None:
+def paper_point_lower_bound(result: Any, grid: ContactGrid, name: str, sliding: bool = False) -> float | None:
     """:func:`temperature_lower_bound` of the paper's own frictional power at a point: its μ and creepage, at the
-    run's speed at that point, on the run's patch. [°C]"""
+    run's speed at that point, on the run's patch; with ``sliding`` instead the :func:`full_sliding_temperature`
+    of the paper's μ and creepage (the power spread as μ p). [°C]"""
     i = result.points.get(name)
     ref = PAPER_VALUES.get(name, {})
     if i is None or "creepage_pct" not in ref:
@@ -90,6 +91,8 @@ def paper_point_lower_bound(result: Any, grid: ContactGrid, name: str) -> float 
     s = result.series
     v = float(s["vehicle_speed"][i])
     state = RollingState.from_creepage(v, ref["creepage_pct"] / 100)
+    if sliding:
+        return full_sliding_temperature(grid, ref["mu"], state, float(s["T_entry"][i]))
     power = abs(ref["mu"] * state.sliding_speed) * grid.load
     return temperature_lower_bound(grid, power, state, float(s["T_entry"][i]))
 

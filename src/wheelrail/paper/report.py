@@ -121,10 +121,15 @@ def explanations(r: Any) -> dict:
     out = {}
     bB, bC = compare.point_bound(r, grid, "B"), compare.point_bound(r, grid, "C")
     if bB is not None:
+        lowB = compare.paper_point_lower_bound(r, grid, "B")
+        slideB = compare.paper_point_lower_bound(r, grid, "B", sliding=True)
         out[("B", "T_max_C")] = (
-            f"The paper's {PAPER_VALUES['B']['T_max_C']} °C at B cannot come out of the stated heat model on this "
-            f"patch: turning all of B's frictional power into heat (full sliding with B's μ and creepage) heats "
-            f"it to {bB:.1f} °C (docs/model.md §6.3)."
+            f"The paper's {PAPER_VALUES['B']['T_max_C']} °C at B is not what the stated heat model gives on this "
+            f"patch: turning all of B's frictional power into heat spread as μ p (full sliding) heats it to "
+            f"{bB:.1f} °C with wheelrail's μ and creepage at B and to {slideB:.1f} °C with the paper's "
+            f"(μ {PAPER_VALUES['B']['mu']} at {PAPER_VALUES['B']['creepage_pct']} %); no distribution of the "
+            f"paper's power can stay below {lowB:.1f} °C (docs/model.md §6.3, Eq. 6.6). Reaching the paper's value "
+            "would need that power concentrated on a small part of the patch or a smaller, hotter patch."
         )
     if bC is not None:
         low = compare.paper_point_lower_bound(r, grid, "C")

@@ -18,6 +18,12 @@ Laws
     τc_i/p = (1 − s) a_i,w e^{−(T−T_r)⁺/θ_w} + s a_i,d e^{−(T−T_r)⁺/θ_d}, s = 1/(1 + e^{−(T − T_tr)/ΔT_tr});
     Le = Le0 + Le_p p, Lp = Lp0 + Lp_p p. A water film that is weak and softens quickly gives way to a drier,
     stronger layer when the flash temperature drives the water off.
+``film`` (wet → dry by frictional work)
+    As ``transition``, but the switch is driven by the frictional energy per unit area E dissipated on the
+    surface since it entered the contact, s = 1/(1 + e^{−(E − E_tr)/ΔE_tr}) (E, E_tr, ΔE_tr in kJ/m²), a measure
+    of how much work has gone into squeezing out, shearing and evaporating the film; optionally the wet
+    strengths scale with the rolling speed v as (v_ref + v_c)/(v + v_c) (km/h), the shape of wet-rail planning
+    curves (the film thickens with speed). The evaluation then needs ``energy`` and ``speed``.
 
 Every law enforces τc1 ≥ 1 kPa, τc2 ≥ 1.001 τc1, Le ≥ 0 and Lp ≥ 1e-16 m/Pa.
 """
@@ -57,10 +63,34 @@ LAW_SCHEMAS = {
         "Le_p": ("um/MPa/MPa", -10.0, 10.0),
         "Lp_p": ("um/MPa/MPa", -100.0, 100.0),
     },
+    "film": {
+        "a1_wet": ("-", 0.0, 1.0),
+        "a2_wet": ("-", 0.0, 1.0),
+        "a1_dry": ("-", 0.0, 1.5),
+        "a2_dry": ("-", 0.0, 1.5),
+        "theta_wet": ("degC", 0.1, 5000.0),
+        "theta_dry": ("degC", 0.1, 5000.0),
+        "E_transition": ("kJ/m2", 1e-3, 1e4),
+        "dE_transition": ("kJ/m2", 1e-3, 1e4),
+        "T_ref": ("degC", -50.0, 500.0),
+        "Le": ("um/MPa", 0.0, 1000.0),
+        "Lp": ("um/MPa", 1e-6, 1e5),
+        "Le_p": ("um/MPa/MPa", -10.0, 10.0),
+        "Lp_p": ("um/MPa/MPa", -100.0, 100.0),
+        "v_c": ("km/h", 0.0, 2000.0),
+        "v_ref": ("km/h", 1.0, 1000.0),
+    },
     "quadratic": {q: ("list of 6", -1e6, 1e6) for q in QUANTITIES},
     "exponential": {q: ("list of 6 or 7", -1e6, 1e6) for q in QUANTITIES},
 }
-_OPTIONAL = {"transition": {"Le_p", "Lp_p"}, "quadratic": set(), "exponential": set()}
+_OPTIONAL = {
+    "transition": {"Le_p", "Lp_p"},
+    "film": {"Le_p", "Lp_p", "v_c", "v_ref"},
+    "quadratic": set(),
+    "exponential": set(),
+}
+#: the film law's reference speed of its speed factor when a set gives v_c but not v_ref [km/h]
+DEFAULT_V_REF = 300.0
 _LENGTHS = {"quadratic": (6,), "exponential": (6, 7)}
 
 
@@ -70,6 +100,7 @@ def law_kinds() -> dict[str, str]:
         "quadratic": "X = c0 + c1 p + c2 T + c3 p^2 + c4 p T + c5 T^2 per quantity",
         "exponential": "X = (c0 + c1 p + c2 p^2) exp(-(c3 + c4 p + c5 p^2)(T - T_ref)) per quantity",
         "transition": "water film giving way to a dry layer above T_transition; tau_c proportional to p",
+        "film": "water film giving way to a dry layer once the frictional work exceeds E_transition",
     }
 
 
@@ -110,12 +141,13 @@ class ThirdBodyLaw:
 
     Parameters
     ----------
-    kind : {"quadratic", "exponential", "transition"}
+    kind : {"quadratic", "exponential", "transition", "film"}
     coefficients : dict
         ``quadratic``/``exponential``: one list of six constants per quantity ``tau_c1``, ``tau_c2``, ``Le``,
         ``Lp`` (``exponential`` may add a seventh, T_ref [°C], default 25). ``transition``: a1_wet, a2_wet,
         a1_dry, a2_dry [-], theta_wet, theta_dry, T_transition, dT_transition, T_ref [°C], Le, Lp [µm/MPa] and
-        optional Le_p, Lp_p [µm/MPa per MPa].
+        optional Le_p, Lp_p [µm/MPa per MPa]. ``film``: as ``transition`` with E_transition, dE_transition
+        [kJ/m²] in place of T_transition, dT_transition, and optional v_c, v_ref [km/h] (speed factor).
     p_range : (float, float)
         Pressure range of the calibration; inputs are clamped to it. [MPa]
     T_range : (float, float)
@@ -139,8 +171,18 @@ class ThirdBodyLaw:
     def __post_init__(self):
         check_coefficients(self.kind, self.coefficients)
 
-    def evaluate(self, pressure, temperature):
-        """τc1, τc2 [Pa], Le, Lp [m/Pa] at pressure [Pa] and temperature [°C] (vectorised)."""
+    @property
+    def needs_history(self) -> bool:
+        """True when the law also reads the frictional energy and the rolling speed (the ``film`` law)."""
+        return self.kind == "film"
+
+    def evaluate(self, pressure, temperature, energy=0.0, speed=None):
+        """τc1, τc2 [Pa], Le, Lp [m/Pa] at pressure [Pa] and temperature [°C] (vectorised).
+
+        ``energy`` is the frictional energy per unit area dissipated since the surface entered the contact
+        [J/m²] and ``speed`` the rolling speed [m/s]; only the ``film`` law reads them (a film law with a speed
+        factor needs the speed).
+        """
         p = np.clip(np.asarray(pressure, float) / MPA, *self.p_range)
         T = np.clip(np.asarray(temperature, float), *self.T_range)
         c = self.coefficients
@@ -160,9 +202,20 @@ class ThirdBodyLaw:
 
             vals = [f(k) for k in QUANTITIES]
         else:
-            s = 1.0 / (1.0 + np.exp(-(T - c["T_transition"]) / c["dT_transition"]))
+            if self.kind == "film":
+                e = np.asarray(energy, float) * 1e-3
+                s = 1.0 / (1.0 + np.exp(-(e - c["E_transition"]) / c["dE_transition"]))
+                g = 1.0
+                if "v_c" in c:
+                    if speed is None:
+                        raise InputError("a film law with a speed factor (v_c) needs the rolling speed")
+                    v = np.asarray(speed, float) * 3.6
+                    g = (c.get("v_ref", DEFAULT_V_REF) + c["v_c"]) / (v + c["v_c"])
+            else:
+                s = 1.0 / (1.0 + np.exp(-(T - c["T_transition"]) / c["dT_transition"]))
+                g = 1.0
             dT = np.maximum(T - c["T_ref"], 0.0)
-            sw, sd = np.exp(-dT / c["theta_wet"]), np.exp(-dT / c["theta_dry"])
+            sw, sd = g * np.exp(-dT / c["theta_wet"]), np.exp(-dT / c["theta_dry"])
             t1 = p * ((1 - s) * c["a1_wet"] * sw + s * c["a1_dry"] * sd)
             t2 = p * ((1 - s) * c["a2_wet"] * sw + s * c["a2_dry"] * sd)
             le = c["Le"] + c.get("Le_p", 0.0) * p
@@ -170,8 +223,8 @@ class ThirdBodyLaw:
             vals = [t1, t2, le, lp]
         return _floor(vals[0] * MPA, vals[1] * MPA, vals[2] * UM_PER_MPA, vals[3] * UM_PER_MPA)
 
-    def __call__(self, pressure, temperature):
-        return self.evaluate(pressure, temperature)
+    def __call__(self, pressure, temperature, energy=0.0, speed=None):
+        return self.evaluate(pressure, temperature, energy, speed)
 
     def kernel_spec(self) -> tuple[int, np.ndarray]:
         """(law code, flat float64 coefficient vector) for the compiled kernels (computed once per law)."""
@@ -195,4 +248,9 @@ class ThirdBodyLaw:
             for i, k in enumerate(lay.TRANSITION_KEYS):
                 v[lay.FIRST + i] = c.get(k, 0.0)
             code = lay.LawKind.TRANSITION
+            if self.kind == "film":
+                v[lay.T_TRANSITION], v[lay.DT_TRANSITION] = 0.0, 1.0
+                v[lay.V_C] = c.get("v_c", lay.NO_SPEED_FACTOR)
+                v[lay.V_REF] = c.get("v_ref", DEFAULT_V_REF)
+                code = lay.LawKind.FILM
         return int(code), v

@@ -18,6 +18,7 @@ class LawKind(IntEnum):
     QUADRATIC = 0
     EXPONENTIAL = 1
     TRANSITION = 2
+    FILM = 3
 
 
 QUANTITIES = ("tau_c1", "tau_c2", "Le", "Lp")
@@ -29,7 +30,9 @@ FIRST = 4
 STRIDE = 8
 TAU_C1, TAU_C2, LE, LP = (FIRST + STRIDE * i for i in range(4))
 
-#: the transition law's constants, in slot order from FIRST
+#: the transition and film laws' constants, in slot order from FIRST (the film law leaves T_transition and
+#: dT_transition unused and adds the last four: the removal energy and its width [kJ/m²], the speed-factor
+#: constants [km/h]; v_c < 0 means no speed factor)
 TRANSITION_KEYS = (
     "a1_wet",
     "a2_wet",
@@ -44,6 +47,10 @@ TRANSITION_KEYS = (
     "Lp",
     "Le_p",
     "Lp_p",
+    "E_transition",
+    "dE_transition",
+    "v_c",
+    "v_ref",
 )
 (
     A1_WET,
@@ -59,9 +66,15 @@ TRANSITION_KEYS = (
     LP0,
     LE_P,
     LP_P,
+    E_TRANSITION,
+    DE_TRANSITION,
+    V_C,
+    V_REF,
 ) = range(FIRST, FIRST + len(TRANSITION_KEYS))
+#: the film law's value of v_c when it has no speed factor
+NO_SPEED_FACTOR = -1.0
 
-N_COEF = FIRST + STRIDE * 4
+N_COEF = max(FIRST + STRIDE * 4, FIRST + len(TRANSITION_KEYS))
 
 # the floors every law enforces (Pa and m/Pa)
 TAU_FLOOR = 1e3

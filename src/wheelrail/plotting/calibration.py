@@ -8,7 +8,7 @@ import numpy as np
 
 from wheelrail.plotting._figure import new_figure
 
-__all__ = ["plot_calibration"]
+__all__ = ["plot_calibration", "plot_wet_sets"]
 
 
 def plot_calibration(result, path: str | Path = None):
@@ -46,4 +46,43 @@ def plot_calibration(result, path: str | Path = None):
     axr.grid(alpha=0.3)
     if path is not None:
         fig.savefig(path, dpi=120)
+    return fig
+
+
+def plot_wet_sets(curves, path: str | Path = None):
+    """Steady creep curves of wet sets over the rail entry temperature (left) and the speed (right).
+
+    Parameters
+    ----------
+    curves : list of dict
+        ``{"set", "speed_kmh", "temperature_C", "creepage", "mu"}`` (as from
+        :func:`wheelrail.calibration.studies.wet_set_curves`); the left panel takes the 300 km/h curves, the right
+        the 25 °C ones.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, (a, b) = new_figure(1, 2, figsize=(11.0, 4.2))
+    styles, colours = {}, {}
+    for c in curves:
+        ls = styles.setdefault(c["set"], ("-", "--", ":", "-.")[len(styles) % 4])
+        for ax, on, key, label in (
+            (a, c["speed_kmh"] == 300.0, ("T", c["temperature_C"]), f"{c['temperature_C']:.0f} °C"),
+            (b, c["temperature_C"] == 25.0, ("v", c["speed_kmh"]), f"{c['speed_kmh']:.0f} km/h"),
+        ):
+            if on:
+                col = colours.setdefault(key, f"C{len(colours) % 10}")
+                ax.plot(c["creepage"] * 100, c["mu"], ls, color=col, lw=1.4, label=f"{c['set']}, {label}")
+    a.set_title("300 km/h, rail entry temperature varied")
+    b.set_title("25 °C, speed varied")
+    for ax in (a, b):
+        ax.set_xscale("log")
+        ax.set_xlabel("creepage ξ [%]")
+        ax.set_ylabel("adhesion coefficient μ [-]")
+        ax.set_ylim(bottom=0)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    if path is not None:
+        fig.savefig(path, dpi=130)
     return fig

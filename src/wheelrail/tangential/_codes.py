@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from enum import IntEnum
 
-__all__ = ["PlasticBranch", "NEWTON_RTOL", "NEWTON_MAXIT", "SERIES_ATOL", "SERIES_MAXIT"]
+__all__ = ["PlasticBranch", "NEWTON_RTOL", "NEWTON_MAXIT", "SERIES_ATOL", "SERIES_MAXIT", "MEMORY_MAXIT"]
 
 
 class PlasticBranch(IntEnum):
@@ -21,3 +21,5 @@ NEWTON_MAXIT = 80
 #: Newton on z = ln((τc2 − τ)/Δτ) of the series (deformation) law: absolute tolerance and cap
 SERIES_ATOL = 1e-13
 SERIES_MAXIT = 60
+#: substitution on a cell's plastic slip when the layer has a slip memory (same relative tolerance as Newton)
+MEMORY_MAXIT = 60

@@ -28,6 +28,7 @@ _FM_ARITH = True
 
 QUADRATIC = int(lay.LawKind.QUADRATIC)
 EXPONENTIAL = int(lay.LawKind.EXPONENTIAL)
+FILM = int(lay.LawKind.FILM)
 SERIES = int(_codes.PlasticBranch.SERIES)
 PAPER = int(_codes.PlasticBranch.PAPER)
 INCREMENTAL = int(_codes.PlasticBranch.INCREMENTAL)
@@ -42,15 +43,18 @@ THETA_WET, THETA_DRY, T_TRANSITION, DT_TRANSITION, T_REF = (
     lay.T_REF,
 )
 LE0, LP0, LE_P, LP_P = lay.LE0, lay.LP0, lay.LE_P, lay.LP_P
+E_TRANSITION, DE_TRANSITION, V_C, V_REF = lay.E_TRANSITION, lay.DE_TRANSITION, lay.V_C, lay.V_REF
 TAU_FLOOR, TAU_RATIO_FLOOR, LP_FLOOR = lay.TAU_FLOOR, lay.TAU_RATIO_FLOOR, lay.LP_FLOOR
 NEWTON_RTOL, NEWTON_MAXIT = _codes.NEWTON_RTOL, _codes.NEWTON_MAXIT
 SERIES_ATOL, SERIES_MAXIT = _codes.SERIES_ATOL, _codes.SERIES_MAXIT
+MEMORY_MAXIT = _codes.MEMORY_MAXIT
 
 #: scalars of the ECF kernel: flexibility L [m/Pa], dissipation kq [-], flash-temperature constant K, entry
 #: temperature [°C], rolling speed V [m/s], law code, temperature dependence, plastic-branch code, own-cell
-#: weight, temperature tolerance [K], evaluation cap, thermal-lag length ℓ [m], strip width [m]
+#: weight, temperature tolerance [K], evaluation cap, thermal-lag length ℓ [m], strip width [m], slip-memory
+#: length d_c [m] (0: none)
 EcfScalars = namedtuple(
-    "EcfScalars", "L kq K T_entry V law temp_dep branch own_weight tol maxit lag dy", module=__name__
+    "EcfScalars", "L kq K T_entry V law temp_dep branch own_weight tol maxit lag dy dc", module=__name__
 )
 #: scalars of the FASTSIM kernel: creepages ξ, η [-], spin φ [1/m], flexibilities L1–L3 [m/Pa], friction μ0 and
 #: falling-law A [-], B [s/m], rolling speed V [m/s], falling friction on/off, strip width [m]
@@ -70,8 +74,10 @@ def _expo(c, o, p, T):
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
-def law_eval(law, c, p_pa, T):
-    """τc1, τc2 [Pa], Le, Lp [m/Pa] of the built-in 3BL laws (see wheelrail.parameters.laws)."""
+def law_eval(law, c, p_pa, T, E, V):
+    """τc1, τc2 [Pa], Le, Lp [m/Pa] of the built-in 3BL laws (see wheelrail.parameters.laws) at pressure p_pa
+    [Pa], temperature T [°C], frictional energy per unit area E [J/m²] and rolling speed V [m/s] (the last two
+    read by the film law only)."""
     p = min(max(p_pa / MPA, c[P_LOW]), c[P_HIGH])
     T = min(max(T, c[T_LOW]), c[T_HIGH])
     if law == QUADRATIC:
@@ -85,9 +91,15 @@ def law_eval(law, c, p_pa, T):
         le = _expo(c, LE, p, T)
         lp = _expo(c, LP, p, T)
     else:
-        s = 1.0 / (1.0 + math.exp(-(T - c[T_TRANSITION]) / c[DT_TRANSITION]))
+        g = 1.0
+        if law == FILM:
+            s = 1.0 / (1.0 + math.exp(-(E * 1e-3 - c[E_TRANSITION]) / c[DE_TRANSITION]))
+            if c[V_C] >= 0.0:
+                g = (c[V_REF] + c[V_C]) / (3.6 * V + c[V_C])
+        else:
+            s = 1.0 / (1.0 + math.exp(-(T - c[T_TRANSITION]) / c[DT_TRANSITION]))
         dT = max(T - c[T_REF], 0.0)
-        sw = math.exp(-dT / c[THETA_WET])
+        sw = g * math.exp(-dT / c[THETA_WET])
         sd = math.exp(-dT / c[THETA_DRY])
         t1 = p * ((1.0 - s) * c[A1_WET] * sw + s * c[A1_DRY] * sd)
         t2 = p * ((1.0 - s) * c[A2_WET] * sw + s * c[A2_DRY] * sd)
@@ -153,16 +165,42 @@ def stress_incremental(u, up_old, L, t1, t2, le, lp, guess):
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
-def _cell(Tv, T3, al, uk, pk, up_prev, guess, h, coef, s):
-    """Stress, elastic flag, plastic displacement and heat flux of one cell at the surface temperature Tv."""
-    Tl = al * T3 + (1.0 - al) * Tv if s.temp_dep else s.T_entry
-    t1, t2, le, lp = law_eval(s.law, coef, pk, Tl)
+def _stress_at(Tl, uk, pk, up_prev, guess, coef, s, E):
+    """Stress, elastic flag and plastic displacement of one cell with the layer at temperature Tl."""
+    t1, t2, le, lp = law_eval(s.law, coef, pk, Tl, E, s.V)
     if s.branch == INCREMENTAL:
         tk, el, upk = stress_incremental(uk, up_prev, s.L, t1, t2, le, lp, guess)
     else:
         tk, el = stress(uk, s.L, t1, t2, le, lp, s.branch)
         upk = up_prev if el else max(up_prev, uk - (s.L + le) * tk)
-    return tk, el, upk, s.kq * tk * (upk - up_prev) * s.V / h
+    return tk, el, upk
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
+def _cell(Tv, T3, al, uk, pk, up_prev, guess, h, coef, s, E, th):
+    """Stress, elastic flag, plastic displacement, heat flux and layer temperature of one cell at the surface
+    temperature Tv. The layer sees T3 relaxed by the thermal lag (weight ``al``); with a slip memory
+    (``s.dc`` > 0) it sees instead θ = b θ_prev + (1 − b) T_lagged, b = e^(−Δu_p/d_c): its state follows the
+    surface only as it slips (Δu_p the cell's own plastic slip, solved by substitution from ``guess``)."""
+    if not s.temp_dep:
+        tk, el, upk = _stress_at(s.T_entry, uk, pk, up_prev, guess, coef, s, E)
+        return tk, el, upk, s.kq * tk * (upk - up_prev) * s.V / h, s.T_entry
+    Tl = al * T3 + (1.0 - al) * Tv
+    if s.dc > 0.0:
+        x = guess
+        Tm = Tl
+        for _ in range(MEMORY_MAXIT):
+            b = math.exp(-max(x - up_prev, 0.0) / s.dc)
+            Tm = b * th + (1.0 - b) * Tl
+            tk, el, upk = _stress_at(Tm, uk, pk, up_prev, x, coef, s, E)
+            done = abs(upk - x) <= NEWTON_RTOL * (abs(upk) + 1e-9)
+            x = upk
+            if done:
+                break
+        Tl = Tm
+    else:
+        tk, el, upk = _stress_at(Tl, uk, pk, up_prev, guess, coef, s, E)
+    return tk, el, upk, s.kq * tk * (upk - up_prev) * s.V / h, Tl
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")
@@ -172,12 +210,14 @@ def ecf_kernel(u, p, dx, coef, s):
     In each cell the temperature solves T = base + K w_own q(T) (base: heat of the cells ahead). The lowest root
     of r(T) = base + K w_own q(T) − T above T = base (where r ≥ 0) is approached from below by secant-accelerated
     fixed-point steps (``climb``), then refined by the Illinois false-position method once bracketed. The layer
-    sees T3 with dT3/ds = (T − T3)/ℓ (ℓ = ``s.lag``; 0: T3 = T).
+    sees T3 with dT3/ds = (T − T3)/ℓ (ℓ = ``s.lag``; 0: T3 = T). E, the frictional energy per unit area the
+    surface has received ahead of a cell (Σ q Δx / V), feeds the film law; with ``s.dc`` > 0 the layer's
+    temperature θ carries a slip memory from cell to cell (see :func:`_cell`).
 
     Parameters: u, p bristle displacement [m] (≥ 0) and pressure [Pa], shape (ny, nx); dx cell length per strip
     [m]; coef the law's coefficient vector; s an :data:`EcfScalars`. Returns (τ, T, u_p, q, elastic, evaluations,
     number of cells whose fixed point did not reach ``s.tol`` [K] within ``s.maxit`` evaluations, the force Σ τ ΔA
-    [N], the dissipated power Σ q ΔA [W]).
+    [N], the dissipated power Σ q ΔA [W], E at each cell [J/m²]).
     """
     ny, nx = u.shape
     tau = np.zeros((ny, nx))
@@ -186,6 +226,7 @@ def ecf_kernel(u, p, dx, coef, s):
     q = np.zeros((ny, nx))
     elastic = np.ones((ny, nx), dtype=np.bool_)
     iters = np.zeros((ny, nx), dtype=np.int64)
+    energy = np.zeros((ny, nx))
     nonconv = 0
     force = 0.0
     power = 0.0
@@ -203,12 +244,15 @@ def ecf_kernel(u, p, dx, coef, s):
         dup_prev = 0.0
         al = math.exp(-h / s.lag) if s.lag > 0.0 else 0.0
         T3 = s.T_entry
+        E = 0.0
+        th = s.T_entry
         for k in range(nx):
             acc = 0.0
             for i in range(k):
                 acc += q[j, i] * w[k - i]
             base = s.T_entry + s.K * acc
             pk = p[j, k]
+            energy[j, k] = E
             if pk <= 0.0:
                 T[j, k] = base
                 T3 = al * T3 + (1.0 - al) * base
@@ -227,7 +271,7 @@ def ecf_kernel(u, p, dx, coef, s):
             rb = 0.0
             converged = False
             while True:
-                tk, el, upk, qk = _cell(Tt, T3, al, uk, pk, up_prev, guess, h, coef, s)
+                tk, el, upk, qk, Tl = _cell(Tt, T3, al, uk, pk, up_prev, guess, h, coef, s, E, th)
                 guess = upk
                 nev += 1
                 r = base + c_own * qk - Tt
@@ -285,9 +329,11 @@ def ecf_kernel(u, p, dx, coef, s):
             iters[j, k] = nev
             dup_prev = upk - up_prev
             up_prev = upk
+            th = Tl
+            E += qk * h / s.V
             force += tk * area
             power += qk * area
-    return tau, T, up, q, elastic, iters, nonconv, force, power
+    return tau, T, up, q, elastic, iters, nonconv, force, power, energy
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")

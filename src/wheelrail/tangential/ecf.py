@@ -31,7 +31,14 @@ from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
 from wheelrail.materials import STEEL, Material
-from wheelrail.tangential._codes import NEWTON_MAXIT, NEWTON_RTOL, SERIES_ATOL, SERIES_MAXIT, PlasticBranch
+from wheelrail.tangential._codes import (
+    MEMORY_MAXIT,
+    NEWTON_MAXIT,
+    NEWTON_RTOL,
+    SERIES_ATOL,
+    SERIES_MAXIT,
+    PlasticBranch,
+)
 from wheelrail.tangential.result import TangentialResult
 from wheelrail.tangential.state import RollingState
 from wheelrail.thermal.flash import HEAT_PARTITIONS, kernel_constant, kernel_weights
@@ -79,6 +86,11 @@ class ECFOptions:
         T3 with dT3/dt = (T − T3)/τ_th along the bristle path, i.e. over the length ℓ = V τ_th. 0 gives T3 = T,
         the paper's literal model, which is ill-posed when the strength softens strongly with T (docs/model.md
         §7.3). [s]
+    slip_memory_length : float
+        d_c of a state memory over slip distance, the alternative regularisation known from CONTACT and
+        rate-and-state friction: the layer's temperature state θ follows the (lagged) surface temperature as the
+        layer slips, dθ/du_p = (T − θ)/d_c, so it does not change in stick and catches up within a few d_c of
+        plastic slip (docs/model.md §7.3). 0 (default) switches it off; use it with ``thermal_lag_time=0``. [m]
     engine : {"numba", "numpy"}
         Compiled kernel (default) or the pure-numpy reference implementation. A law that is a plain callable
         (no :meth:`kernel_spec`) always runs on the numpy engine.
@@ -94,6 +106,7 @@ class ECFOptions:
     tolerance: float = 1e-2
     max_iterations: int = 100
     thermal_lag_time: float = 6e-6
+    slip_memory_length: float = 0.0
     engine: str = "numba"
     wheel_material: Material = STEEL
     rail_material: Material = STEEL
@@ -109,6 +122,7 @@ class ECFOptions:
         check.positive("tolerance", self.tolerance, "K")
         check.whole("max_iterations", self.max_iterations, 1)
         check.non_negative("thermal_lag_time", self.thermal_lag_time, "s")
+        check.in_range("slip_memory_length", self.slip_memory_length, 0.0, 1e-2, "m")
 
     @classmethod
     def from_dict(cls, values: dict) -> ECFOptions:
@@ -164,7 +178,8 @@ def ecf(
     Returns
     -------
     TangentialResult
-        ``extra["plastic_displacement"]`` holds u_p [m].
+        ``extra["plastic_displacement"]`` holds u_p [m], ``extra["frictional_energy"]`` the frictional energy
+        per unit area the surface received ahead of each cell, Σ q Δx / V [J/m²] (what the ``film`` law reads).
 
     Notes
     -----
@@ -213,13 +228,15 @@ def ecf(
             maxit=int(opts.max_iterations),
             lag=float(V * opts.thermal_lag_time),
             dy=float(grid.dy),
+            dc=float(opts.slip_memory_length),
         )
-        tau, T, up, q, el, its, nonconv, force, power = ecf_kernel(uf, pf, grid.dx_contiguous, coef, scalars)
+        out = ecf_kernel(uf, pf, grid.dx_contiguous, coef, scalars)
+        tau, T, up, q, el, its, nonconv, force, power, energy = out
     else:
-        tau, T, up, q, el, its, nonconv = _ecf_numpy(uf, pf, grid.dx, L, opts, K, T_entry, V, law)
+        tau, T, up, q, el, its, nonconv, energy = _ecf_numpy(uf, pf, grid.dx, L, opts, K, T_entry, V, law)
         force, power = float(np.sum(tau * grid.area)), float(np.sum(q * grid.area))
     back = (slice(None), slice(None, None, -1))
-    tau, T, up, q, el, its = (a[back] for a in (tau, T, up, q, el, its))
+    tau, T, up, q, el, its, energy = (a[back] for a in (tau, T, up, q, el, its, energy))
     return TangentialResult(
         model="ecf",
         force_x=sign * force,
@@ -231,7 +248,7 @@ def ecf(
         dissipated_power=power,
         iterations=its,
         n_unconverged=int(nonconv),
-        extra={"plastic_displacement": up},
+        extra={"plastic_displacement": up, "frictional_energy": energy},
         grid=grid,
     )
 
@@ -294,24 +311,54 @@ def _ecf_numpy(u, p, dx, L, opts, K, T_start, V, law):
     lag = V * opts.thermal_lag_time
     al = np.exp(-h / lag) if lag > 0 else np.zeros(ny)
     T3 = np.full(ny, float(T_start))
+    dc = opts.slip_memory_length
+    history = getattr(law, "needs_history", False)
+    E = np.zeros(ny)
+    energy = np.zeros((ny, nx))
+    theta = np.full(ny, float(T_start))
+    dup_prev = np.zeros(ny)
 
-    def state(Tv, uk, pk):
-        Tl = al * T3 + (1 - al) * Tv if opts.temperature_dependence else np.full(ny, T_start)
-        t1, t2, le, lp = (np.broadcast_to(np.asarray(a, float), (ny,)) for a in law(pk, Tl))
+    def stress_at(Tl, uk, pk):
+        vals = law(pk, Tl, E, V) if history else law(pk, Tl)
+        t1, t2, le, lp = (np.broadcast_to(np.asarray(a, float), (ny,)) for a in vals)
         if branch == "incremental":
             tk, ek, upk = _stress_incremental_numpy(uk, up_prev, L, t1, t2, le, lp)
         else:
             tk, ek = _stress_numpy(uk, L, t1, t2, le, lp, branch)
             upk = np.where(ek, up_prev, np.maximum(up_prev, uk - (L + le) * tk))
+        return tk, ek, upk
+
+    def state(Tv, uk, pk, guess):
+        if not opts.temperature_dependence:
+            Tl = np.full(ny, float(T_start))
+            tk, ek, upk = stress_at(Tl, uk, pk)
+        elif dc > 0:  # the kernel's substitution on the cell's plastic slip, all strips at once
+            T_lag = al * T3 + (1 - al) * Tv
+            x, todo = guess.copy(), np.ones(ny, bool)
+            tk, ek, upk, Tl = (np.zeros(ny), np.ones(ny, bool), up_prev.copy(), T_lag.copy())
+            for _ in range(MEMORY_MAXIT):
+                Tm = theta + (1 - np.exp(-np.maximum(x - up_prev, 0.0) / dc)) * (T_lag - theta)
+                t2_, e2_, u2_ = stress_at(Tm, uk, pk)
+                tk, ek, upk, Tl = (np.where(todo, a, b) for a, b in ((t2_, tk), (e2_, ek), (u2_, upk), (Tm, Tl)))
+                conv = np.abs(upk - x) <= NEWTON_RTOL * (np.abs(upk) + 1e-9)
+                x = np.where(todo, upk, x)
+                todo = todo & ~conv
+                if not np.any(todo):
+                    break
+        else:
+            Tl = al * T3 + (1 - al) * Tv
+            tk, ek, upk = stress_at(Tl, uk, pk)
         qk = opts.dissipation * tk * (upk - up_prev) * V / h
-        return tk, ek, upk, qk
+        return tk, ek, upk, qk, Tl
 
     for k in range(nx):
         s = (q[:, :k] @ W[k, :k]) * sq if k else np.zeros(ny)
         base = T_start + K * s
         uk, pk = u[:, k], p[:, k]
         active = (pk > 0) & (dx > 0)
-        tk, ek, upk, qk = state(base, uk, pk)
+        energy[:, k] = E
+        tk, ek, upk, qk, Tl = state(base, uk, pk, up_prev + dup_prev)
+        guess = upk
         a = base.copy()
         ra = c_own * qk
         b, rb = base.copy(), ra.copy()
@@ -320,10 +367,11 @@ def _ecf_numpy(u, p, dx, L, opts, K, T_start, V, law):
         b = np.where(done, b, base + ra)
 
         def evaluate(mask, Tv, uk=uk, pk=pk, base=base):
-            nonlocal tk, ek, upk, qk
-            t2_, e2_, u2_, q2_ = state(Tv, uk, pk)
+            nonlocal tk, ek, upk, qk, Tl, guess
+            t2_, e2_, u2_, q2_, l2_ = state(Tv, uk, pk, guess)
             tk, ek = np.where(mask, t2_, tk), np.where(mask, e2_, ek)
-            upk, qk = np.where(mask, u2_, upk), np.where(mask, q2_, qk)
+            upk, qk, Tl = np.where(mask, u2_, upk), np.where(mask, q2_, qk), np.where(mask, l2_, Tl)
+            guess = upk
             return base + c_own * q2_ - Tv
 
         live = ~done
@@ -364,6 +412,9 @@ def _ecf_numpy(u, p, dx, L, opts, K, T_start, V, law):
         q[:, k] = np.where(active, qk, 0.0)
         el[:, k] = np.where(active, ek, True)
         its[:, k] = np.where(active, nev, 0)
+        dup_prev = np.where(active, up[:, k] - up_prev, dup_prev)
         up_prev = up[:, k]
         T3 = al * T3 + (1 - al) * T[:, k]
-    return tau, T, up, q, el, its, nonconv
+        theta = np.where(active, Tl, theta)
+        E = E + np.where(active, q[:, k] * h / V, 0.0)
+    return tau, T, up, q, el, its, nonconv, energy

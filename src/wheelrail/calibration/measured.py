@@ -1,161 +1,18 @@
-"""Calibration of ECF parameter sets to creep-curve features (scipy.optimize); prints them as TOML.
-
-Usage::
-
-    python -m wheelrail.calibration wet   # refit the wet set to the paper's Fig. 8 features
-    python -m wheelrail.calibration dry   # refit the dry set to typical dry-rail creep curves
-    python -m wheelrail.calibration boiling      # the wet target with the transition held at 100 °C
-    python -m wheelrail.calibration robustness   # the wet set's features over entry temperature and speed
-
-The wet target is the reference paper's Fig. 8 at 300 km/h, 14 t axle load, 25 °C, KP patch on S1002/UIC60
-(Δy = 0), 100 × 25 grid: first peak A μ ≈ 0.04 at ξ ≈ 0.6 %, dip B ≈ 0.035 near 2 %, second peak C ≈ 0.07 near
-4 %, μ ≈ 0.03 at 30 % (D). The paper's constants were not published with it, so the set is a calibration.
-"""
+"""Calibration of a tangential model's parameters to measured creep-curve points (bounded least squares)."""
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import sys
 from dataclasses import dataclass
 
 import numpy as np
 
-from wheelrail.analysis.extrema import loading_points
 from wheelrail.errors import InputError
 from wheelrail.parameters.laws import ThirdBodyLaw
 from wheelrail.simulation.curves import creep_curve
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
 
-WET_TARGET = {"A": (0.006, 0.040), "B": (0.02, 0.035), "C": (0.04, 0.070), "D": (0.30, 0.030)}
-#: dry target at 100 km/h (typical dry-rail creep curves, docs/model.md §8: peak μ 0.3–0.45 at ξ 0.5–3 %,
-#: falling with creepage, faster at higher speed): peak 0.36 at 2 %, 0.30 at 10 %
-DRY_TARGET = {"peak": (0.02, 0.36), "at10": (0.10, 0.30)}
-DRY_XI = np.array([0.1, 0.2, 0.3, 0.5, 0.7, 1, 1.25, 1.5, 1.75, 2, 2.5, 3, 4, 5, 7, 10]) / 100
-DRY_KEYS = ("a1", "r2", "theta", "Le", "Lp")
-WET_XI = np.concatenate([np.arange(0.1, 1.01, 0.1), np.arange(1.2, 6.01, 0.2), [7, 8, 10, 12, 15, 20, 25, 30]]) / 100
-
-#: fitted variables (log-transformed); a2 = a1 (1 + r2) keeps τc2 > τc1
-WET_KEYS = (
-    "a1_wet",
-    "r2_wet",
-    "a1_dry",
-    "r2_dry",
-    "theta_wet",
-    "theta_dry",
-    "T_transition",
-    "dT_transition",
-    "Le",
-    "Lp",
-)
-
-
-def wet_features(curve_xi, curve_mu):
-    """A, B, C as (ξ, μ) and D = μ at the largest creepage; missing points are None."""
-    pts = loading_points(curve_xi, curve_mu)
-    out = {k: (None if i is None else (float(curve_xi[i]), float(curve_mu[i]))) for k, i in pts.items()}
-    out["D"] = (float(curve_xi[-1]), float(curve_mu[-1]))
-    return out
-
-
-def coefficients_from_fit(fit: dict) -> dict:
-    """Law coefficients from the fitted variables (a2 = a1 (1 + r2))."""
-    c = {k: v for k, v in fit.items() if not k.startswith("r2_")}
-    c["a2_wet"] = fit["a1_wet"] * (1 + fit["r2_wet"])
-    c["a2_dry"] = fit["a1_dry"] * (1 + fit["r2_dry"])
-    c.setdefault("T_ref", 25.0)
-    return c
-
-
-def _law(coeffs):
-    return ThirdBodyLaw("transition", coefficients_from_fit(coeffs) if "r2_wet" in coeffs else dict(coeffs))
-
-
-def _curve(law, creepages, speed, contact):
-    ds = creep_curve(ModelSetup("ecf", params=law, options=_WET_OPTIONS), creepages, speed, contact)
-    return ds.creepage.values, ds.mu.values
-
-
-#: the wet set's options (the calibration runs with them)
-_WET_OPTIONS = {"temperature_dependence": True, "plastic_branch": "incremental", "heat_partition": "speed"}
-
-
-def wet_objective(x, contact, speed, verbose=False):
-    coeffs = dict(zip(WET_KEYS, np.exp(x)))
-    xi, mu = _curve(_law(coeffs), WET_XI, speed, contact)
-    f = wet_features(xi, mu)
-    err = 0.0
-    for key, (xt, mt) in WET_TARGET.items():
-        pt = f.get(key)
-        if pt is None:
-            err += 10.0
-            continue
-        err += ((pt[1] - mt) / 0.002) ** 2 + (math.log(pt[0] / xt) / 0.15) ** 2 * (key != "D")
-    if verbose:
-        print(err, {k: v for k, v in f.items()}, file=sys.stderr)
-    return err
-
-
-#: start of the wet fit (the previous calibration's variables)
-WET_START = dict(zip(WET_KEYS, (0.0457, 0.045, 0.1017, 0.697, 17.2, 58.6, 38.5, 1.55, 0.81, 2.71)))
-#: start of the dry fit
-DRY_START = dict(zip(DRY_KEYS, (0.30, 0.33, 600.0, 0.1, 0.5)))
-
-
-def _fit(objective, start: dict, keys, speed, maxiter):
-    """Nelder–Mead on the logarithms of the variables, on the paper's contact (KP, S1002/UIC60, 14 t axle)."""
-    from scipy.optimize import minimize
-
-    contact = ContactSetup().solve()
-    return minimize(
-        objective,
-        np.log([start[k] for k in keys]),
-        args=(contact, speed),
-        method="Nelder-Mead",
-        options={"maxiter": maxiter, "xatol": 1e-4, "fatol": 1e-3},
-    )
-
-
-def calibrate_wet(start=None, maxiter=600):
-    """Nelder–Mead fit of the ``transition`` law to :data:`WET_TARGET`; returns (coefficients, result)."""
-    res = _fit(wet_objective, start or WET_START, WET_KEYS, 300 / 3.6, maxiter)
-    return coefficients_from_fit(dict(zip(WET_KEYS, np.exp(res.x)))), res
-
-
-def dry_coefficients(fit: dict) -> dict:
-    """One layer (wet and dry branches equal) with exponential thermal softening."""
-    a1, a2 = fit["a1"], fit["a1"] * (1 + fit["r2"])
-    return {
-        "a1_wet": a1,
-        "a2_wet": a2,
-        "a1_dry": a1,
-        "a2_dry": a2,
-        "theta_wet": fit["theta"],
-        "theta_dry": fit["theta"],
-        "T_transition": 100.0,
-        "dT_transition": 10.0,
-        "T_ref": 25.0,
-        "Le": fit["Le"],
-        "Lp": fit["Lp"],
-    }
-
-
-def dry_objective(x, contact, speed):
-    law = ThirdBodyLaw("transition", dry_coefficients(dict(zip(DRY_KEYS, np.exp(x)))))
-    xi, mu = _curve(law, DRY_XI, speed, contact)
-    i = int(np.argmax(mu))
-    (xp, mp), (_, m10) = DRY_TARGET["peak"], DRY_TARGET["at10"]
-    return ((mu[i] - mp) / 0.005) ** 2 + (math.log(xi[i] / xp) / 0.2) ** 2 + ((mu[-1] - m10) / 0.005) ** 2
-
-
-def calibrate_dry(start=None, maxiter=300):
-    """Nelder–Mead fit of a one-layer law to :data:`DRY_TARGET`; returns (coefficients, result)."""
-    res = _fit(dry_objective, start or DRY_START, DRY_KEYS, 100 / 3.6, maxiter)
-    return dry_coefficients(dict(zip(DRY_KEYS, np.exp(res.x)))), res
-
-
-# ------------------------------------------------------------------ calibration to measured creep curves
 #: the parameters each model can fit: name -> (lower bound, upper bound, default start, unit)
 FIT_SPACES = {
     "polach": {
@@ -623,51 +480,6 @@ def calibrate(
     )
 
 
-# ------------------------------------------------------------------ how robust a wet set's Fig. 8 shape is
-#: planning adhesion of wet rail used for Shinkansen design, μ = 13.6/(v + 85) with v in km/h (as quoted in
-#: docs/calibration.md; a design curve for braking, not a measurement of one wheel)
-def planning_adhesion(speed_kmh):
-    """Planning wet adhesion 13.6/(v + 85) (v in km/h). [-]"""
-    return 13.6 / (np.asarray(speed_kmh, float) + 85.0)
-
-
-def wet_robustness(params="wet", temperatures=(20.0, 25.0, 30.0, 35.0), speeds_kmh=(200.0, 300.0, 400.0)):
-    """The Fig. 8 features (A, B, C, μ at 30 %) of a wet set's steady curve on the paper's contact, for several
-    rail entry temperatures (at 300 km/h) and speeds (at 25 °C).
-
-    Returns
-    -------
-    list of dict
-        ``{"case", "speed_kmh", "temperature_C", "A", "B", "C", "D"}`` with each feature (ξ, μ) or None.
-    """
-    contact = ContactSetup().solve()
-    rows = []
-    cases = [(300.0, T) for T in temperatures] + [(v, 25.0) for v in speeds_kmh if v != 300.0]
-    for v, T in cases:
-        ds = creep_curve(ModelSetup("ecf", params), WET_XI, v / 3.6, contact, entry_temperature=T)
-        f = wet_features(ds.creepage.values, ds.mu.values)
-        rows.append({"speed_kmh": v, "temperature_C": T, **f})
-    return rows
-
-
-def robustness_markdown(rows) -> str:
-    """The rows of :func:`wet_robustness` as a Markdown table (ξ in %, μ), with the planning adhesion."""
-
-    def cell(pt):
-        return "–" if pt is None else f"{pt[1]:.4f} at {pt[0] * 100:.1f} %"
-
-    out = [
-        "| speed [km/h] | rail entry [°C] | first peak A | dip B | second peak C | μ at 30 % | planning 13.6/(v+85) |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for r in rows:
-        out.append(
-            f"| {r['speed_kmh']:.0f} | {r['temperature_C']:.0f} | {cell(r['A'])} | {cell(r['B'])} | {cell(r['C'])} | "
-            f"{r['D'][1]:.4f} | {float(planning_adhesion(r['speed_kmh'])):.4f} |"
-        )
-    return "\n".join(out)
-
-
 #: the parameters behind :func:`synthetic_measurements` (a Polach curve with falling friction, an assumption)
 SYNTHETIC_TRUTH = {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}
 
@@ -699,59 +511,3 @@ def write_measurements(data: Measurements, path) -> None:
         cols.append(("speed", "km/h", data.speed * 3.6))
     cols.append(("weight", "-", data.weight))
     write_csv(path, cols)
-
-
-#: the transition fixed at the boiling point of water for :func:`calibrate_boiling` [°C]
-BOILING = {"T_transition": 100.0, "dT_transition": 10.0}
-
-
-def calibrate_boiling(starts: int = 3, maxiter: int = 500):
-    """Fit the ``transition`` law to :data:`WET_TARGET` with the transition held at the boiling point
-    (:data:`BOILING`): the other eight variables by Nelder–Mead from the wet start and ``starts − 1`` perturbed
-    starts (seeded). Returns (coefficients, features of the best fit, objective)."""
-    from scipy.optimize import minimize
-
-    keys = [k for k in WET_KEYS if k not in BOILING]
-    contact = ContactSetup().solve()
-
-    def objective(x):
-        c = {**dict(zip(keys, np.exp(x))), **BOILING}
-        return wet_objective(np.log([c[k] for k in WET_KEYS]), contact, 300 / 3.6)
-
-    best = None
-    for trial in range(starts):
-        x0 = np.log([WET_START[k] for k in keys])
-        if trial:
-            x0 = x0 + np.random.default_rng(trial).normal(0.0, 0.5, len(keys))
-        r = minimize(objective, x0, method="Nelder-Mead", options={"maxiter": maxiter, "xatol": 1e-4, "fatol": 1e-3})
-        if best is None or r.fun < best.fun:
-            best = r
-    c = coefficients_from_fit({**dict(zip(keys, np.exp(best.x))), **BOILING})
-    xi, mu = _curve(ThirdBodyLaw("transition", c), WET_XI, 300 / 3.6, contact)
-    return c, wet_features(xi, mu), float(best.fun)
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("set", choices=["wet", "dry", "boiling", "robustness"])
-    ap.add_argument("--maxiter", type=int, default=600)
-    args = ap.parse_args(argv)
-    if args.set == "robustness":
-        print(robustness_markdown(wet_robustness()))
-        return
-    if args.set == "boiling":
-        coeffs, feats, fun = calibrate_boiling()
-        print(f"# transition held at {BOILING}; objective {fun:.4g}; features {feats}")
-        print("[coefficients]")
-        for k, v in coeffs.items():
-            print(f"{k} = {v:.6g}")
-        return
-    coeffs, res = (calibrate_wet if args.set == "wet" else calibrate_dry)(maxiter=args.maxiter)
-    print(f"# objective {res.fun:.4g} after {res.nit} iterations")
-    print("[coefficients]")
-    for k, v in coeffs.items():
-        print(f"{k} = {v:.6g}")
-
-
-if __name__ == "__main__":
-    main()

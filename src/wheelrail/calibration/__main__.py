@@ -1,0 +1,55 @@
+"""``python -m wheelrail.calibration``: the feature fits (printed as TOML coefficients) and the wet-set studies.
+
+Usage::
+
+    python -m wheelrail.calibration wet          # refit the wet set to the paper's Fig. 8 features
+    python -m wheelrail.calibration film         # fit the film set (removal by frictional work) to the same
+    python -m wheelrail.calibration dry          # refit the dry set to typical dry-rail creep curves
+    python -m wheelrail.calibration boiling      # the wet target with the transition held at 100 °C
+    python -m wheelrail.calibration robustness [--params SET]    # features over entry temperature and speed
+    python -m wheelrail.calibration regularisation [--params SET]  # μ and T against grid, per regularisation
+    python -m wheelrail.calibration figure --out PATH.png    # curves of wet and wet-film over entry T and speed
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from wheelrail.calibration import features, studies
+
+
+def _print_coefficients(coeffs):
+    print("[coefficients]")
+    for k, v in coeffs.items():
+        print(f"{k} = {v:.6g}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("job", choices=["wet", "film", "dry", "boiling", "robustness", "regularisation", "figure"])
+    ap.add_argument("--maxiter", type=int, default=600)
+    ap.add_argument("--params", default="wet", help="parameter set of the studies (default wet)")
+    ap.add_argument("--out", default="wet-sets.png", help="figure path (job figure)")
+    args = ap.parse_args(argv)
+    if args.job == "figure":
+        from wheelrail.plotting.calibration import plot_wet_sets
+
+        plot_wet_sets(studies.wet_set_curves(), args.out)
+        print(f"wrote {args.out}")
+    elif args.job == "robustness":
+        print(studies.robustness_markdown(studies.wet_robustness(args.params)))
+    elif args.job == "regularisation":
+        print(studies.regularisation_markdown(studies.regularisation_study(args.params)))
+    elif args.job == "boiling":
+        coeffs, feats, fun = features.calibrate_boiling()
+        print(f"# transition held at {features.BOILING}; objective {fun:.4g}; features {feats}")
+        _print_coefficients(coeffs)
+    else:
+        fit = {"wet": features.calibrate_wet, "film": features.calibrate_film, "dry": features.calibrate_dry}
+        coeffs, res = fit[args.job](maxiter=args.maxiter)
+        print(f"# objective {res.fun:.4g} after {res.nit} iterations")
+        _print_coefficients(coeffs)
+
+
+if __name__ == "__main__":
+    main()
