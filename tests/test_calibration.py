@@ -252,3 +252,16 @@ def test_the_docs_regularisation_tables_are_the_run():
         abs(f[("slip memory 10 µm", x)][1][1] / f[("thermal lag 6 µs", x)][1][1] - 1) < 0.07
         for x in (0.006, 0.02, 0.04, 0.3)
     )
+
+
+def test_the_docs_exact_contact_table_is_the_run():
+    from wheelrail.calibration import contact_features, contact_markdown
+
+    rows = contact_features()
+    assert _doc_block("contact-features") == contact_markdown(rows)
+    by = {(r["set"], r["method"]): r for r in rows}
+    for name in ("wet", "wet-film"):
+        kp, ex = by[(name, "kp")], by[(name, "exact")]
+        assert None not in (ex["A"], ex["B"], ex["C"])  # both keep the two peaks
+        assert all(abs(kp[k][1] - ex[k][1]) < 0.005 for k in "ABCD")
+        assert 10.0 <= ex["T_max_C"] - kp["T_max_C"] <= 40.0

@@ -24,6 +24,8 @@ from wheelrail.calibration.measured import (
     write_measurements,
 )
 from wheelrail.calibration.studies import (
+    contact_features,
+    contact_markdown,
     planning_adhesion,
     regularisation_markdown,
     regularisation_study,
@@ -43,6 +45,8 @@ __all__ = [
     "calibrate_dry",
     "calibrate_film",
     "calibrate_wet",
+    "contact_features",
+    "contact_markdown",
     "planning_adhesion",
     "regularisation_markdown",
     "regularisation_study",

@@ -8,6 +8,7 @@ Usage::
     python -m wheelrail.calibration boiling      # the wet target with the transition held at 100 °C
     python -m wheelrail.calibration robustness [--params SET]    # features over entry temperature and speed
     python -m wheelrail.calibration regularisation [--params SET]  # μ and T against grid, per regularisation
+    python -m wheelrail.calibration contact      # wet and wet-film features on the KP and the exact contact
     python -m wheelrail.calibration figure --out PATH.png    # curves of wet and wet-film over entry T and speed
 """
 
@@ -26,7 +27,9 @@ def _print_coefficients(coeffs):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("job", choices=["wet", "film", "dry", "boiling", "robustness", "regularisation", "figure"])
+    ap.add_argument(
+        "job", choices=["wet", "film", "dry", "boiling", "robustness", "regularisation", "contact", "figure"]
+    )
     ap.add_argument("--maxiter", type=int, default=600)
     ap.add_argument("--params", default="wet", help="parameter set of the studies (default wet)")
     ap.add_argument("--out", default="wet-sets.png", help="figure path (job figure)")
@@ -36,6 +39,8 @@ def main(argv=None):
 
         plot_wet_sets(studies.wet_set_curves(), args.out)
         print(f"wrote {args.out}")
+    elif args.job == "contact":
+        print(studies.contact_markdown(studies.contact_features()))
     elif args.job == "robustness":
         print(studies.robustness_markdown(studies.wet_robustness(args.params)))
     elif args.job == "regularisation":

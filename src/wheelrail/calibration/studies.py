@@ -68,6 +68,37 @@ def wet_set_curves(sets=("wet", "wet-film"), temperatures=(20.0, 25.0, 30.0, 35.
     return out
 
 
+def contact_features(sets=("wet", "wet-film"), methods=("kp", "exact"), speed_kmh=300.0):
+    """The Fig. 8 features of each set's steady curve on the paper's profiles with each normal-contact method
+    (25 °C): a list of ``{"set", "method", "A", "B", "C", "D", "T_max_C"}``."""
+    rows = []
+    for method in methods:
+        contact = ContactSetup(method=method).solve()
+        for name in sets:
+            ds = creep_curve(ModelSetup("ecf", name), WET_XI, speed_kmh / 3.6, contact)
+            f = wet_features(ds.creepage.values, ds.mu.values)
+            rows.append({"set": name, "method": method, **f, "T_max_C": float(ds.T_max.max())})
+    return rows
+
+
+def contact_markdown(rows) -> str:
+    """The rows of :func:`contact_features` as a Markdown table."""
+
+    def cell(pt):
+        return "–" if pt is None else f"{pt[1]:.4f} at {pt[0] * 100:.1f} %"
+
+    out = [
+        "| set | normal contact | first peak A | dip B | second peak C | μ at 30 % | largest T_max [°C] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        out.append(
+            f"| {r['set']} | {r['method']} | {cell(r['A'])} | {cell(r['B'])} | {cell(r['C'])} | {r['D'][1]:.4f} | "
+            f"{r['T_max_C']:.0f} |"
+        )
+    return "\n".join(out)
+
+
 #: the regularisations compared by :func:`regularisation_study`: name -> ECF options (the layer temperature
 #: follows the surface at once; lags it by 6 µs of rolling, the default; or follows it over 10 µm of plastic slip)
 REGULARISATIONS = {
