@@ -50,6 +50,8 @@ def _tangential_cases():
     fl = patch.flexibilities
     v0 = 300 / 3.6
     s4, s30 = RollingState.from_creepage(v0, 0.04), RollingState.from_creepage(v0, 0.30)
+    # combined creepage at the same longitudinal creepage: lateral 1 %, spin 0.1 1/m (issue 13: within 1.5x)
+    s4c = RollingState.from_creepage(v0, 0.04, 0.01, 0.1)
     numpy_opts = ECFOptions(engine="numpy")
     hz = ellipse_contact(6.304e-3, 12.607e-3, 106.7e3).main
     gf = hz.grid(48, 44)
@@ -60,6 +62,12 @@ def _tangential_cases():
         ("ECF + temperature, 100x25, xi = 4 % (numba)", lambda: ecf(g, fl, s4, law), 200, "aim <= 1 ms"),
         ("ECF + temperature, 100x25, xi = 4 % (numpy ref)", lambda: ecf(g, fl, s4, law, numpy_opts), 3, ""),
         ("ECF + temperature, 100x25, xi = 30 % (numba)", lambda: ecf(g, fl, s30, law), 200, ""),
+        (
+            "ECF combined, 100x25, xi 4 %, eta 1 %, spin 0.1/m",
+            lambda: ecf(g, fl, s4c, law),
+            200,
+            "aim <= 1.5x the longitudinal",
+        ),
         (
             "FASTSIM 48x44, xi = 0.2 % (numba)",
             lambda: fastsim(gf, flh, sk, mu),
@@ -180,6 +188,9 @@ def ratios():
     for slow, fast in pairs:
         if slow in RESULTS and fast in RESULTS:
             out.append(f"ratio numpy/numba: {RESULTS[slow] / RESULTS[fast]:8.1f}   ({fast.split(',')[0]})")
+    comb, lon = "ECF combined, 100x25, xi 4 %, eta 1 %, spin 0.1/m", "ECF + temperature, 100x25, xi = 4 % (numba)"
+    if comb in RESULTS and lon in RESULTS:
+        out.append(f"ratio combined/longitudinal ECF: {RESULTS[comb] / RESULTS[lon]:5.2f}   (aim <= 1.5)")
     return out
 
 

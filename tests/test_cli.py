@@ -98,7 +98,7 @@ def test_curve_json_has_the_documented_arrays(capsys, tmp_path):
         assert len(d[key]) == 17
     assert d["creepage_pct"][-1] == pytest.approx(8.0)
     assert max(d["mu"]) == pytest.approx(0.07, abs=0.005)  # the second peak of the wet set
-    assert csvf.read_text().splitlines()[0].startswith("creepage [%],mu [1],Fx [N],T_max [degC]")
+    assert csvf.read_text().splitlines()[0].startswith("creepage [%],mu [1],Fx [N],Fy [N],Mz [N m]")
     assert png.stat().st_size > 10_000
 
 

@@ -358,7 +358,12 @@ def _cmd_curve(args):
     contact = contact_from_fields(_fields(args, "contact"))
     temperature = 25.0 if args.temperature is None else args.temperature
     check_fields({"speed_kmh": args.speed, "ambient_C": temperature}, ("scenario",))
-    creepages = [x / 100 for x in parse_range(args.creepage, "creepage")]
+    lateral = [x / 100 for x in parse_range(args.lateral, "--lateral")]
+    spin = parse_range(args.spin, "--spin")
+    if getattr(contact, "yaw", 0.0):
+        lateral, spin = _yaw_creepages(args, contact)
+    default = "0" if max(len(lateral), len(spin)) > 1 else "0:30:0.1"
+    creepages = [x / 100 for x in parse_range(args.creepage or default, "creepage")]
     ds = creep_curve(
         model,
         creepages,
@@ -366,17 +371,31 @@ def _cmd_curve(args):
         contact,
         entry_temperature=temperature,
         progress=_progress("curve"),
+        lateral_creepage=lateral,
+        spin=spin,
     )
     if args.out:
         curve_to_csv(ds, args.out)
+    combined = bool(np.any(ds.lateral_creepage.values != 0) or np.any(ds.spin.values != 0))
     if args.plot:
-        from wheelrail.plotting.curves import plot_creep_curve
+        from wheelrail.plotting.curves import plot_creep_curve, plot_force_curve
 
-        plot_creep_curve(ds, args.plot)
+        (plot_force_curve if combined else plot_creep_curve)(ds, args.plot)
     conv = ds.converged.values.astype(bool)
-    _warn_unconverged(int((~conv).sum()), conv.size, "creepages")
+    _warn_unconverged(int((~conv).sum()), conv.size, "points")
     if args.json:
         print(to_json(curve_to_json(ds)))
+    elif combined:
+        run = ds.attrs["running"]
+        unit = {"creepage": "%", "lateral_creepage": "%", "spin": "1/m"}[run]
+        scale = 1.0 if run == "spin" else 100.0
+        x = ds[run].values * scale
+        load = ds.attrs["grid_load"]
+        print(
+            f"{ds.attrs['model']} force curve, {x.size} points along {run} {x[0]:g}…{x[-1]:g} {unit}, "
+            f"{args.speed:g} km/h, load {ds.attrs['normal_load'] / 1e3:.2f} kN: at the last point "
+            f"Fx/N {float(ds.Fx[-1]) / load:.4f}, Fy/N {float(ds.Fy[-1]) / load:.4f}, Mz {float(ds.Mz[-1]):.4g} N m"
+        )
     else:
         i = int(np.argmax(ds.mu.values))
         print(
@@ -385,6 +404,23 @@ def _cmd_curve(args):
             f"{float(ds.creepage[i]) * 100:.2f} %"
         )
     return 0
+
+
+def _yaw_creepages(args, contact):
+    """Lateral creepage and spin of the right wheel of a free-rolling wheelset yawed by ``--yaw`` at the contact
+    of the profiles (the wheelset kinematics of wheelrail.tangential.wheelset)."""
+    from wheelrail.tangential.wheelset import WheelsetMotion, contact_creepages
+
+    if args.lateral != "0" or args.spin != "0":
+        raise WheelRailError(
+            "--yaw sets the lateral creepage and the spin from the wheelset: leave out --lateral/--spin"
+        )
+    geo = getattr(contact.solve(), "geometry", None)
+    if geo is None:
+        raise WheelRailError("--yaw needs a contact from profiles (the contact angle and radius come from them)")
+    motion = WheelsetMotion(args.speed / 3.6, yaw=contact.yaw, nominal_radius=contact.track.nominal_radius)
+    _, eta, phi = contact_creepages(motion, geo.rolling_radius, geo.contact_angle, abs(geo.y_contact), "right")
+    return [eta], [phi]
 
 
 def _friction(args):
@@ -791,7 +827,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("curve", help="steady creep curve of any tangential model")
     p.add_argument("--speed", type=_num("speed"), default=300.0, help="vehicle speed [km/h] (default 300)")
-    p.add_argument("--creepage", default="0:30:0.1", help="creepages [%%]: start:stop:step or a comma list")
+    p.add_argument(
+        "--creepage",
+        default=None,
+        help="longitudinal creepages [%%]: start:stop:step or a comma list (default 0:30:0.1, or 0 when --lateral "
+        "or --spin is the running variable)",
+    )
+    p.add_argument("--lateral", default="0", help="lateral creepage eta [%%]: one value or a range (default 0)")
+    p.add_argument("--spin", default="0", help="spin creepage phi [1/m]: one value or a range (default 0)")
     p.add_argument(
         "--temperature",
         type=_num("temperature"),

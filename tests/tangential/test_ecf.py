@@ -159,8 +159,11 @@ def test_bad_inputs(kp_contact):
         ECFOptions(plastic_branch="guess")
     with pytest.raises(InputError, match="RollingState"):
         ecf(g, p.flexibilities, (83.3, 80.0), law)
-    with pytest.raises(InputError, match="longitudinal"):
-        ecf(g, p.flexibilities, RollingState(83.3, 80.0, lateral_creepage=0.01), law)
+    combined = RollingState(83.3, 80.0, lateral_creepage=0.01)
+    with pytest.raises(InputError, match="incremental"):
+        ecf(g, p.flexibilities, combined, law, ECFOptions(plastic_branch="series"))
+    with pytest.raises(InputError, match="transient"):
+        ecf(g, p.flexibilities, combined, law, displacement=np.zeros(g.shape))
     with pytest.raises(InputError, match="unknown ECF option"):
         ECFOptions.from_dict({"tolerence": 1.0})
 

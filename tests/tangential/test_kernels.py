@@ -17,15 +17,18 @@ def test_compiled_kernel_equals_its_python_source(kp_contact):
     code, coef = law.kernel_spec()
     state = RollingState.from_creepage(83.3, 0.04)
     u = np.ascontiguousarray(((state.sliding_speed / state.rolling_speed) * g.distance_from_leading_edge)[:, ::-1])
-    s = EcfScalars(
-        p.flexibilities.L1, 1.0, 2e-5, 25.0, state.rolling_speed, code, True, 2, 1.0, 1e-2, 100, 5e-4, g.dy, 0.0
-    )
-    args = (u, g.pressure_from_leading_edge, np.ascontiguousarray(g.dx), coef, s)
-    fast = ecf_kernel(*args)
-    slow = ecf_kernel.py_func(*args)
-    for a, b in zip(fast[:6], slow[:6]):
-        assert np.allclose(a, b, rtol=1e-10, atol=1e-12)
-    assert fast[6] == slow[6] and fast[7] == pytest.approx(slow[7], rel=1e-10)
+    fl = p.flexibilities
+    for two_d in (False, True):
+        s = EcfScalars(fl.L1, 1.0, 2e-5, 25.0, state.rolling_speed, code, True, 2, 1.0, 1e-2, 100, 5e-4, g.dy, 0.0,
+                       fl.L2, two_d)  # fmt: skip
+        uy = 0.3 * u if two_d else u  # a lateral displacement of its own when the bristles move in 2-D
+        args = (u, uy, g.pressure_from_leading_edge, np.ascontiguousarray(g.dx), coef, s)
+        fast = ecf_kernel(*args)
+        slow = ecf_kernel.py_func(*args)
+        for a, b in zip(fast[:7], slow[:7]):
+            assert np.allclose(a, b, rtol=1e-10, atol=1e-12)
+        assert fast[7] == slow[7] and fast[8] == pytest.approx(slow[8], rel=1e-10)
+        assert (np.abs(fast[1]).max() > 0) == two_d
 
 
 def test_wrapper_result_is_the_kernel_output(kp_contact):

@@ -8,7 +8,7 @@ import numpy as np
 
 from wheelrail.plotting._figure import new_figure
 
-__all__ = ["plot_creep_curve"]
+__all__ = ["plot_creep_curve", "plot_force_curve"]
 
 
 def plot_creep_curve(curves, path: str | Path = None, title=None):
@@ -43,6 +43,49 @@ def plot_creep_curve(curves, path: str | Path = None, title=None):
     ax.grid(alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
     ax.set_title(title or "steady creep curve (dotted: T_max)")
+    if path is not None:
+        fig.savefig(path, dpi=120)
+    return fig
+
+
+def plot_force_curve(curves, path: str | Path = None, title=None):
+    """Plot one or several combined-creepage curves (:func:`wheelrail.creep_curve` with lateral creepage or
+    spin): F_x/N and F_y/N (left) and M_z (right) over the curve's running variable.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if not isinstance(curves, (list, tuple)):
+        curves = [curves]
+    fig, (a, b) = new_figure(1, 2, figsize=(11.0, 4.2))
+    labels = {"creepage": ("longitudinal creepage ξ [%]", 100.0), "lateral_creepage": ("lateral creepage η [%]", 100.0),
+              "spin": ("spin φ [1/m]", 1.0)}  # fmt: skip
+    for c in curves:
+        run = c.attrs.get("running", "creepage")
+        name, scale = labels[run]
+        x = c[run].values * scale
+        load = c.attrs["grid_load"]
+        ps = c.attrs.get("parameter_set")
+        tag = f"{c.attrs['model']}" + (f" ({ps})" if ps else "")
+        (lx,) = a.plot(x, c.Fx.values / load, "-", lw=1.6, label=f"{tag}: F_x/N")
+        a.plot(x, c.Fy.values / load, "--", lw=1.6, color=lx.get_color(), label=f"{tag}: F_y/N")
+        if np.any(np.isfinite(c.Mz.values)):
+            b.plot(x, c.Mz.values, "-", lw=1.6, color=lx.get_color(), label=tag)
+        bad = ~c.converged.values.astype(bool)
+        if bad.any():
+            a.plot(x[bad], c.Fy.values[bad] / load, "x", color="r", label="not converged")
+        a.set_xlabel(name)
+        b.set_xlabel(name)
+    a.set_ylabel("force / normal load [-]")
+    b.set_ylabel("spin moment M_z [N m]")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+        ax.axhline(0.0, color="k", lw=0.5)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+    a.set_title(title or "creep forces, combined creepage")
+    b.set_title("spin moment")
     if path is not None:
         fig.savefig(path, dpi=120)
     return fig

@@ -1,6 +1,7 @@
-"""Steady creep curves μ(ξ) of any registered tangential model on a given normal contact.
+"""Steady creep curves of any registered tangential model on a given normal contact.
 
-:func:`creep_curve` returns an xarray Dataset with a ``creepage`` coordinate (the glossary's ξ = (v − v_w)/v)
+:func:`creep_curve` returns an xarray Dataset along its running variable — the longitudinal creepage ξ = (v −
+v_w)/v by default, or the lateral creepage η or the spin φ (docs/glossary.md) — with the other two as variables,
 and units in attributes, like the braking result; :func:`curve_to_csv` and :func:`curve_to_json` write it with
 the package's file conventions.
 """
@@ -40,6 +41,39 @@ CURVE_VARIABLES = {
 }
 
 
+#: the kinematic inputs of a curve: name -> (unit, description); one of them is the running variable
+CURVE_INPUTS = {
+    "creepage": ("1", "creepage (v - v_w)/v"),
+    "lateral_creepage": ("1", "lateral creepage eta (lateral sliding speed over the rolling speed)"),
+    "spin": ("1/m", "spin creepage phi"),
+}
+
+
+def _inputs(creepages, lateral_creepage, spin):
+    """The three inputs broadcast to one length, and the name of the running variable (the one given as more
+    than one value; the longitudinal creepage when all are single)."""
+    xi = _creepages(creepages)
+    others = {}
+    for name, value in (("lateral_creepage", lateral_creepage), ("spin", spin)):
+        try:
+            arr = np.atleast_1d(np.asarray(value, float))
+        except (TypeError, ValueError):
+            raise InputError(f"{name} must be numbers, got {value!r}") from None
+        if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
+            raise InputError(f"{name} must be a finite number or a non-empty list of finite numbers")
+        others[name] = arr
+    sizes = {"creepage": xi.size, **{k: v.size for k, v in others.items()}}
+    running = [k for k, n in sizes.items() if n > 1]
+    if len(running) > 1:
+        raise InputError(f"only one of {', '.join(running)} may vary along a curve; give the others one value each")
+    if np.any(np.abs(others["lateral_creepage"]) >= 1):
+        raise InputError("lateral creepage η must lie in (−100 %, 100 %)")
+    run = running[0] if running else "creepage"
+    n = sizes[run]
+    vals = {"creepage": xi, **others}
+    return {k: np.broadcast_to(v, (n,)).astype(float) for k, v in vals.items()}, run
+
+
 def _creepages(creepages):
     try:
         xi = np.atleast_1d(np.asarray(creepages, float))
@@ -66,8 +100,10 @@ def creep_curve(
     ny: int = 25,
     entry_temperature: float = 25.0,
     progress: Callable | None = None,
+    lateral_creepage: ArrayLike = 0.0,
+    spin: ArrayLike = 0.0,
 ):
-    """Steady creep curve of a tangential model.
+    """Steady creep curve of a tangential model, with combined creepage.
 
     Parameters
     ----------
@@ -85,11 +121,20 @@ def creep_curve(
         Temperature of the surfaces entering the contact (models with temperature). [°C]
     progress : callable, optional
         Called with (i, n) after each creepage.
+    lateral_creepage : float or array_like
+        η, lateral sliding speed over the rolling speed (Kalker's), with the sign convention of docs/glossary.md.
+        [-]
+    spin : float or array_like
+        φ, spin creepage. [1/m]
+
+        At most one of ``creepages``, ``lateral_creepage`` and ``spin`` may have more than one value: it is the
+        curve's running variable (``attrs["running"]``); the others are held.
 
     Returns
     -------
     xarray.Dataset
-        Coordinate ``creepage`` [1]; variables of :data:`CURVE_VARIABLES`; attributes ``model``,
+        Coordinate: the running variable (``creepage`` [1] by default, ``lateral_creepage`` [1] or ``spin``
+        [1/m]), the other two as variables along it; variables of :data:`CURVE_VARIABLES`; attributes ``model``,
         ``parameter_set``, ``vehicle_speed`` [m/s], ``normal_load`` (of the contact) and ``grid_load`` (Σ p ΔA, by
         which μ is normalised) [N], ``entry_temperature`` [°C] and JSON
         strings ``provenance``, ``options``, ``contact``.
@@ -110,7 +155,8 @@ def creep_curve(
         setup = ModelSetup(model, params, options, nx, ny)
     v = check.positive("vehicle_speed", vehicle_speed, "m/s")
     T_entry = check.temperature("entry_temperature", entry_temperature)
-    xi = _creepages(creepages)
+    inputs, running = _inputs(creepages, lateral_creepage, spin)
+    xi = inputs["creepage"]
     if contact is None:
         contact = ContactSetup()
     if isinstance(contact, ContactSetup):
@@ -125,7 +171,7 @@ def creep_curve(
     n = len(xi)
     out = {k: np.zeros(n) for k in CURVE_VARIABLES}
     for i, x in enumerate(xi):
-        state = RollingState.from_creepage(v, x)
+        state = RollingState.from_creepage(v, x, inputs["lateral_creepage"][i], inputs["spin"][i])
         res = [m.evaluate(g, fl, state, entry_temperature=T_entry) for g, fl in zip(grids, flex)]
         load = sum(r.normal_load for r in res)
         out["Fx"][i] = sum(r.force_x for r in res)
@@ -144,12 +190,17 @@ def creep_curve(
         if progress:
             progress(i + 1, n)
     warn_if_molten(out["T_max"], "creep curve")
-    ds = xr.Dataset(coords={"creepage": ("creepage", xi, {"units": "1", "long_name": "creepage (v - v_w)/v"})})
+    unit, desc = CURVE_INPUTS[running]
+    ds = xr.Dataset(coords={running: (running, inputs[running], {"units": unit, "long_name": desc})})
+    for k, (unit, desc) in CURVE_INPUTS.items():
+        if k != running:
+            ds[k] = (running, inputs[k], {"units": unit, "long_name": desc})
     for k, (unit, desc) in CURVE_VARIABLES.items():
-        ds[k] = ("creepage", out[k], {"units": unit, "long_name": desc})
+        ds[k] = (running, out[k], {"units": unit, "long_name": desc})
     ds.attrs.update(
         model=m.name,
         parameter_set=m.parameter_set or "",
+        running=running,
         vehicle_speed=v,
         normal_load=float(nc.load),
         grid_load=float(sum(g.load for g in grids)),
@@ -166,20 +217,24 @@ def _none_if_nan(values):
 
 
 def curve_to_json(ds: Any) -> dict:
-    """JSON-ready dict of a creep-curve Dataset: ``creepage_pct``, ``mu``, ``Fx_N``, ``Fy_N``, ``Mz_Nm``,
-    ``T_max_C``, ``tau_max_MPa`` (``null`` where a model has no value), ``converged``, ``all_converged``."""
+    """JSON-ready dict of a creep-curve Dataset: ``running``, ``creepage_pct``, ``lateral_creepage_pct``,
+    ``spin_per_m``, ``mu``, ``Fx_N``, ``Fy_N``, ``Mz_Nm``, ``T_max_C``, ``tau_max_MPa`` (``null`` where a model
+    has no value), ``converged``, ``all_converged``."""
     conv = ds.converged.values.astype(bool)
     return {
+        "running": ds.attrs.get("running", "creepage"),
         "model": ds.attrs["model"],
         "parameter_set": ds.attrs["parameter_set"] or None,
         "vehicle_speed_kmh": ds.attrs["vehicle_speed"] * 3.6,
         "normal_load_N": ds.attrs["normal_load"],
         "entry_temperature_C": ds.attrs["entry_temperature"],
         "creepage_pct": (ds.creepage.values * 100).tolist(),
+        "lateral_creepage_pct": (ds.lateral_creepage.values * 100).tolist(),
+        "spin_per_m": ds.spin.values.tolist(),
         "mu": ds.mu.values.tolist(),
         "Fx_N": ds.Fx.values.tolist(),
         "Fy_N": ds.Fy.values.tolist(),
-        "Mz_Nm": ds.Mz.values.tolist(),
+        "Mz_Nm": _none_if_nan(ds.Mz.values),
         "T_max_C": _none_if_nan(ds.T_max.values),
         "tau_max_MPa": _none_if_nan(ds.tau_max.values / 1e6),
         "converged": conv.tolist(),
@@ -197,6 +252,10 @@ def curve_to_csv(ds: Any, path: str | Path) -> None:
             ("creepage", "%", ds.creepage.values * 100),
             ("mu", "1", ds.mu.values),
             ("Fx", "N", ds.Fx.values),
+            ("Fy", "N", ds.Fy.values),
+            ("Mz", "N m", ds.Mz.values),
+            ("lateral_creepage", "%", ds.lateral_creepage.values * 100),
+            ("spin", "1/m", ds.spin.values),
             ("T_max", "degC", ds.T_max.values),
             ("tau_max", "MPa", ds.tau_max.values / 1e6),
             ("slip_fraction", "1", ds.slip_fraction.values),

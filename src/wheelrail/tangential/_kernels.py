@@ -52,9 +52,10 @@ MEMORY_MAXIT = _codes.MEMORY_MAXIT
 #: scalars of the ECF kernel: flexibility L [m/Pa], dissipation kq [-], flash-temperature constant K, entry
 #: temperature [°C], rolling speed V [m/s], law code, temperature dependence, plastic-branch code, own-cell
 #: weight, temperature tolerance [K], evaluation cap, thermal-lag length ℓ [m], strip width [m], slip-memory
-#: length d_c [m] (0: none)
+#: length d_c [m] (0: none), lateral flexibility L2 [m/Pa] and whether the bristles move in two dimensions
+#: (combined creepage: ``uy`` is then the lateral displacement, the plastic branch incremental)
 EcfScalars = namedtuple(
-    "EcfScalars", "L kq K T_entry V law temp_dep branch own_weight tol maxit lag dy dc", module=__name__
+    "EcfScalars", "L kq K T_entry V law temp_dep branch own_weight tol maxit lag dy dc L2 two_d", module=__name__
 )
 #: scalars of the FASTSIM kernel: creepages ξ, η [-], spin φ [1/m], flexibilities L1–L3 [m/Pa], friction μ0 and
 #: falling-law A [-], B [s/m], rolling speed V [m/s], falling friction on/off, strip width [m]
@@ -165,46 +166,80 @@ def stress_incremental(u, up_old, L, t1, t2, le, lp, guess):
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
-def _stress_at(Tl, uk, pk, up_prev, guess, coef, s, E):
-    """Stress, elastic flag and plastic displacement of one cell with the layer at temperature Tl."""
+def stress_incremental_2d(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp, guess):
+    """Two-dimensional incremental 3BL law (isotropic Voce yield on |τ|, flow along the stress): elastic
+    predictor τ_i = (u_i − u_p,i)/c_i, c = (L1 + Le, L2 + Le); where |τ_tr| exceeds τ_y(ū_p) the stress keeps the
+    predictor's direction n (as FASTSIM's tractions do; exact for c_x = c_y), its magnitude τ solves the 1-D law
+    along n with the compliance c_n = |(c_x n_x, c_y n_y)|, τ = τ_y(ū_p + c_n(|τ_tr| − τ)), and the plastic
+    displacement grows by c_i n_i (|τ_tr| − τ). With u_y = 0 it is :func:`stress_incremental`. ``guess`` a start
+    for ū_p. Returns (τx, τy, elastic, u_p,x, u_p,y, ū_p)."""
+    cx = L1 + le
+    cy = L2 + le
+    tx = (ux - upx) / cx
+    ty = (uy - upy) / cy
+    m = math.sqrt(tx * tx + ty * ty)
+    if m <= 0.0:
+        return tx, ty, True, upx, upy, ub
+    nx_ = tx / m
+    ny_ = ty / m
+    cn = math.sqrt((cx * nx_) ** 2 + (cy * ny_) ** 2)
+    tau, el, ub_new = stress_incremental(ub + cn * m, ub, cn, t1, t2, 0.0, lp, guess)
+    if el:
+        return tx, ty, True, upx, upy, ub
+    d = m - tau
+    return tau * nx_, tau * ny_, False, upx + cx * nx_ * d, upy + cy * ny_ * d, ub_new
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E):
+    """Stress (x, y), elastic flag and plastic displacements (accumulated ū_p, then x, y) of one cell with the
+    layer at temperature Tl."""
     t1, t2, le, lp = law_eval(s.law, coef, pk, Tl, E, s.V)
+    if s.two_d:
+        tk, tyk, el, upx, upy, upk = stress_incremental_2d(
+            uk, uyk, upx_prev, upy_prev, up_prev, s.L, s.L2, t1, t2, le, lp, guess
+        )
+        return tk, tyk, el, upk, upx, upy
     if s.branch == INCREMENTAL:
         tk, el, upk = stress_incremental(uk, up_prev, s.L, t1, t2, le, lp, guess)
     else:
         tk, el = stress(uk, s.L, t1, t2, le, lp, s.branch)
         upk = up_prev if el else max(up_prev, uk - (s.L + le) * tk)
-    return tk, el, upk
+    return tk, 0.0, el, upk, upk, 0.0
 
 
-@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
-def _cell(Tv, T3, al, uk, pk, up_prev, guess, h, coef, s, E, th):
-    """Stress, elastic flag, plastic displacement, heat flux and layer temperature of one cell at the surface
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _cell(Tv, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, h, coef, s, E, th):
+    """Stresses, elastic flag, plastic displacements, heat flux and layer temperature of one cell at the surface
     temperature Tv. The layer sees T3 relaxed by the thermal lag (weight ``al``); with a slip memory
-    (``s.dc`` > 0) it sees instead θ = b θ_prev + (1 − b) T_lagged, b = e^(−Δu_p/d_c): its state follows the
-    surface only as it slips (Δu_p the cell's own plastic slip, solved by substitution from ``guess``)."""
+    (``s.dc`` > 0) it sees instead θ = b θ_prev + (1 − b) T_lagged, b = e^(−Δū_p/d_c): its state follows the
+    surface only as it slips (Δū_p the cell's own plastic slip, solved by substitution from ``guess``). The heat
+    flux is kq τ·Δu_p V/Δx (= kq |τ| Δū_p V/Δx for flow along the stress)."""
     if not s.temp_dep:
-        tk, el, upk = _stress_at(s.T_entry, uk, pk, up_prev, guess, coef, s, E)
-        return tk, el, upk, s.kq * tk * (upk - up_prev) * s.V / h, s.T_entry
-    Tl = al * T3 + (1.0 - al) * Tv
-    if s.dc > 0.0:
-        x = guess
-        Tm = Tl
-        for _ in range(MEMORY_MAXIT):
-            b = math.exp(-max(x - up_prev, 0.0) / s.dc)
-            Tm = b * th + (1.0 - b) * Tl
-            tk, el, upk = _stress_at(Tm, uk, pk, up_prev, x, coef, s, E)
-            done = abs(upk - x) <= NEWTON_RTOL * (abs(upk) + 1e-9)
-            x = upk
-            if done:
-                break
-        Tl = Tm
+        Tl = s.T_entry
+        tk, tyk, el, upk, upx, upy = _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E)
     else:
-        tk, el, upk = _stress_at(Tl, uk, pk, up_prev, guess, coef, s, E)
-    return tk, el, upk, s.kq * tk * (upk - up_prev) * s.V / h, Tl
+        Tl = al * T3 + (1.0 - al) * Tv
+        if s.dc > 0.0:
+            x = guess
+            Tm = Tl
+            for _ in range(MEMORY_MAXIT):
+                b = math.exp(-max(x - up_prev, 0.0) / s.dc)
+                Tm = b * th + (1.0 - b) * Tl
+                tk, tyk, el, upk, upx, upy = _stress_at(Tm, uk, uyk, pk, up_prev, upx_prev, upy_prev, x, coef, s, E)
+                done = abs(upk - x) <= NEWTON_RTOL * (abs(upk) + 1e-9)
+                x = upk
+                if done:
+                    break
+            Tl = Tm
+        else:
+            tk, tyk, el, upk, upx, upy = _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E)
+    work = tk * (upx - upx_prev) + tyk * (upy - upy_prev) if s.two_d else tk * (upk - up_prev)
+    return tk, tyk, el, upk, upx, upy, s.kq * work * s.V / h, Tl
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")
-def ecf_kernel(u, p, dx, coef, s):
+def ecf_kernel(u, uy, p, dx, coef, s):
     """Steady/transient ECF with flash temperature, marching from the leading edge.
 
     In each cell the temperature solves T = base + K w_own q(T) (base: heat of the cells ahead). The lowest root
@@ -214,13 +249,15 @@ def ecf_kernel(u, p, dx, coef, s):
     surface has received ahead of a cell (Σ q Δx / V), feeds the film law; with ``s.dc`` > 0 the layer's
     temperature θ carries a slip memory from cell to cell (see :func:`_cell`).
 
-    Parameters: u, p bristle displacement [m] (≥ 0) and pressure [Pa], shape (ny, nx); dx cell length per strip
-    [m]; coef the law's coefficient vector; s an :data:`EcfScalars`. Returns (τ, T, u_p, q, elastic, evaluations,
-    number of cells whose fixed point did not reach ``s.tol`` [K] within ``s.maxit`` evaluations, the force Σ τ ΔA
-    [N], the dissipated power Σ q ΔA [W], E at each cell [J/m²]).
+    Parameters: u, p bristle displacement [m] (≥ 0 unless ``s.two_d``) and pressure [Pa], shape (ny, nx); uy the
+    lateral displacement [m] (read only if ``s.two_d``; any array otherwise); dx cell length per strip [m]; coef
+    the law's coefficient vector; s an :data:`EcfScalars`. Returns (τ, τ_y, T, ū_p (u_p in 1-D), q, elastic,
+    evaluations, number of cells whose fixed point did not reach ``s.tol`` [K] within ``s.maxit`` evaluations, the
+    forces Σ τ ΔA and Σ τ_y ΔA [N], the dissipated power Σ q ΔA [W], E at each cell [J/m²]).
     """
     ny, nx = u.shape
     tau = np.zeros((ny, nx))
+    tauy = np.zeros((ny, nx))
     T = np.full((ny, nx), s.T_entry)
     up = np.zeros((ny, nx))
     q = np.zeros((ny, nx))
@@ -229,6 +266,7 @@ def ecf_kernel(u, p, dx, coef, s):
     energy = np.zeros((ny, nx))
     nonconv = 0
     force = 0.0
+    force_y = 0.0
     power = 0.0
     w = np.empty(nx)
     for j in range(ny):
@@ -241,6 +279,8 @@ def ecf_kernel(u, p, dx, coef, s):
             w[d] = sq * (math.sqrt(d + 0.5) - math.sqrt(d - 0.5))
         c_own = s.K * s.own_weight * math.sqrt(0.5 * h)
         up_prev = 0.0
+        upx_prev = 0.0
+        upy_prev = 0.0
         dup_prev = 0.0
         al = math.exp(-h / s.lag) if s.lag > 0.0 else 0.0
         T3 = s.T_entry
@@ -259,6 +299,7 @@ def ecf_kernel(u, p, dx, coef, s):
                 up[j, k] = up_prev
                 continue
             uk = u[j, k]
+            uyk = uy[j, k] if s.two_d else 0.0
             guess = up_prev + dup_prev  # Newton's start for u_p, then the last solution of this cell
             # one evaluation per pass; ``phase`` 0: at base, 1: climbing from the cold side, 2: Illinois
             Tt = base
@@ -271,7 +312,9 @@ def ecf_kernel(u, p, dx, coef, s):
             rb = 0.0
             converged = False
             while True:
-                tk, el, upk, qk, Tl = _cell(Tt, T3, al, uk, pk, up_prev, guess, h, coef, s, E, th)
+                tk, tyk, el, upk, upx, upy, qk, Tl = _cell(
+                    Tt, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, h, coef, s, E, th
+                )
                 guess = upk
                 nev += 1
                 r = base + c_own * qk - Tt
@@ -321,6 +364,7 @@ def ecf_kernel(u, p, dx, coef, s):
             if not converged:
                 nonconv += 1
             tau[j, k] = tk
+            tauy[j, k] = tyk
             T[j, k] = Tb + rb
             T3 = al * T3 + (1.0 - al) * (Tb + rb)
             up[j, k] = upk
@@ -329,11 +373,14 @@ def ecf_kernel(u, p, dx, coef, s):
             iters[j, k] = nev
             dup_prev = upk - up_prev
             up_prev = upk
+            upx_prev = upx
+            upy_prev = upy
             th = Tl
             E += qk * h / s.V
             force += tk * area
+            force_y += tyk * area
             power += qk * area
-    return tau, T, up, q, elastic, iters, nonconv, force, power, energy
+    return tau, tauy, T, up, q, elastic, iters, nonconv, force, force_y, power, energy
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")

@@ -142,6 +142,21 @@ class ECFOptions:
         return out
 
 
+def combined_displacement(grid: ContactGrid, flexibilities: Flexibilities, state: RollingState):
+    """Steady bristle displacements (u_x, u_y) of combined creepage, grid order (docs/model.md Eq. 5.7). [m]
+
+    The rigid slip of the wheel over the rail per unit rolled distance is (ξ_K − φ y, η + φ x); the spin parts
+    are weighted by L1/L3 and L2/L3, so that the elastic limit τ = (u_x/L1, u_y/L2) is FASTSIM's with Kalker's
+    three flexibilities: u_x = (ξ_K − φ y L1/L3) s, u_y = η s + φ (L2/L3)(x_lead² − x²)/2, s = x_lead − x.
+    """
+    d = grid.distance_from_leading_edge
+    phi = state.spin
+    r1, r2 = flexibilities.L1 / flexibilities.L3, flexibilities.L2 / flexibilities.L3
+    ux = (state.kalker_creepage - phi * r1 * grid.y[:, None]) * d
+    uy = state.lateral_creepage * d + phi * r2 * 0.5 * (grid.x_lead[:, None] ** 2 - grid.x**2)
+    return ux, uy
+
+
 def steady_displacement(grid: ContactGrid, state: RollingState) -> np.ndarray:
     """Bristle displacement of a steady passage, u = (w/V)(x_lead − x), grid order (docs/model.md §5.2). [m]"""
     return (state.sliding_speed / state.rolling_speed) * grid.distance_from_leading_edge
@@ -191,14 +206,20 @@ def ecf(
     opts = options or ECFOptions()
     if not isinstance(state, RollingState):
         raise InputError("ecf needs a RollingState (vehicle and wheel speed)")
-    if not state.is_pure_longitudinal:
-        raise InputError("the ECF model handles longitudinal creepage only (lateral creepage and spin are 0)")
     L = check.positive("flexibility L1", flexibilities.L1, "m/Pa")
     T_entry = check.temperature("entry_temperature", entry_temperature)
     w = state.sliding_speed
     V = state.rolling_speed
-    sign = 1.0 if w >= 0 else -1.0
-    if displacement is None:
+    two_d = not state.is_pure_longitudinal
+    sign = 1.0 if (w >= 0 or two_d) else -1.0
+    uy = None
+    if two_d:
+        if opts.plastic_branch != "incremental":
+            raise InputError("combined creepage (lateral creepage or spin) needs plastic_branch='incremental'")
+        if displacement is not None:
+            raise InputError("combined creepage is steady in wheelrail's ECF: it takes no transient displacement")
+        u, uy = combined_displacement(grid, flexibilities, state)
+    elif displacement is None:
         u = (abs(w) / V) * grid.distance_from_leading_edge  # the steady passage, Eq. 5.2
     else:
         u = np.abs(np.asarray(displacement, float))
@@ -208,6 +229,7 @@ def ecf(
         state.wheel_speed, state.vehicle_speed, opts.wheel_material, opts.rail_material, opts.heat_partition
     )
     uf = np.ascontiguousarray(u[:, ::-1])  # kernel order: leading edge first
+    uyf = np.ascontiguousarray(uy[:, ::-1]) if two_d else uf
     pf = grid.pressure_from_leading_edge
     law = parameters
     if opts.engine == "numba" and hasattr(law, "kernel_spec"):
@@ -229,19 +251,29 @@ def ecf(
             lag=float(V * opts.thermal_lag_time),
             dy=float(grid.dy),
             dc=float(opts.slip_memory_length),
+            L2=float(flexibilities.L2),
+            two_d=two_d,
         )
-        out = ecf_kernel(uf, pf, grid.dx_contiguous, coef, scalars)
-        tau, T, up, q, el, its, nonconv, force, power, energy = out
+        out = ecf_kernel(uf, uyf, pf, grid.dx_contiguous, coef, scalars)
+        tau, tauy, T, up, q, el, its, nonconv, force, force_y, power, energy = out
     else:
-        tau, T, up, q, el, its, nonconv, energy = _ecf_numpy(uf, pf, grid.dx, L, opts, K, T_entry, V, law)
+        L2 = float(flexibilities.L2) if two_d else None
+        tau, tauy, T, up, q, el, its, nonconv, energy = _ecf_numpy(
+            uf, uyf if two_d else None, pf, grid.dx, L, opts, K, T_entry, V, law, L2
+        )
         force, power = float(np.sum(tau * grid.area)), float(np.sum(q * grid.area))
+        force_y = float(np.sum(tauy * grid.area))
     back = (slice(None), slice(None, None, -1))
-    tau, T, up, q, el, its, energy = (a[back] for a in (tau, T, up, q, el, its, energy))
+    tau, tauy, T, up, q, el, its, energy = (a[back] for a in (tau, tauy, T, up, q, el, its, energy))
+    moment = float(np.sum((grid.x * tauy - grid.y[:, None] * tau) * grid.area)) if two_d else 0.0
     return TangentialResult(
         model="ecf",
         force_x=sign * force,
+        force_y=force_y if two_d else 0.0,
+        moment_z=moment,
         normal_load=grid.load,
         tau_x=tau if sign > 0 else -tau,
+        tau_y=tauy if two_d else None,
         temperature=T,
         elastic=el,
         heat_flux=q,
@@ -293,18 +325,36 @@ def _stress_incremental_numpy(u, up_old, L, t1, t2, le, lp):
     return np.where(elastic, ttr, (u - x) / cl), elastic, np.where(elastic, up_old, x)
 
 
-def _ecf_numpy(u, p, dx, L, opts, K, T_start, V, law):
-    """Pure-numpy reference: the kernel's algorithm vectorised over strips, marching along them."""
+def _stress_incremental_2d_numpy(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp):
+    """The kernel's two-dimensional incremental law (``stress_incremental_2d``), vectorised over strips."""
+    cx, cy = L1 + le, L2 + le
+    tx, ty = (ux - upx) / cx, (uy - upy) / cy
+    m = np.hypot(tx, ty)
+    safe = np.where(m > 0, m, 1.0)
+    nx_, ny_ = np.where(m > 0, tx / safe, 1.0), np.where(m > 0, ty / safe, 0.0)
+    cn = np.hypot(cx * nx_, cy * ny_)
+    tau, elastic, ub_new = _stress_incremental_numpy(ub + cn * m, ub, cn, t1, t2, np.zeros_like(cn), lp)
+    elastic = elastic | (m <= 0)
+    d = m - tau
+    return (np.where(elastic, tx, tau * nx_), np.where(elastic, ty, tau * ny_), elastic,
+            np.where(elastic, upx, upx + cx * nx_ * d), np.where(elastic, upy, upy + cy * ny_ * d),
+            np.where(elastic, ub, ub_new))  # fmt: skip
+
+
+def _ecf_numpy(u, uy, p, dx, L, opts, K, T_start, V, law, L2=None):
+    """Pure-numpy reference: the kernel's algorithm vectorised over strips, marching along them (``uy`` and
+    ``L2`` given: two-dimensional bristles, the incremental law)."""
     ny, nx = u.shape
+    two_d = uy is not None
     dx = np.asarray(dx, float)
     h = np.where(dx > 0, dx, 1.0)
     W = kernel_weights(nx, 1.0, 1.0)
     sq = np.sqrt(h)
-    tau, T, up, q = (np.zeros((ny, nx)) for _ in range(4))
+    tau, tauy, T, up, q = (np.zeros((ny, nx)) for _ in range(5))
     el = np.ones((ny, nx), bool)
     its = np.zeros((ny, nx), np.int64)
     nonconv = 0
-    up_prev = np.zeros(ny)
+    up_prev, upx_prev, upy_prev = np.zeros(ny), np.zeros(ny), np.zeros(ny)
     c_own = K * opts.own_weight * np.sqrt(0.5 * h)
     tol, maxit = opts.tolerance, opts.max_iterations
     branch = opts.plastic_branch
@@ -318,61 +368,69 @@ def _ecf_numpy(u, p, dx, L, opts, K, T_start, V, law):
     theta = np.full(ny, float(T_start))
     dup_prev = np.zeros(ny)
 
-    def stress_at(Tl, uk, pk):
+    def stress_at(Tl, uk, uyk, pk, guess):
+        """(τx, τy, elastic, ū_p, u_p,x, u_p,y) of every strip's cell with the layer at Tl."""
         vals = law(pk, Tl, E, V) if history else law(pk, Tl)
         t1, t2, le, lp = (np.broadcast_to(np.asarray(a, float), (ny,)) for a in vals)
+        if two_d:
+            tx, ty, ek, px, py, ub = _stress_incremental_2d_numpy(uk, uyk, upx_prev, upy_prev, up_prev, L, L2,
+                                                                  t1, t2, le, lp)  # fmt: skip
+            return tx, ty, ek, ub, px, py
         if branch == "incremental":
             tk, ek, upk = _stress_incremental_numpy(uk, up_prev, L, t1, t2, le, lp)
         else:
             tk, ek = _stress_numpy(uk, L, t1, t2, le, lp, branch)
             upk = np.where(ek, up_prev, np.maximum(up_prev, uk - (L + le) * tk))
-        return tk, ek, upk
+        return tk, np.zeros(ny), ek, upk, upk, np.zeros(ny)
 
-    def state(Tv, uk, pk, guess):
+    def state(Tv, uk, uyk, pk, guess):
+        """The cell of every strip at surface temperature Tv: (τx, τy, elastic, ū_p, u_p,x, u_p,y, q, T_layer)."""
         if not opts.temperature_dependence:
             Tl = np.full(ny, float(T_start))
-            tk, ek, upk = stress_at(Tl, uk, pk)
+            cell = stress_at(Tl, uk, uyk, pk, guess)
         elif dc > 0:  # the kernel's substitution on the cell's plastic slip, all strips at once
             T_lag = al * T3 + (1 - al) * Tv
             x, todo = guess.copy(), np.ones(ny, bool)
-            tk, ek, upk, Tl = (np.zeros(ny), np.ones(ny, bool), up_prev.copy(), T_lag.copy())
+            cell, Tl = None, T_lag.copy()
             for _ in range(MEMORY_MAXIT):
                 Tm = theta + (1 - np.exp(-np.maximum(x - up_prev, 0.0) / dc)) * (T_lag - theta)
-                t2_, e2_, u2_ = stress_at(Tm, uk, pk)
-                tk, ek, upk, Tl = (np.where(todo, a, b) for a, b in ((t2_, tk), (e2_, ek), (u2_, upk), (Tm, Tl)))
-                conv = np.abs(upk - x) <= NEWTON_RTOL * (np.abs(upk) + 1e-9)
-                x = np.where(todo, upk, x)
+                new = stress_at(Tm, uk, uyk, pk, x)
+                cell = new if cell is None else tuple(np.where(todo, n, o) for n, o in zip(new, cell))
+                Tl = np.where(todo, Tm, Tl)
+                conv = np.abs(cell[3] - x) <= NEWTON_RTOL * (np.abs(cell[3]) + 1e-9)
+                x = np.where(todo, cell[3], x)
                 todo = todo & ~conv
                 if not np.any(todo):
                     break
         else:
             Tl = al * T3 + (1 - al) * Tv
-            tk, ek, upk = stress_at(Tl, uk, pk)
-        qk = opts.dissipation * tk * (upk - up_prev) * V / h
-        return tk, ek, upk, qk, Tl
+            cell = stress_at(Tl, uk, uyk, pk, guess)
+        tk, tyk, ek, ub, px, py = cell
+        work = tk * (px - upx_prev) + tyk * (py - upy_prev) if two_d else tk * (ub - up_prev)
+        return (*cell, opts.dissipation * work * V / h, Tl)
 
     for k in range(nx):
         s = (q[:, :k] @ W[k, :k]) * sq if k else np.zeros(ny)
         base = T_start + K * s
         uk, pk = u[:, k], p[:, k]
+        uyk = uy[:, k] if two_d else None
         active = (pk > 0) & (dx > 0)
         energy[:, k] = E
-        tk, ek, upk, qk, Tl = state(base, uk, pk, up_prev + dup_prev)
-        guess = upk
+        cur = state(base, uk, uyk, pk, up_prev + dup_prev)
+        guess = cur[3]
         a = base.copy()
-        ra = c_own * qk
+        ra = c_own * cur[6]
         b, rb = base.copy(), ra.copy()
         nev = np.ones(ny, np.int64)
         done = ~active | (ra < tol) | (not opts.temperature_dependence)
         b = np.where(done, b, base + ra)
 
-        def evaluate(mask, Tv, uk=uk, pk=pk, base=base):
-            nonlocal tk, ek, upk, qk, Tl, guess
-            t2_, e2_, u2_, q2_, l2_ = state(Tv, uk, pk, guess)
-            tk, ek = np.where(mask, t2_, tk), np.where(mask, e2_, ek)
-            upk, qk, Tl = np.where(mask, u2_, upk), np.where(mask, q2_, qk), np.where(mask, l2_, Tl)
-            guess = upk
-            return base + c_own * q2_ - Tv
+        def evaluate(mask, Tv, uk=uk, uyk=uyk, pk=pk, base=base):
+            nonlocal cur, guess
+            new = state(Tv, uk, uyk, pk, guess)
+            cur = tuple(np.where(mask, n, o) for n, o in zip(new, cur))
+            guess = cur[3]
+            return base + c_own * new[6] - Tv
 
         live = ~done
         if np.any(live):
@@ -405,16 +463,20 @@ def _ecf_numpy(u, p, dx, L, opts, K, T_start, V, law):
                 conv = np.abs(rb) < tol
                 todo = todo & ~conv & (nev < maxit)
             done = done | conv
+        tk, tyk, ek, ub, px, py, qk, Tl = cur
         nonconv += int(np.sum(active & ~done))
         tau[:, k] = np.where(active, tk, 0.0)
+        tauy[:, k] = np.where(active, tyk, 0.0)
         T[:, k] = np.where(active, b + rb, base)
-        up[:, k] = np.where(active, upk, up_prev)
+        up[:, k] = np.where(active, ub, up_prev)
         q[:, k] = np.where(active, qk, 0.0)
         el[:, k] = np.where(active, ek, True)
         its[:, k] = np.where(active, nev, 0)
         dup_prev = np.where(active, up[:, k] - up_prev, dup_prev)
         up_prev = up[:, k]
+        upx_prev = np.where(active, px, upx_prev)
+        upy_prev = np.where(active, py, upy_prev)
         T3 = al * T3 + (1 - al) * T[:, k]
         theta = np.where(active, Tl, theta)
         E = E + np.where(active, q[:, k] * h / V, 0.0)
-    return tau, T, up, q, el, its, nonconv, energy
+    return tau, tauy, T, up, q, el, its, nonconv, energy

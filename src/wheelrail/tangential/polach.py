@@ -4,6 +4,8 @@ References
 ----------
 .. [1] O. Polach, "Creep forces in simulations of traction vehicles running on adhesion limit", Wear 258 (2005)
    992–1000, doi:10.1016/j.wear.2004.03.046.
+.. [2] O. Polach, "A fast wheel-rail forces calculation computer code", Vehicle System Dynamics 33 (suppl.)
+   (1999) 728–739 (combined creepage and the spin correction).
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from wheelrail.tangential.friction import falling_friction
 from wheelrail.tangential.result import TangentialResult
 from wheelrail.tangential.state import RollingState
 
-__all__ = ["PolachParameters", "polach", "polach_force_coefficient", "falling_friction"]
+__all__ = ["PolachParameters", "polach", "polach_force_coefficient", "polach_forces", "falling_friction"]
 
 
 @dataclass(frozen=True)
@@ -129,6 +131,80 @@ def polach_force_coefficient(
     return out[()] if out.ndim == 0 else out
 
 
+def polach_forces(
+    creepage: float,
+    lateral_creepage: float,
+    spin: float,
+    speed: float,
+    load: float,
+    a: float,
+    b: float,
+    kalker: Any,
+    shear_modulus: float,
+    mu0: float,
+    A: float,
+    B: float,
+    kA: float,
+    kS: float,
+) -> tuple[float, float]:
+    """Longitudinal and lateral creep-force coefficients (F_x/N, F_y/N) of Polach's method with combined
+    creepage and spin.
+
+    Parameters
+    ----------
+    creepage, lateral_creepage : float
+        s_x = ξ and s_y = η. [-]
+    spin : float
+        φ. [1/m]
+    speed : float
+        Speed to which the creepages refer; the slip speed is w = s_C · speed. [m/s]
+    load, a, b, shear_modulus, mu0, A, B, kA, kS :
+        As :func:`polach_force_coefficient`.
+    kalker : KalkerCoefficients
+        c11, c22 and c23 of the ellipse. [-]
+
+    Returns
+    -------
+    (float, float)
+        F_x/N and F_y/N, with the signs of the creepages (docs/glossary.md). [-]
+
+    Notes
+    -----
+    Polach [2]_: the lateral creepage is corrected for spin, s_yC = s_y + φ a where that is larger in magnitude than
+    s_y (else s_y); s_C = √(s_x² + s_yC²). The force F of :func:`polach_force_coefficient` is evaluated with s_C,
+    c_jj = √((c11 s_x/s)² + (c22 s_y/s)²) (s = √(s_x² + s_y²)) and μ(s_C · speed), and directed along (s_x, s_y)/s_C.
+    The spin adds
+
+    .. math:: F_{yS} = -\\frac{9}{16} a N \\mu K_M \\left[1 + 6.3(1 - e^{-a/b})\\right] \\frac{\\varphi}{s_C},\\quad
+              K_M = |\\varepsilon_M|\\left(\\frac{\\delta^3}{3} - \\frac{\\delta^2}{2} + \\frac{1}{6}\\right)
+              - \\frac{1}{3}\\sqrt{(1 - \\delta^2)^3}
+
+    with δ = (ε_M² − 1)/(ε_M² + 1) and ε_M = (8/3) G b √(ab) c23 |s_yC| / (N μ [1 + 6.3(1 − e^{−a/b})]); for small
+    creepage it tends to Kalker's G a b √(ab) c23 φ. The reduction factors kA, kS act on F only (as published).
+    """
+    cite("Polach2005", "Polach1999")
+    sx, sy, phi = float(creepage), float(lateral_creepage), float(spin)
+    syc = sy + phi * a if abs(sy + phi * a) > abs(sy) else sy
+    sc = math.hypot(sx, syc)
+    if sc == 0.0:
+        return 0.0, 0.0
+    mu = float(falling_friction(sc * speed, mu0, A, B))
+    s = math.hypot(sx, sy)
+    fx = fy = 0.0
+    if s > 0.0:
+        cjj = math.hypot(kalker.c11 * sx / s, kalker.c22 * sy / s)
+        eps = shear_modulus * math.pi * a * b * cjj * sc / (4.0 * load * mu)
+        f = 2.0 * mu / math.pi * (kA * eps / (1.0 + (kA * eps) ** 2) + math.atan(kS * eps))
+        fx, fy = f * sx / sc, f * sy / sc
+    if phi != 0.0:
+        ks = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
+        em = 8.0 / 3.0 * shear_modulus * b * math.sqrt(a * b) * kalker.c23 * abs(syc) / (load * mu * ks)
+        d = (em * em - 1.0) / (em * em + 1.0)
+        km = abs(em) * (d**3 / 3.0 - d * d / 2.0 + 1.0 / 6.0) - math.sqrt(max(1.0 - d * d, 0.0) ** 3) / 3.0
+        fy += -9.0 / 16.0 * a * mu * km * ks * phi / sc
+    return fx, fy
+
+
 def polach(
     grid: ContactGrid,
     flexibilities: Flexibilities,
@@ -149,8 +225,9 @@ def polach(
     flexibilities : wheelrail.kalker.Flexibilities
         Not used (Polach's method takes Kalker's c11); accepted for the common signature.
     state : RollingState
-        Polach's creepage is ξ = w/v with the slip speed w = |ξ| v (Polach refers the creepage to the vehicle
-        speed, as the glossary does).
+        Polach's creepage is ξ = w/v with the slip speed w = s_C v (Polach refers the creepage to the vehicle
+        speed, as the glossary does); the lateral creepage and spin (referred to the rolling speed V in wheelrail)
+        are referred to v too, η V/v and φ V/v, and enter as in :func:`polach_forces`.
     parameters : PolachParameters
     options : None
         Polach's method has no options.
@@ -162,12 +239,11 @@ def polach(
     Returns
     -------
     TangentialResult
-        Forces only (no maps); the dissipated power is |F_x w|.
+        Forces only (no maps; Polach's method gives no spin moment: ``moment_z`` is NaN unless the state is pure
+        longitudinal, where it is 0); the dissipated power is F · (sliding velocity) = (|F_x ξ| + |F_y η|) v.
     """
     if not isinstance(state, RollingState):
         raise InputError("polach needs a RollingState (vehicle and wheel speed)")
-    if not state.is_pure_longitudinal:
-        raise InputError("wheelrail's Polach method handles longitudinal creepage only")
     if displacement is not None:
         raise InputError("Polach's method is steady: it takes no transient bristle displacement")
     if not isinstance(parameters, PolachParameters):
@@ -178,25 +254,20 @@ def polach(
     a, b = patch.equivalent_ellipse
     load = grid.load
     c = parameters
-    f = (
-        float(
-            polach_force_coefficient(
-                state.creepage,
-                state.vehicle_speed,
-                load,
-                a,
-                b,
-                patch.kalker.c11,
-                patch.shear_modulus,
-                c.mu0,
-                c.A,
-                c.B,
-                c.kA,
-                c.kS,
-            )
-        )
-        * load
-    )
+    v = state.vehicle_speed
+    if state.is_pure_longitudinal:
+        fx = float(
+            polach_force_coefficient(state.creepage, v, load, a, b, patch.kalker.c11, patch.shear_modulus,
+                                     c.mu0, c.A, c.B, c.kA, c.kS)
+        )  # fmt: skip
+        fy, mz = 0.0, 0.0
+    else:
+        ref = state.rolling_speed / v  # η and φ are referred to V: Polach refers every creepage to v
+        fx, fy = polach_forces(state.creepage, state.lateral_creepage * ref, state.spin * ref, v, load, a, b,
+                               patch.kalker, patch.shear_modulus, c.mu0, c.A, c.B, c.kA, c.kS)  # fmt: skip
+        mz = math.nan
+    fx, fy = fx * load, fy * load
+    power = abs(fx * state.creepage) * v + abs(fy * state.lateral_creepage) * state.rolling_speed
     return TangentialResult(
-        model="polach", force_x=f, normal_load=load, dissipated_power=abs(f * state.sliding_speed), grid=grid
+        model="polach", force_x=fx, force_y=fy, moment_z=mz, normal_load=load, dissipated_power=power, grid=grid
     )
