@@ -19,6 +19,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
         ("controllers.py", "reference WSP", "controllers.png"),
         ("contact_exact.py", "| exact |", "contact_exact.png"),
         ("calibration.py", "| mu0 | 0.36 |", "calibration.png"),
+        ("curving.py", "| ecf |", "curving.png"),
     ],
 )
 def test_example_runs(tmp_path, script, needle, image):

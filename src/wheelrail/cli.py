@@ -391,10 +391,13 @@ def _cmd_curve(args):
         scale = 1.0 if run == "spin" else 100.0
         x = ds[run].values * scale
         load = ds.attrs["grid_load"]
+        mz = float(ds.Mz[-1])
+        mz_text = f"Mz {mz:.4g} N m" if np.isfinite(mz) else f"no Mz ({ds.attrs['model']} gives none)"
+        span = f"{x[0]:g}…{x[-1]:g}" if x.size > 1 else f"{x[0]:g}"
         print(
-            f"{ds.attrs['model']} force curve, {x.size} points along {run} {x[0]:g}…{x[-1]:g} {unit}, "
+            f"{ds.attrs['model']} force curve, {x.size} point{'s' * (x.size > 1)} along {run} {span} {unit}, "
             f"{args.speed:g} km/h, load {ds.attrs['normal_load'] / 1e3:.2f} kN: at the last point "
-            f"Fx/N {float(ds.Fx[-1]) / load:.4f}, Fy/N {float(ds.Fy[-1]) / load:.4f}, Mz {float(ds.Mz[-1]):.4g} N m"
+            f"Fx/N {float(ds.Fx[-1]) / load:.4f}, Fy/N {float(ds.Fy[-1]) / load:.4f}, {mz_text}"
         )
     else:
         i = int(np.argmax(ds.mu.values))
