@@ -338,7 +338,7 @@ def _cmd_curve(args):
     import numpy as np
 
     from wheelrail.inputs import check_fields, contact_from_fields, model_from_fields
-    from wheelrail.simulation import creep_curve, curve_to_csv, curve_to_json
+    from wheelrail.simulation.curves import creep_table, curve_to_csv, curve_to_json
     from wheelrail.units import parse_range
 
     if args.out:
@@ -364,7 +364,7 @@ def _cmd_curve(args):
         lateral, spin = _yaw_creepages(args, contact)
     default = "0" if max(len(lateral), len(spin)) > 1 else "0:30:0.1"
     creepages = [x / 100 for x in parse_range(args.creepage or default, "creepage")]
-    ds = creep_curve(
+    ds = creep_table(
         model,
         creepages,
         args.speed / 3.6,
@@ -376,12 +376,12 @@ def _cmd_curve(args):
     )
     if args.out:
         curve_to_csv(ds, args.out)
-    combined = bool(np.any(ds.lateral_creepage.values != 0) or np.any(ds.spin.values != 0))
+    combined = bool(np.any(ds.lateral_creepage != 0) or np.any(ds.spin != 0))
     if args.plot:
         from wheelrail.plotting.curves import plot_creep_curve, plot_force_curve
 
-        (plot_force_curve if combined else plot_creep_curve)(ds, args.plot)
-    conv = ds.converged.values.astype(bool)
+        (plot_force_curve if combined else plot_creep_curve)(ds.to_dataset(), args.plot)
+    conv = ds.converged.astype(bool)
     _warn_unconverged(int((~conv).sum()), conv.size, "points")
     if args.json:
         print(to_json(curve_to_json(ds)))
@@ -389,7 +389,7 @@ def _cmd_curve(args):
         run = ds.attrs["running"]
         unit = {"creepage": "%", "lateral_creepage": "%", "spin": "1/m"}[run]
         scale = 1.0 if run == "spin" else 100.0
-        x = ds[run].values * scale
+        x = ds[run] * scale
         load = ds.attrs["grid_load"]
         mz = float(ds.Mz[-1])
         mz_text = f"Mz {mz:.4g} N m" if np.isfinite(mz) else f"no Mz ({ds.attrs['model']} gives none)"
@@ -400,9 +400,9 @@ def _cmd_curve(args):
             f"Fx/N {float(ds.Fx[-1]) / load:.4f}, Fy/N {float(ds.Fy[-1]) / load:.4f}, {mz_text}"
         )
     else:
-        i = int(np.argmax(ds.mu.values))
+        i = int(np.argmax(ds.mu))
         print(
-            f"{ds.attrs['model']} creep curve, {ds.sizes['creepage']} points, {args.speed:g} km/h, "
+            f"{ds.attrs['model']} creep curve, {ds.size} points, {args.speed:g} km/h, "
             f"load {ds.attrs['normal_load'] / 1e3:.2f} kN: max mu {float(ds.mu[i]):.4f} at "
             f"{float(ds.creepage[i]) * 100:.2f} %"
         )

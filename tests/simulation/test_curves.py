@@ -77,3 +77,16 @@ def test_creepages_of_the_wrong_shape_or_type_are_named(creepages, needle):
 
     with pytest.raises(InputError, match=needle):
         creep_curve("fastsim", creepages, 83.3)
+
+
+def test_creep_table_is_the_dataset_without_xarray():
+    # the command line's fast path: the same numbers as creep_curve, as numpy arrays
+    from wheelrail.simulation import creep_table
+
+    t = creep_table("fastsim", [0.001, 0.01], 30.0, ELLIPSE, params={"mu0": 0.3}, spin=0.2)
+    ds = creep_curve("fastsim", [0.001, 0.01], 30.0, ELLIPSE, params={"mu0": 0.3}, spin=0.2)
+    for k in ("creepage", "lateral_creepage", "spin", "mu", "Fx", "Fy", "Mz", "converged"):
+        assert np.array_equal(np.asarray(t[k]), ds[k].values)
+    assert t.attrs == dict(ds.attrs) and t.size == 2
+    assert curve_to_json(t) == curve_to_json(ds)
+    assert np.array_equal(t.to_dataset().mu.values, ds.mu.values)

@@ -1,7 +1,7 @@
 """Running the models: braking scenarios, the contact and model set-ups, the braking loop and creep curves."""
 
 from wheelrail.simulation.braking import BrakingResult, BrakingSimulation
-from wheelrail.simulation.curves import creep_curve, curve_to_csv, curve_to_json
+from wheelrail.simulation.curves import CurveTable, creep_curve, creep_table, curve_to_csv, curve_to_json
 from wheelrail.simulation.scenario import (
     PROGRAMMES,
     BrakingScenario,
@@ -21,6 +21,8 @@ __all__ = [
     "BrakingSimulation",
     "BrakingResult",
     "creep_curve",
+    "creep_table",
+    "CurveTable",
     "curve_to_csv",
     "curve_to_json",
     "Programme",

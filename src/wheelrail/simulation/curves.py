@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +25,7 @@ from wheelrail.normal import NormalContact
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
 from wheelrail.tangential.state import RollingState
 
-__all__ = ["creep_curve", "curve_to_csv", "curve_to_json", "CURVE_VARIABLES"]
+__all__ = ["creep_curve", "creep_table", "CurveTable", "curve_to_csv", "curve_to_json", "CURVE_VARIABLES"]
 
 #: variables of a creep-curve Dataset: name -> (unit, description)
 CURVE_VARIABLES = {
@@ -145,8 +146,66 @@ def creep_curve(
     >>> [round(float(m), 3) for m in ds.mu]
     [0.146, 0.3]
     """
-    import xarray as xr
+    table = creep_table(model, creepages, vehicle_speed, contact, params=params, options=options, nx=nx, ny=ny,
+                        entry_temperature=entry_temperature, progress=progress, lateral_creepage=lateral_creepage,
+                        spin=spin)  # fmt: skip
+    return table.to_dataset()
 
+
+@dataclass(frozen=True)
+class CurveTable:
+    """A creep curve as plain numpy arrays (what :func:`creep_table` returns; :meth:`to_dataset` gives the
+    xarray Dataset of :func:`creep_curve`). ``table["mu"]`` or ``table.mu`` is an array along the running
+    variable; ``attrs`` are the Dataset's attributes."""
+
+    variables: dict
+    attrs: dict
+
+    def __getitem__(self, name):
+        return self.variables[name]
+
+    def __getattr__(self, name):
+        try:
+            return self.__dict__["variables"][name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    @property
+    def size(self) -> int:
+        """Number of points."""
+        return len(self.variables[self.attrs["running"]])
+
+    def to_dataset(self):
+        """The xarray Dataset (coordinate: the running variable; units and descriptions in attributes)."""
+        import xarray as xr
+
+        running = self.attrs["running"]
+        unit, desc = CURVE_INPUTS[running]
+        ds = xr.Dataset(coords={running: (running, self.variables[running], {"units": unit, "long_name": desc})})
+        for k, (unit, desc) in {**CURVE_INPUTS, **CURVE_VARIABLES}.items():
+            if k != running:
+                ds[k] = (running, self.variables[k], {"units": unit, "long_name": desc})
+        ds.attrs.update(self.attrs)
+        return ds
+
+
+def creep_table(
+    model: Any,
+    creepages: ArrayLike,
+    vehicle_speed: float,
+    contact: Any = None,
+    *,
+    params: Any = None,
+    options: Any = None,
+    nx: int = 100,
+    ny: int = 25,
+    entry_temperature: float = 25.0,
+    progress: Callable | None = None,
+    lateral_creepage: ArrayLike = 0.0,
+    spin: ArrayLike = 0.0,
+) -> CurveTable:
+    """:func:`creep_curve` without xarray: the same computation, returned as a :class:`CurveTable` of numpy
+    arrays (fast to start: the command line uses it)."""
     if isinstance(model, ModelSetup):
         if params is not None or options is not None or (nx, ny) != (100, 25):
             raise InputError("give params, options and the grid inside the ModelSetup, not beside it")
@@ -190,14 +249,7 @@ def creep_curve(
         if progress:
             progress(i + 1, n)
     warn_if_molten(out["T_max"], "creep curve")
-    unit, desc = CURVE_INPUTS[running]
-    ds = xr.Dataset(coords={running: (running, inputs[running], {"units": unit, "long_name": desc})})
-    for k, (unit, desc) in CURVE_INPUTS.items():
-        if k != running:
-            ds[k] = (running, inputs[k], {"units": unit, "long_name": desc})
-    for k, (unit, desc) in CURVE_VARIABLES.items():
-        ds[k] = (running, out[k], {"units": unit, "long_name": desc})
-    ds.attrs.update(
+    attrs = dict(
         model=m.name,
         parameter_set=m.parameter_set or "",
         running=running,
@@ -209,7 +261,13 @@ def creep_curve(
         options=json.dumps(m.options_dict()),
         contact=json.dumps({"method": nc.method, "n_patches": len(nc.patches)}),
     )
-    return ds
+    return CurveTable({**inputs, **out}, attrs)
+
+
+def _col(curve, name) -> np.ndarray:
+    """A variable of a curve Dataset or :class:`CurveTable` as a numpy array."""
+    v = curve[name]
+    return np.asarray(getattr(v, "values", v))
 
 
 def _none_if_nan(values):
@@ -220,7 +278,7 @@ def curve_to_json(ds: Any) -> dict:
     """JSON-ready dict of a creep-curve Dataset: ``running``, ``creepage_pct``, ``lateral_creepage_pct``,
     ``spin_per_m``, ``mu``, ``Fx_N``, ``Fy_N``, ``Mz_Nm``, ``T_max_C``, ``tau_max_MPa`` (``null`` where a model
     has no value), ``converged``, ``all_converged``."""
-    conv = ds.converged.values.astype(bool)
+    conv = _col(ds, "converged").astype(bool)
     return {
         "running": ds.attrs.get("running", "creepage"),
         "model": ds.attrs["model"],
@@ -228,15 +286,15 @@ def curve_to_json(ds: Any) -> dict:
         "vehicle_speed_kmh": ds.attrs["vehicle_speed"] * 3.6,
         "normal_load_N": ds.attrs["normal_load"],
         "entry_temperature_C": ds.attrs["entry_temperature"],
-        "creepage_pct": (ds.creepage.values * 100).tolist(),
-        "lateral_creepage_pct": (ds.lateral_creepage.values * 100).tolist(),
-        "spin_per_m": ds.spin.values.tolist(),
-        "mu": ds.mu.values.tolist(),
-        "Fx_N": ds.Fx.values.tolist(),
-        "Fy_N": ds.Fy.values.tolist(),
-        "Mz_Nm": _none_if_nan(ds.Mz.values),
-        "T_max_C": _none_if_nan(ds.T_max.values),
-        "tau_max_MPa": _none_if_nan(ds.tau_max.values / 1e6),
+        "creepage_pct": (_col(ds, "creepage") * 100).tolist(),
+        "lateral_creepage_pct": (_col(ds, "lateral_creepage") * 100).tolist(),
+        "spin_per_m": _col(ds, "spin").tolist(),
+        "mu": _col(ds, "mu").tolist(),
+        "Fx_N": _col(ds, "Fx").tolist(),
+        "Fy_N": _col(ds, "Fy").tolist(),
+        "Mz_Nm": _none_if_nan(_col(ds, "Mz")),
+        "T_max_C": _none_if_nan(_col(ds, "T_max")),
+        "tau_max_MPa": _none_if_nan(_col(ds, "tau_max") / 1e6),
         "converged": conv.tolist(),
         "all_converged": bool(conv.all()),
     }
@@ -249,17 +307,17 @@ def curve_to_csv(ds: Any, path: str | Path) -> None:
     write_csv(
         path,
         [
-            ("creepage", "%", ds.creepage.values * 100),
-            ("mu", "1", ds.mu.values),
-            ("Fx", "N", ds.Fx.values),
-            ("Fy", "N", ds.Fy.values),
-            ("Mz", "N m", ds.Mz.values),
-            ("lateral_creepage", "%", ds.lateral_creepage.values * 100),
-            ("spin", "1/m", ds.spin.values),
-            ("T_max", "degC", ds.T_max.values),
-            ("tau_max", "MPa", ds.tau_max.values / 1e6),
-            ("slip_fraction", "1", ds.slip_fraction.values),
-            ("converged", "1", ds.converged.values.astype(bool)),
+            ("creepage", "%", _col(ds, "creepage") * 100),
+            ("mu", "1", _col(ds, "mu")),
+            ("Fx", "N", _col(ds, "Fx")),
+            ("Fy", "N", _col(ds, "Fy")),
+            ("Mz", "N m", _col(ds, "Mz")),
+            ("lateral_creepage", "%", _col(ds, "lateral_creepage") * 100),
+            ("spin", "1/m", _col(ds, "spin")),
+            ("T_max", "degC", _col(ds, "T_max")),
+            ("tau_max", "MPa", _col(ds, "tau_max") / 1e6),
+            ("slip_fraction", "1", _col(ds, "slip_fraction")),
+            ("converged", "1", _col(ds, "converged").astype(bool)),
         ],
         fmt=".6g",
     )
