@@ -216,9 +216,14 @@ def _timed_sweeps(spec, d, workers):
     sweep(spec, Path(d) / "serial", workers=0)
     t_serial = time.perf_counter() - t0
     t0 = time.perf_counter()
-    cluster = LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0", host="127.0.0.1"
-    )
+    import dask
+
+    from wheelrail.studies.runner import WORKER_CONFIG
+
+    with dask.config.set(WORKER_CONFIG):  # the workers `wheelrail sweep --workers N` starts
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0", host="127.0.0.1"
+        )
     client = Client(cluster)
     client.run(_warm_worker)  # imports, numba cache, profiles: the one-off cost of a fresh worker process
     t_start = time.perf_counter() - t0

@@ -239,3 +239,27 @@ def test_a_sweep_of_closed_loop_stops(tmp_path, monkeypatch):
     assert "stopping_distance_m" in idx and "controller" in idx
     with pytest.raises(InputError, match="unknown field 'programme'"):
         SweepSpec({"kind": "stop", "vary": {"programme": ["sine"]}})
+
+
+def test_batch_size_follows_the_measured_case_time_and_keeps_the_workers_busy():
+    from wheelrail.studies.runner import IN_FLIGHT_PER_WORKER, TARGET_TASK_S, batch_size
+
+    assert batch_size([], 100, 2) == 1  # nothing measured yet: one case per task
+    assert batch_size([0.025, 0.03, 0.02], 1000, 2) == int(TARGET_TASK_S / 0.025)  # ~0.5 s of cases
+    assert batch_size([2.0], 1000, 2) == 1  # long cases run alone
+    # never so large that fewer than IN_FLIGHT_PER_WORKER tasks per worker remain
+    assert batch_size([0.001], 40, 2) == 40 // (IN_FLIGHT_PER_WORKER * 2)
+    assert batch_size([0.001], 3, 2) == 1
+    assert batch_size([None, 0.05], 0, 2) == 1
+
+
+def test_batched_local_cluster_gives_the_serial_results(tmp_path):
+    # 12 short cases on two local workers, batched after the first measured ones: the same numbers, every case
+    # stored on its own
+    pytest.importorskip("distributed")
+    spec = {"name": "batched", "base": dict(SMALL["base"]), "vary": {"speed_kmh": [150.0 + 10 * i for i in range(12)]}}
+    par = sweep(spec, tmp_path / "par", workers=2)
+    ser = sweep(spec, tmp_path / "ser", workers=0)
+    assert par.sizes["case"] == 12
+    assert np.array_equal(par.mu_max.values, ser.mu_max.values)
+    assert len(list((tmp_path / "par" / "cases").glob("*.nc"))) == 12

@@ -21,6 +21,7 @@ from wheelrail.studies.store import (
     open_sweep,
     prepare,
     store_lock,
+    verified_record,
     write_dataset,
     write_failed,
     write_index,
@@ -167,7 +168,7 @@ def _run(spec, out, workers, scheduler, progress, retry_failed):
             n_failed += rec["status"] == "failed"
             report()
     elif pending:
-        from distributed import Client, as_completed
+        from distributed import Client
 
         cluster = None
         if scheduler:
@@ -191,25 +192,8 @@ def _run(spec, out, workers, scheduler, progress, retry_failed):
         try:
             dash = client.dashboard_link
             report(dash)
-            futs = [
-                client.submit(
-                    run_case, f, str(out.resolve()), kind, ids[id(f)], key=f"wheelrail-{ids[id(f)]}", pure=False
-                )
-                for f in pending
-            ]
-            for fut in as_completed(futs):
-                try:
-                    rec = fut.result()
-                except Exception as exc:  # worker died, etc.: record and go on
-                    f = pending[futs.index(fut)]
-                    rec = {
-                        "case": ids[id(f)],
-                        "status": "failed",
-                        "fields": f,
-                        "error": f"{type(exc).__name__}: {exc}",
-                        "meta": {"runtime_s": None},
-                    }
-                    write_failed(out, ids[id(f)], rec)
+            n_slots = n if cluster is not None else max(1, len(client.scheduler_info().get("workers", {})) or 2)
+            for rec in _run_batched(client, pending, ids, out, kind, n_slots):
                 n_done += rec["status"] == "done"
                 n_failed += rec["status"] == "failed"
                 report(dash)
@@ -219,6 +203,72 @@ def _run(spec, out, workers, scheduler, progress, retry_failed):
                 cluster.close()
     write_index(out)
     return open_sweep(out)
+
+
+def run_cases(batch: list, out: str, kind: str = "braking") -> list:
+    """Run a batch of cases one after the other on a worker, each stored as it finishes (:func:`run_case`);
+    ``batch`` is a list of (fields, case id). Returns their records."""
+    return [run_case(f, out, kind, cid) for f, cid in batch]
+
+
+#: a task runs for about this long: short cases are batched into it, so that Dask's per-task cost (a few tens of
+#: ms on a small machine, where the scheduler and client share the cores) stays a few per cent [s]
+TARGET_TASK_S = 0.5
+#: tasks kept in flight per worker (one running, one waiting): the workers never idle between tasks
+IN_FLIGHT_PER_WORKER = 2
+
+
+def batch_size(case_times, remaining: int, workers: int, target: float = TARGET_TASK_S) -> int:
+    """How many cases the next task gets: enough to run for ``target`` seconds at the median measured case time,
+    but never so many that fewer than :data:`IN_FLIGHT_PER_WORKER` tasks per worker remain (load balance at the
+    end). [-]"""
+    times = [t for t in case_times if t is not None and t > 0]
+    if not times or remaining <= 0:
+        return 1
+    per_case = sorted(times)[len(times) // 2]
+    want = max(1, int(target / per_case))
+    cap = max(1, math.ceil(remaining / (IN_FLIGHT_PER_WORKER * max(1, workers))))
+    return min(want, cap, remaining)
+
+
+def _run_batched(client, pending, ids, out, kind, workers):
+    """Submit the pending cases in adaptive batches (one case per task until case times are measured, then
+    :func:`batch_size`), keeping :data:`IN_FLIGHT_PER_WORKER` tasks per worker in flight; yield each record. A
+    task whose worker dies records its unfinished cases as failed."""
+    from distributed import as_completed
+
+    queue = list(pending)
+    inflight = {}
+    times = []
+
+    def submit(nb):
+        batch = [queue.pop(0) for _ in range(min(nb, len(queue)))]
+        items = [(f, ids[id(f)]) for f in batch]
+        fut = client.submit(run_cases, items, str(out.resolve()), kind,
+                            key=f"wheelrail-{items[0][1]}-{len(items)}", pure=False)  # fmt: skip
+        inflight[fut] = items
+        return fut
+
+    first = [submit(1) for _ in range(min(IN_FLIGHT_PER_WORKER * workers, len(queue)))]
+    ac = as_completed(first)
+    for fut in ac:
+        items = inflight.pop(fut)
+        try:
+            recs = fut.result()
+        except Exception as exc:  # worker died, etc.: its unfinished cases are recorded as failed, the rest go on
+            recs = []
+            for f, cid in items:
+                rec, _ = verified_record(out, cid)
+                if rec is None:
+                    rec = {"case": cid, "status": "failed", "fields": f, "error": f"{type(exc).__name__}: {exc}",
+                           "meta": {"runtime_s": None}}  # fmt: skip
+                    write_failed(out, cid, rec)
+                recs.append(rec)
+        for rec in recs:
+            times.append(rec.get("meta", {}).get("runtime_s"))
+            yield rec
+        if queue:
+            ac.add(submit(batch_size(times, len(queue), workers)))
 
 
 #: local worker processes per core at most: a bound that keeps a typo (``--workers 1000``) from exhausting the
@@ -285,6 +335,15 @@ def _connect(scheduler: str):
     raise InputError(f"cannot use the Dask scheduler {address}: {type(exc).__name__}: {exc}".rstrip(": "))
 
 
+#: Dask settings of the local workers: no statistical profiler (a thread sampling every 10 ms) and glibc's default
+#: malloc trimming instead of Dask's 64 kB threshold, which makes a worker return and re-fetch memory around every
+#: numpy allocation; together they cost the cases about 10-20 % of their speed on a worker (measured, 2 cores)
+WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 * 1024 * 1024,
+}
+
+
 def _local_cluster(n: int):
     """A local cluster of ``n`` single-threaded worker processes that ignore Ctrl-C (SIGINT).
 
@@ -304,13 +363,16 @@ def _local_cluster(n: int):
     try:
         if main:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
-        return LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address="127.0.0.1:0",
-            host="127.0.0.1",
-        )
+        import dask
+
+        with dask.config.set(WORKER_CONFIG):
+            return LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address="127.0.0.1:0",
+                host="127.0.0.1",
+            )
     finally:
         if main:
             signal.signal(signal.SIGINT, previous)

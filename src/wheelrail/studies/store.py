@@ -64,9 +64,42 @@ def _record_digest(record: dict) -> str:
     return hashlib.sha256(to_json(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
+#: verified records of this process, by the stats of the record and its files: a sweep checks its store several
+#: times (state, index, dataset, status) and each check of an unchanged case is then a few stat calls
+_VERIFIED: dict = {}
+
+
+def _stats(paths):
+    out = []
+    for p in paths:
+        try:
+            st = p.stat()
+        except OSError:
+            return None
+        out.append((str(p), st.st_mtime_ns, st.st_size, st.st_ino))
+    return tuple(out)
+
+
 def verified_record(out: Path, cid: str):
     """A finished case's record if it is complete and intact, else (None, why not)."""
     d = out / "cases"
+    key = _stats([d / f"{cid}.json"])
+    hit = _VERIFIED.get(key) if key else None
+    if hit is not None:
+        rec, files_key = hit
+        if _stats([d / name for name in rec["files"]]) == files_key:
+            return rec, ""
+    rec, why = _verified_record(d, cid)
+    if rec is not None and key:
+        files_key = _stats([d / name for name in rec["files"]])
+        if files_key is not None:
+            if len(_VERIFIED) > 100_000:
+                _VERIFIED.clear()
+            _VERIFIED[key] = (rec, files_key)
+    return rec, why
+
+
+def _verified_record(d: Path, cid: str):
     rec, why = _read_json(d / f"{cid}.json")
     if rec is None:
         return None, why
