@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 RESULTS: dict[str, float] = {}
+#: parallel efficiency of the sweep benchmarks, by label
+EFFICIENCY: dict[str, float] = {}
 
 
 def _normal_cases():
@@ -240,6 +242,90 @@ def _timed_sweeps(spec, d, workers):
     return t_serial, t_par, t_start, stores
 
 
+#: the memory a braking run may hold at its peak (Python and numpy heap, tracemalloc): 1 MB plus 300 bytes per grid
+#: cell plus 400 bytes per time step (stated in the README; measured below)
+MEMORY_BOUND = {"base_B": 1.0e6, "per_cell_B": 300.0, "per_step_B": 400.0}
+
+
+def _best(fn, repeat):
+    import time
+
+    fn()
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def aims(quick=False):
+    """The issue-14 figures against the previous version in the same run, and the aim lines
+    ``ratio NAME VALUE aim AIM`` (every VALUE should be at least its AIM)."""
+    import subprocess
+    import sys
+    import tracemalloc
+    from pathlib import Path
+
+    from baseline import use_baseline_kernel
+
+    from wheelrail.normal import solve_contact
+    from wheelrail.parameters import ParameterSet
+    from wheelrail.simulation import BrakingScenario, BrakingSimulation, ModelSetup, SineProgramme
+    from wheelrail.tangential import RollingState
+    from wheelrail.tangential.ecf import ecf
+
+    lines, ratios = [], {}
+    patch = solve_contact(68670.0).main
+    law = ParameterSet("wet").law()
+    fl = patch.flexibilities
+    reps = 3 if quick else 20
+    grids = ((100, 25),) if quick else ((100, 25), (200, 50))
+    for nx, ny in grids:
+        g = patch.grid(nx, ny)
+        for xi in (0.006, 0.04, 0.30):
+            st = RollingState.from_creepage(300 / 3.6, xi)
+            now = _best(lambda g=g, st=st: ecf(g, fl, st, law), reps)
+            with use_baseline_kernel():
+                old = _best(lambda g=g, st=st: ecf(g, fl, st, law), reps)
+            lines.append(f"ECF {nx}x{ny}, xi = {xi * 100:g} %: previous {old * 1e3:.3f} ms, now {now * 1e3:.3f} ms, "
+                         f"ratio {old / now:.2f}")  # fmt: skip
+            if (nx, ny, xi) == (100, 25, 0.04):
+                ratios["ecf_kernel_speedup"] = (old / now, 3.0)
+    sc = BrakingScenario(programme=SineProgramme(0.30, 1.0 if quick else 10.0))
+    sim = BrakingSimulation(sc)
+    now = _best(sim.run, 1)
+    with use_baseline_kernel():
+        old = _best(sim.run, 1)
+    lines.append(
+        f"braking run ({(len(sc.times) - 1)} steps): previous {old:.3f} s, now {now:.3f} s, ratio {old / now:.2f}"
+    )
+    ratios["braking_speedup"] = (old / now, 3.0)
+    # start-up of a second command (warm caches): the aim is 0.5 s
+    exe = [sys.executable, "-m", "wheelrail.cli"]
+    for name, args in (("curve", ["curve", "--creepage", "1,2"]),
+                       ("braking", ["braking", "--speed", "100", "--duration", "0.2", "--dt", "0.1", "--nx", "20",
+                                    "--ny", "5"])):  # fmt: skip
+        t = _best(lambda args=args: subprocess.run([*exe, *args], capture_output=True, check=True), 1 if quick else 3)
+        lines.append(f"start-up: wheelrail {name} (short, warm) {t:.2f} s (aim <= 0.5 s)")
+        ratios[f"startup_{name}"] = (0.5 / t, 1.0)
+    # memory of a braking run against the stated bound
+    for nx, ny in ((100, 25), (200, 50)):
+        sim = BrakingSimulation(sc, model=ModelSetup(nx=nx, ny=ny))
+        sim.run()
+        tracemalloc.start()
+        sim.run()
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        b = MEMORY_BOUND
+        bound = b["base_B"] + b["per_cell_B"] * nx * ny + b["per_step_B"] * (len(sc.times) - 1)
+        lines.append(f"memory: braking run {nx}x{ny}, {(len(sc.times) - 1)} steps: peak {peak / 1e6:.2f} MB "
+                     f"(bound {bound / 1e6:.2f} MB)")  # fmt: skip
+        ratios[f"memory_bound_{nx}x{ny}"] = (bound / peak, 1.0)
+    del Path
+    return lines, ratios
+
+
 def sweep_benchmark(n_cases: int = 200, workers: int = 2, long_cases: int = 40):
     """Serial versus local-cluster sweeps of short braking runs (21 steps) and of longer ones (101 steps on the
     paper's grid); prints the parallel efficiency and the store overhead."""
@@ -254,6 +340,7 @@ def sweep_benchmark(n_cases: int = 200, workers: int = 2, long_cases: int = 40):
         with tempfile.TemporaryDirectory() as d:
             t_serial, t_par, t_start, stores = _timed_sweeps(spec, d, workers)
         eff = t_serial / (workers * t_par)
+        EFFICIENCY[label] = eff
         lines.append(
             f"sweep {n} {label} cases ({1e3 * t_serial / n:.0f} ms each): serial {t_serial:.2f} s, {workers} workers "
             f"{t_par:.2f} s (+ {t_start:.2f} s cluster start): parallel efficiency {eff * 100:.0f} % "

@@ -51,6 +51,15 @@ def main(argv=None):
     if not args.only or "sweep" in args.only:
         for line in cases.sweep_benchmark(20, long_cases=4) if args.quick else cases.sweep_benchmark():
             print(line)
+    if not args.only or "aim" in args.only:
+        lines, ratios = cases.aims(quick=args.quick)
+        for line in lines:
+            print(line)
+        if "short" in cases.EFFICIENCY:
+            ratios["sweep_efficiency"] = (cases.EFFICIENCY["short"], 0.85)
+        # one machine-readable line per aim (issue 14): VALUE should be at least AIM
+        for name, (value, aim) in ratios.items():
+            print(f"ratio {name} {value:.3g} aim {aim:g}")
 
 
 if __name__ == "__main__":

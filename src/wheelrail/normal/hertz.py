@@ -13,11 +13,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.special import ellipe, ellipk
 
 from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
-from wheelrail.normal._elliptic import ellipe, ellipk
 
 __all__ = [
     "HertzSolution",

@@ -14,11 +14,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.special import ellipe, ellipk
 
 from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import ConvergenceError, InputError, NoContactError
-from wheelrail.normal._elliptic import ellipe, ellipk
 from wheelrail.normal.patch import Patch
 
 __all__ = ["kp_for_approach", "kp_for_load", "strip_kernel_integral", "EPSILON_KP"]
