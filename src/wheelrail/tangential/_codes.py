@@ -4,7 +4,15 @@ from __future__ import annotations
 
 from enum import IntEnum
 
-__all__ = ["PlasticBranch", "NEWTON_RTOL", "NEWTON_MAXIT", "SERIES_ATOL", "SERIES_MAXIT", "MEMORY_MAXIT"]
+__all__ = [
+    "PlasticBranch",
+    "NEWTON_RTOL",
+    "NEWTON_STEP_RTOL",
+    "NEWTON_MAXIT",
+    "SERIES_ATOL",
+    "SERIES_MAXIT",
+    "MEMORY_MAXIT",
+]
 
 
 class PlasticBranch(IntEnum):
@@ -15,8 +23,12 @@ class PlasticBranch(IntEnum):
     INCREMENTAL = 2
 
 
-#: Newton on the plastic displacement of the incremental law: relative step tolerance and iteration cap
+#: Newton on the plastic displacement of the incremental law: relative step tolerance and iteration cap. The
+#: iteration stops after a step below NEWTON_RTOL (relative) or, as Newton converges quadratically from the left on
+#: this convex function, after one below NEWTON_STEP_RTOL, whose remaining error is about step²/(2a) ≲ 1e-11
+#: relative (a = Δτ Lp, of the order of u_p): one exponential fewer per plastic evaluation
 NEWTON_RTOL = 1e-10
+NEWTON_STEP_RTOL = 1e-6
 NEWTON_MAXIT = 80
 #: Newton on z = ln((τc2 − τ)/Δτ) of the series (deformation) law: absolute tolerance and cap
 SERIES_ATOL = 1e-13

@@ -45,7 +45,10 @@ THETA_WET, THETA_DRY, T_TRANSITION, DT_TRANSITION, T_REF = (
 LE0, LP0, LE_P, LP_P = lay.LE0, lay.LP0, lay.LE_P, lay.LP_P
 E_TRANSITION, DE_TRANSITION, V_C, V_REF = lay.E_TRANSITION, lay.DE_TRANSITION, lay.V_C, lay.V_REF
 TAU_FLOOR, TAU_RATIO_FLOOR, LP_FLOOR = lay.TAU_FLOOR, lay.TAU_RATIO_FLOOR, lay.LP_FLOOR
+#: |z| of the transition/film switch beyond which the far layer's weight e^(−|z|) < 1e-17 is dropped
+SWITCH_FAR = 40.0
 NEWTON_RTOL, NEWTON_MAXIT = _codes.NEWTON_RTOL, _codes.NEWTON_MAXIT
+NEWTON_STEP_RTOL = _codes.NEWTON_STEP_RTOL
 SERIES_ATOL, SERIES_MAXIT = _codes.SERIES_ATOL, _codes.SERIES_MAXIT
 MEMORY_MAXIT = _codes.MEMORY_MAXIT
 
@@ -94,14 +97,21 @@ def law_eval(law, c, p_pa, T, E, V):
     else:
         g = 1.0
         if law == FILM:
-            s = 1.0 / (1.0 + math.exp(-(E * 1e-3 - c[E_TRANSITION]) / c[DE_TRANSITION]))
+            z = (E * 1e-3 - c[E_TRANSITION]) / c[DE_TRANSITION]
             if c[V_C] >= 0.0:
                 g = (c[V_REF] + c[V_C]) / (3.6 * V + c[V_C])
         else:
-            s = 1.0 / (1.0 + math.exp(-(T - c[T_TRANSITION]) / c[DT_TRANSITION]))
+            z = (T - c[T_TRANSITION]) / c[DT_TRANSITION]
         dT = max(T - c[T_REF], 0.0)
-        sw = g * math.exp(-dT / c[THETA_WET])
-        sd = math.exp(-dT / c[THETA_DRY])
+        # far from the switch one layer has all the weight (below 1e-17 for the other): its exponential only
+        s = 1.0
+        sw = 0.0
+        sd = 1.0
+        if z < SWITCH_FAR:
+            s = 1.0 / (1.0 + math.exp(-z)) if z > -SWITCH_FAR else 0.0
+            sw = g * math.exp(-dT / c[THETA_WET]) if dT > 0.0 else g
+        if z > -SWITCH_FAR:
+            sd = math.exp(-dT / c[THETA_DRY]) if dT > 0.0 else 1.0
         t1 = p * ((1.0 - s) * c[A1_WET] * sw + s * c[A1_DRY] * sd)
         t2 = p * ((1.0 - s) * c[A2_WET] * sw + s * c[A2_DRY] * sd)
         le = c[LE0] + c[LE_P] * p
@@ -160,7 +170,7 @@ def stress_incremental(u, up_old, L, t1, t2, le, lp, guess):
         f = (u - x) / cl - t2 + e
         step = f / (1.0 / cl + e / a)
         x += step
-        if abs(step) <= NEWTON_RTOL * (abs(x) + 1e-9):
+        if abs(step) <= NEWTON_STEP_RTOL * (abs(x) + 1e-9):  # quadratic: the error left is ~step²/(2a)
             break
     return (u - x) / cl, False, x
 

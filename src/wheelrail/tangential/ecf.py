@@ -35,6 +35,7 @@ from wheelrail.tangential._codes import (
     MEMORY_MAXIT,
     NEWTON_MAXIT,
     NEWTON_RTOL,
+    NEWTON_STEP_RTOL,
     SERIES_ATOL,
     SERIES_MAXIT,
     PlasticBranch,
@@ -307,25 +308,29 @@ def _stress_numpy(u, L, t1, t2, le, lp, branch):
     return np.where(elastic, tau, tp), elastic
 
 
-def _stress_incremental_numpy(u, up_old, L, t1, t2, le, lp):
+def _stress_incremental_numpy(u, up_old, L, t1, t2, le, lp, guess=None):
+    """The kernel's ``stress_incremental`` vectorised over strips: the same start (``guess`` where it lies right
+    of u_p,old) and each strip's Newton iteration stopped by the kernel's own test."""
     cl = L + le
     dt = t2 - t1
     a = dt * lp
     ty = t2 - dt * np.exp(-up_old / a)
     ttr = (u - up_old) / cl
     elastic = ttr <= ty
-    x = up_old.copy()
+    x = up_old.copy() if guess is None else np.where(guess > up_old, guess, up_old)
+    live = ~elastic
     for _ in range(NEWTON_MAXIT):
+        if not np.any(live):
+            break
         e = dt * np.exp(-x / a)
         f = (u - x) / cl - t2 + e
         step = f / (1.0 / cl + e / a)
-        x = np.where(elastic, x, x + step)
-        if np.all(np.abs(np.where(elastic, 0.0, step)) <= NEWTON_RTOL * (np.abs(x) + 1e-9)):
-            break
+        x = np.where(live, x + step, x)
+        live = live & ~(np.abs(step) <= NEWTON_STEP_RTOL * (np.abs(x) + 1e-9))
     return np.where(elastic, ttr, (u - x) / cl), elastic, np.where(elastic, up_old, x)
 
 
-def _stress_incremental_2d_numpy(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp):
+def _stress_incremental_2d_numpy(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp, guess=None):
     """The kernel's two-dimensional incremental law (``stress_incremental_2d``), vectorised over strips."""
     cx, cy = L1 + le, L2 + le
     tx, ty = (ux - upx) / cx, (uy - upy) / cy
@@ -333,7 +338,7 @@ def _stress_incremental_2d_numpy(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp):
     safe = np.where(m > 0, m, 1.0)
     nx_, ny_ = np.where(m > 0, tx / safe, 1.0), np.where(m > 0, ty / safe, 0.0)
     cn = np.hypot(cx * nx_, cy * ny_)
-    tau, elastic, ub_new = _stress_incremental_numpy(ub + cn * m, ub, cn, t1, t2, np.zeros_like(cn), lp)
+    tau, elastic, ub_new = _stress_incremental_numpy(ub + cn * m, ub, cn, t1, t2, np.zeros_like(cn), lp, guess)
     elastic = elastic | (m <= 0)
     d = m - tau
     return (np.where(elastic, tx, tau * nx_), np.where(elastic, ty, tau * ny_), elastic,
@@ -374,10 +379,10 @@ def _ecf_numpy(u, uy, p, dx, L, opts, K, T_start, V, law, L2=None):
         t1, t2, le, lp = (np.broadcast_to(np.asarray(a, float), (ny,)) for a in vals)
         if two_d:
             tx, ty, ek, px, py, ub = _stress_incremental_2d_numpy(uk, uyk, upx_prev, upy_prev, up_prev, L, L2,
-                                                                  t1, t2, le, lp)  # fmt: skip
+                                                                  t1, t2, le, lp, guess)  # fmt: skip
             return tx, ty, ek, ub, px, py
         if branch == "incremental":
-            tk, ek, upk = _stress_incremental_numpy(uk, up_prev, L, t1, t2, le, lp)
+            tk, ek, upk = _stress_incremental_numpy(uk, up_prev, L, t1, t2, le, lp, guess)
         else:
             tk, ek = _stress_numpy(uk, L, t1, t2, le, lp, branch)
             upk = np.where(ek, up_prev, np.maximum(up_prev, uk - (L + le) * tk))
