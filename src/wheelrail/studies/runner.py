@@ -335,9 +335,9 @@ def _connect(scheduler: str):
     raise InputError(f"cannot use the Dask scheduler {address}: {type(exc).__name__}: {exc}".rstrip(": "))
 
 
-#: Dask settings of the local workers: no statistical profiler (a thread sampling every 10 ms) and glibc's default
-#: malloc trimming instead of Dask's 64 kB threshold, which makes a worker return and re-fetch memory around every
-#: numpy allocation; together they cost the cases about 10-20 % of their speed on a worker (measured, 2 cores)
+#: Dask settings of the local workers: no statistical profiler (a thread sampling every 10 ms) and a 128 MB
+#: malloc-trim threshold instead of Dask's 64 kB, which makes a worker return and re-fetch memory around numpy's
+#: allocations; together they cost the cases about 10-20 % of their speed on a worker (measured, 2 cores)
 WORKER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 * 1024 * 1024,
