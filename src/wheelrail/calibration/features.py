@@ -184,18 +184,7 @@ def calibrate_boiling(starts: int = 3, maxiter: int = 500):
 
 # ------------------------------------------------------------------ the film set: removal by frictional work
 #: the film law's fitted variables (log-transformed; a2 = a1 (1 + r2))
-FILM_KEYS = (
-    "a1_wet",
-    "r2_wet",
-    "a1_dry",
-    "r2_dry",
-    "theta_wet",
-    "theta_dry",
-    "E_transition",
-    "dE_transition",
-    "Le",
-    "Lp",
-)
+FILM_KEYS = tuple({"T_transition": "E_transition", "dT_transition": "dE_transition"}.get(k, k) for k in WET_KEYS)
 #: constants the film fit holds: the speed factor's shape (v + 85 km/h) is the wet-rail planning curve's
 #: 13.6/(v + 85), its reference the target's 300 km/h; thermal softening from the paper's ambient 25 °C
 FILM_FIXED = {"v_c": 85.0, "v_ref": 300.0, "T_ref": 25.0}

@@ -30,28 +30,35 @@ def wet_robustness(params="wet", temperatures=(20.0, 25.0, 30.0, 35.0), speeds_k
     rows = []
     cases = [(300.0, T) for T in temperatures] + [(v, 25.0) for v in speeds_kmh if v != 300.0]
     for v, T in cases:
-        ds = creep_curve(ModelSetup("ecf", params), WET_XI, v / 3.6, contact, entry_temperature=T)
-        f = wet_features(ds.creepage.values, ds.mu.values)
+        f = _features(params, v, contact, T)
+        f.pop("T_max_C")
         rows.append({"speed_kmh": v, "temperature_C": T, **f})
     return rows
 
 
+def _cell(pt) -> str:
+    """A feature (ξ, μ) as Markdown text: μ at ξ [%], or a dash where the curve has none."""
+    return "–" if pt is None else f"{pt[1]:.4f} at {pt[0] * 100:.1f} %"
+
+
+def _table(head: str, rows, row) -> str:
+    """A Markdown table: the header cells ``head`` (joined by |), then ``row(r)`` for each row."""
+    n = head.count("|") + 1
+    return "\n".join([f"| {head} |", "|" + "---|" * n, *(f"| {row(r)} |" for r in rows)])
+
+
+def _features(params, speed_kmh, contact, entry_temperature=25.0) -> dict:
+    """A wet set's Fig. 8 features (A, B, C, D) and its largest T_max on a contact."""
+    ds = creep_curve(ModelSetup("ecf", params), WET_XI, speed_kmh / 3.6, contact, entry_temperature=entry_temperature)
+    return {**wet_features(ds.creepage.values, ds.mu.values), "T_max_C": float(ds.T_max.max())}
+
+
 def robustness_markdown(rows) -> str:
     """The rows of :func:`wet_robustness` as a Markdown table (ξ in %, μ), with the planning adhesion."""
-
-    def cell(pt):
-        return "–" if pt is None else f"{pt[1]:.4f} at {pt[0] * 100:.1f} %"
-
-    out = [
-        "| speed [km/h] | rail entry [°C] | first peak A | dip B | second peak C | μ at 30 % | planning 13.6/(v+85) |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for r in rows:
-        out.append(
-            f"| {r['speed_kmh']:.0f} | {r['temperature_C']:.0f} | {cell(r['A'])} | {cell(r['B'])} | {cell(r['C'])} | "
-            f"{r['D'][1]:.4f} | {float(planning_adhesion(r['speed_kmh'])):.4f} |"
-        )
-    return "\n".join(out)
+    head = "speed [km/h] | rail entry [°C] | first peak A | dip B | second peak C | μ at 30 % | planning 13.6/(v+85)"
+    return _table(head, rows, lambda r: (
+        f"{r['speed_kmh']:.0f} | {r['temperature_C']:.0f} | {_cell(r['A'])} | {_cell(r['B'])} | {_cell(r['C'])} | "
+        f"{r['D'][1]:.4f} | {float(planning_adhesion(r['speed_kmh'])):.4f}"))  # fmt: skip
 
 
 def wet_set_curves(sets=("wet", "wet-film"), temperatures=(20.0, 25.0, 30.0, 35.0), speeds_kmh=(200.0, 300.0, 400.0)):
@@ -75,28 +82,16 @@ def contact_features(sets=("wet", "wet-film"), methods=("kp", "exact"), speed_km
     for method in methods:
         contact = ContactSetup(method=method).solve()
         for name in sets:
-            ds = creep_curve(ModelSetup("ecf", name), WET_XI, speed_kmh / 3.6, contact)
-            f = wet_features(ds.creepage.values, ds.mu.values)
-            rows.append({"set": name, "method": method, **f, "T_max_C": float(ds.T_max.max())})
+            rows.append({"set": name, "method": method, **_features(name, speed_kmh, contact)})
     return rows
 
 
 def contact_markdown(rows) -> str:
     """The rows of :func:`contact_features` as a Markdown table."""
-
-    def cell(pt):
-        return "–" if pt is None else f"{pt[1]:.4f} at {pt[0] * 100:.1f} %"
-
-    out = [
-        "| set | normal contact | first peak A | dip B | second peak C | μ at 30 % | largest T_max [°C] |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for r in rows:
-        out.append(
-            f"| {r['set']} | {r['method']} | {cell(r['A'])} | {cell(r['B'])} | {cell(r['C'])} | {r['D'][1]:.4f} | "
-            f"{r['T_max_C']:.0f} |"
-        )
-    return "\n".join(out)
+    head = "set | normal contact | first peak A | dip B | second peak C | μ at 30 % | largest T_max [°C]"
+    return _table(head, rows, lambda r: (
+        f"{r['set']} | {r['method']} | {_cell(r['A'])} | {_cell(r['B'])} | {_cell(r['C'])} | {r['D'][1]:.4f} | "
+        f"{r['T_max_C']:.0f}"))  # fmt: skip
 
 
 #: the regularisations compared by :func:`regularisation_study`: name -> ECF options (the layer temperature

@@ -63,26 +63,19 @@ LAW_SCHEMAS = {
         "Le_p": ("um/MPa/MPa", -10.0, 10.0),
         "Lp_p": ("um/MPa/MPa", -100.0, 100.0),
     },
-    "film": {
-        "a1_wet": ("-", 0.0, 1.0),
-        "a2_wet": ("-", 0.0, 1.0),
-        "a1_dry": ("-", 0.0, 1.5),
-        "a2_dry": ("-", 0.0, 1.5),
-        "theta_wet": ("degC", 0.1, 5000.0),
-        "theta_dry": ("degC", 0.1, 5000.0),
-        "E_transition": ("kJ/m2", 1e-3, 1e4),
-        "dE_transition": ("kJ/m2", 1e-3, 1e4),
-        "T_ref": ("degC", -50.0, 500.0),
-        "Le": ("um/MPa", 0.0, 1000.0),
-        "Lp": ("um/MPa", 1e-6, 1e5),
-        "Le_p": ("um/MPa/MPa", -10.0, 10.0),
-        "Lp_p": ("um/MPa/MPa", -100.0, 100.0),
-        "v_c": ("km/h", 0.0, 2000.0),
-        "v_ref": ("km/h", 1.0, 1000.0),
-    },
     "quadratic": {q: ("list of 6", -1e6, 1e6) for q in QUANTITIES},
     "exponential": {q: ("list of 6 or 7", -1e6, 1e6) for q in QUANTITIES},
 }
+#: the film law: the transition law's constants with the switch in frictional energy instead of temperature, and
+#: the optional speed factor
+LAW_SCHEMAS["film"] = {
+    **{{"T_transition": "E_transition", "dT_transition": "dE_transition"}.get(k, k): v
+       for k, v in LAW_SCHEMAS["transition"].items()},
+    "E_transition": ("kJ/m2", 1e-3, 1e4),
+    "dE_transition": ("kJ/m2", 1e-3, 1e4),
+    "v_c": ("km/h", 0.0, 2000.0),
+    "v_ref": ("km/h", 1.0, 1000.0),
+}  # fmt: skip
 _OPTIONAL = {
     "transition": {"Le_p", "Lp_p"},
     "film": {"Le_p", "Lp_p", "v_c", "v_ref"},
