@@ -53,40 +53,32 @@ CURVE_INPUTS = {
 def _inputs(creepages, lateral_creepage, spin):
     """The three inputs broadcast to one length, and the name of the running variable (the one given as more
     than one value; the longitudinal creepage when all are single)."""
-    xi = _creepages(creepages)
-    others = {}
-    for name, value in (("lateral_creepage", lateral_creepage), ("spin", spin)):
-        try:
-            arr = np.atleast_1d(np.asarray(value, float))
-        except (TypeError, ValueError):
-            raise InputError(f"{name} must be numbers, got {value!r}") from None
-        if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
-            raise InputError(f"{name} must be a finite number or a non-empty list of finite numbers")
-        others[name] = arr
-    sizes = {"creepage": xi.size, **{k: v.size for k, v in others.items()}}
-    running = [k for k, n in sizes.items() if n > 1]
+    vals = {
+        "creepage": _values(creepages, "creepages", "creepage ξ = (v − v_w)/v"),
+        "lateral_creepage": _values(lateral_creepage, "lateral_creepage", "lateral creepage η"),
+        "spin": _values(spin, "spin", None),
+    }
+    running = [k for k, v in vals.items() if v.size > 1]
     if len(running) > 1:
         raise InputError(f"only one of {', '.join(running)} may vary along a curve; give the others one value each")
-    if np.any(np.abs(others["lateral_creepage"]) >= 1):
-        raise InputError("lateral creepage η must lie in (−100 %, 100 %)")
     run = running[0] if running else "creepage"
-    n = sizes[run]
-    vals = {"creepage": xi, **others}
+    n = vals[run].size
     return {k: np.broadcast_to(v, (n,)).astype(float) for k, v in vals.items()}, run
 
 
-def _creepages(creepages):
+def _values(values, name, bounded):
+    """A non-empty 1-D array of finite numbers; ``bounded`` (a description) also requires (−1, 1)."""
     try:
-        xi = np.atleast_1d(np.asarray(creepages, float))
+        arr = np.atleast_1d(np.asarray(values, float))
     except (TypeError, ValueError):
-        raise InputError(f"creepages must be numbers (fractions), got {creepages!r}") from None
-    if xi.ndim != 1:
-        raise InputError(f"creepages must be 1-D (a list of fractions), got an array of shape {xi.shape}")
-    if xi.size == 0 or not np.all(np.isfinite(xi)):
-        raise InputError("creepages must be a non-empty list of finite numbers")
-    if np.any(xi <= -1) or np.any(xi >= 1):
-        raise InputError("creepage ξ = (v − v_w)/v must lie in (−100 %, 100 %)")
-    return xi
+        raise InputError(f"{name} must be numbers, got {values!r}") from None
+    if arr.ndim != 1:
+        raise InputError(f"{name} must be 1-D (a list), got an array of shape {arr.shape}")
+    if arr.size == 0 or not np.all(np.isfinite(arr)):
+        raise InputError(f"{name} must be a non-empty list of finite numbers")
+    if bounded and (np.any(arr <= -1) or np.any(arr >= 1)):
+        raise InputError(f"{bounded} must lie in (−100 %, 100 %)")
+    return arr
 
 
 def creep_curve(
