@@ -191,10 +191,9 @@ def polach_forces(
     mu = float(falling_friction(sc * speed, mu0, A, B))
     s = math.hypot(sx, sy)
     fx = fy = 0.0
-    if s > 0.0:
+    if s > 0.0:  # Eq. 4.3 with c_jj and s_C in place of c11 and ξ
         cjj = math.hypot(kalker.c11 * sx / s, kalker.c22 * sy / s)
-        eps = shear_modulus * math.pi * a * b * cjj * sc / (4.0 * load * mu)
-        f = 2.0 * mu / math.pi * (kA * eps / (1.0 + (kA * eps) ** 2) + math.atan(kS * eps))
+        f = float(polach_force_coefficient(sc, speed, load, a, b, cjj, shear_modulus, mu0, A, B, kA, kS))
         fx, fy = f * sx / sc, f * sy / sc
     if phi != 0.0:
         ks = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
@@ -255,17 +254,10 @@ def polach(
     load = grid.load
     c = parameters
     v = state.vehicle_speed
-    if state.is_pure_longitudinal:
-        fx = float(
-            polach_force_coefficient(state.creepage, v, load, a, b, patch.kalker.c11, patch.shear_modulus,
-                                     c.mu0, c.A, c.B, c.kA, c.kS)
-        )  # fmt: skip
-        fy, mz = 0.0, 0.0
-    else:
-        ref = state.rolling_speed / v  # η and φ are referred to V: Polach refers every creepage to v
-        fx, fy = polach_forces(state.creepage, state.lateral_creepage * ref, state.spin * ref, v, load, a, b,
-                               patch.kalker, patch.shear_modulus, c.mu0, c.A, c.B, c.kA, c.kS)  # fmt: skip
-        mz = math.nan
+    ref = state.rolling_speed / v  # η and φ are referred to V: Polach refers every creepage to v
+    fx, fy = polach_forces(state.creepage, state.lateral_creepage * ref, state.spin * ref, v, load, a, b,
+                           patch.kalker, patch.shear_modulus, c.mu0, c.A, c.B, c.kA, c.kS)  # fmt: skip
+    mz = 0.0 if state.is_pure_longitudinal else math.nan  # Polach's method gives no spin moment
     fx, fy = fx * load, fy * load
     power = abs(fx * state.creepage) * v + abs(fy * state.lateral_creepage) * state.rolling_speed
     return TangentialResult(
