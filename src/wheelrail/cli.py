@@ -361,7 +361,8 @@ def _cmd_curve(args):
     lateral = [x / 100 for x in parse_range(args.lateral, "--lateral")]
     spin = parse_range(args.spin, "--spin")
     if getattr(contact, "yaw", 0.0):
-        lateral, spin = _yaw_creepages(args, contact)
+        setup, contact = contact, contact.solve()  # solved once: its geometry gives the creepages, the curve too
+        lateral, spin = _yaw_creepages(args, setup, contact)
     default = "0" if max(len(lateral), len(spin)) > 1 else "0:30:0.1"
     creepages = [x / 100 for x in parse_range(args.creepage or default, "creepage")]
     ds = creep_table(
@@ -409,19 +410,19 @@ def _cmd_curve(args):
     return 0
 
 
-def _yaw_creepages(args, contact):
-    """Lateral creepage and spin of the right wheel of a free-rolling wheelset yawed by ``--yaw`` at the contact
-    of the profiles (the wheelset kinematics of wheelrail.tangential.wheelset)."""
+def _yaw_creepages(args, setup, nc):
+    """Lateral creepage and spin of the right wheel of a free-rolling wheelset yawed by ``--yaw`` at the solved
+    contact ``nc`` of the set-up's profiles (the wheelset kinematics of wheelrail.tangential.wheelset)."""
     from wheelrail.tangential.wheelset import WheelsetMotion, contact_creepages
 
     if args.lateral != "0" or args.spin != "0":
         raise WheelRailError(
             "--yaw sets the lateral creepage and the spin from the wheelset: leave out --lateral/--spin"
         )
-    geo = getattr(contact.solve(), "geometry", None)
+    geo = getattr(nc, "geometry", None)
     if geo is None:
         raise WheelRailError("--yaw needs a contact from profiles (the contact angle and radius come from them)")
-    motion = WheelsetMotion(args.speed / 3.6, yaw=contact.yaw, nominal_radius=contact.track.nominal_radius)
+    motion = WheelsetMotion(args.speed / 3.6, yaw=setup.yaw, nominal_radius=setup.track.nominal_radius)
     _, eta, phi = contact_creepages(motion, geo.rolling_radius, geo.contact_angle, abs(geo.y_contact), "right")
     return [eta], [phi]
 
