@@ -194,10 +194,7 @@ FILM_START = dict(zip(FILM_KEYS, (0.0457, 0.045, 0.1017, 0.697, 17.2, 58.6, 3.0,
 
 def film_coefficients(fit: dict) -> dict:
     """Film-law coefficients from the fitted variables and :data:`FILM_FIXED`."""
-    c = {k: v for k, v in fit.items() if not k.startswith("r2_")}
-    c["a2_wet"] = fit["a1_wet"] * (1 + fit["r2_wet"])
-    c["a2_dry"] = fit["a1_dry"] * (1 + fit["r2_dry"])
-    return {**c, **FILM_FIXED}
+    return {**coefficients_from_fit(fit), **FILM_FIXED}
 
 
 def film_objective(x, contact, speed):
