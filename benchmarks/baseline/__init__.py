@@ -18,21 +18,30 @@ def ecf_kernel(u, uy, p, dx, coef, s):
     old = k0.EcfScalars(s.L, s.kq, s.K, s.T_entry, s.V, s.law, s.temp_dep, s.branch, s.own_weight, s.tol, s.maxit,
                         s.lag, s.dy)  # fmt: skip
     tau, T, up, q, el, its, nonconv, force, power = k0.ecf_kernel(u, p, dx, coef, old)
-    return tau, np.zeros_like(tau), T, up, q, el, its, nonconv, force, 0.0, power, np.zeros_like(tau)
+    # the summary the current kernel returns beside its maps (the previous one left it to the caller)
+    slipping = (p > 0) & ~el
+    stats = np.array([T.max(), np.abs(tau).max(), float(np.sum(slipping * dx[:, None])) * s.dy, its.max()])
+    return tau, np.zeros_like(tau), T, up, q, el, its, nonconv, force, 0.0, power, np.zeros_like(tau), stats
+
+
+def ecf_kernel_threads(u, uy, p, dx, coef, s, chunks):
+    """The baseline kernel had no threads: it runs on one whatever ``chunks`` asks."""
+    return ecf_kernel(u, uy, p, dx, coef, s)
 
 
 class use_baseline_kernel:
-    """Context manager: the package's ECF runs on the baseline kernel inside it."""
+    """Context manager: the package's ECF runs on the baseline kernel inside it (one thread, as it did)."""
 
     def __enter__(self):
         import wheelrail.tangential._kernels as kernels
 
-        self._kernels, self._current = kernels, kernels.ecf_kernel
-        kernels.ecf_kernel = ecf_kernel
+        self._kernels = kernels
+        self._current = kernels.ecf_kernel, kernels.ecf_kernel_threads
+        kernels.ecf_kernel, kernels.ecf_kernel_threads = ecf_kernel, ecf_kernel_threads
         return self
 
     def __exit__(self, *exc):
-        self._kernels.ecf_kernel = self._current
+        self._kernels.ecf_kernel, self._kernels.ecf_kernel_threads = self._current
         return False
 
 

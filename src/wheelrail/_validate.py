@@ -30,6 +30,8 @@ def is_real(value) -> bool:
 
 def real(name: str, value, unit: str = "", *, finite: bool = True) -> float:
     """``value`` as a float; refuses non-real and (by default) non-finite values."""
+    if type(value) is float and (not finite or math.isfinite(value)):  # the common case, checked first
+        return value
     if isinstance(value, np.ndarray) and value.ndim == 0:
         value = value[()]
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):

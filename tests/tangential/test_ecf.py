@@ -108,12 +108,19 @@ def test_numpy_reference_agrees(kp_contact):
 
 
 def test_plain_callable_law_runs_on_numpy(kp_contact):
+    """A plain callable gives no temperature derivative: its cells iterate without Newton steps and converge to
+    the same fixed points within the temperature tolerance."""
     p = kp_contact.main
     law = ParameterSet("wet").law()
     g = p.grid(40, 10)
-    a = run_ecf(g, p.flexibilities.L1, law, V0, V0 * 0.98)
-    b = run_ecf(g, p.flexibilities.L1, lambda pr, T: law.evaluate(pr, T), V0, V0 * 0.98)
-    assert b.mu == pytest.approx(a.mu, rel=1e-9)
+    for xi in (0.006, 0.02, 0.04, 0.3):
+        a = run_ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi))
+        b = run_ecf(g, p.flexibilities.L1, lambda pr, T: law.evaluate(pr, T), V0, V0 * (1 - xi))
+        tol = ECFOptions().tolerance
+        assert a.n_unconverged == b.n_unconverged == 0
+        assert np.max(np.abs(b.temperature - a.temperature)) < 3 * tol
+        assert b.mu == pytest.approx(a.mu, rel=1e-3)
+        assert b.iterations.sum() > a.iterations.sum()  # the Newton steps save evaluations
 
 
 @pytest.mark.parametrize("xi", [0.006, 0.02, 0.04, 0.3])
@@ -224,7 +231,9 @@ def test_numpy_reference_agrees_with_film_law_and_slip_memory(kp_contact, law_na
         a = run_ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi), options=ECFOptions(**extra))
         b = run_ecf(g, p.flexibilities.L1, law, V0, V0 * (1 - xi), options=ECFOptions(engine="numpy", **extra))
         assert b.mu == pytest.approx(a.mu, rel=1e-9)
-        assert b.temperature_max == pytest.approx(a.temperature_max, rel=1e-9)
+        # the film law's switch is sharp in the frictional energy: where its front falls in a cell, rounding
+        # (fused multiply-adds in the kernel, numpy's exp) moves that cell's temperature by up to ~1e-6 K
+        assert b.temperature_max == pytest.approx(a.temperature_max, rel=1e-9, abs=1e-5)
         assert np.allclose(b.extra["frictional_energy"], a.extra["frictional_energy"], rtol=1e-7, atol=1e-9)
         assert b.n_unconverged == a.n_unconverged == 0
 
@@ -253,9 +262,12 @@ def test_slip_memory_limits(kp_contact):
         for xi in (0.006, 0.02, 0.3):
             args = (g, p.flexibilities.L1, law, V0, V0 * (1 - xi))
             if not (name == "wet" and xi == 0.02):
-                literal = run_ecf(*args, options=ECFOptions(thermal_lag_time=0.0))
-                tiny = run_ecf(*args, options=ECFOptions(thermal_lag_time=0.0, slip_memory_length=1e-12))
-                assert tiny.mu == pytest.approx(literal.mu, rel=1e-9)
+                # the two iterate differently (the slip memory without Newton steps in T): compared converged
+                # tightly, so that the limit and not the tolerance is tested
+                tight = {"thermal_lag_time": 0.0, "tolerance": 1e-7}
+                literal = run_ecf(*args, options=ECFOptions(**tight))
+                tiny = run_ecf(*args, options=ECFOptions(slip_memory_length=1e-12, **tight))
+                assert tiny.mu == pytest.approx(literal.mu, rel=1e-8)
             if xi < 0.1:
                 frozen = run_ecf(*args, options=ECFOptions(thermal_lag_time=0.0, temperature_dependence=False))
                 long = run_ecf(*args, options=ECFOptions(thermal_lag_time=0.0, slip_memory_length=1e-2))

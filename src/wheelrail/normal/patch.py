@@ -76,6 +76,22 @@ class ContactGrid:
         return np.ascontiguousarray(self.dx, float)
 
     @cached_property
+    def distance_from_leading_edge_kernel(self) -> np.ndarray:
+        """:attr:`distance_from_leading_edge` with the cells of each strip ordered from the leading edge (kernel
+        layout). [m]"""
+        return np.ascontiguousarray(self.distance_from_leading_edge[:, ::-1])
+
+    @cached_property
+    def loaded(self) -> np.ndarray:
+        """Cells with a positive pressure, shape (ny, nx). [-]"""
+        return self.pressure > 0
+
+    @cached_property
+    def loaded_area(self) -> float:
+        """Σ ΔA over the loaded cells. [m²]"""
+        return float(np.sum(self.area * self.loaded))
+
+    @cached_property
     def pressure_from_leading_edge(self) -> np.ndarray:
         """The pressure with the cells of each strip ordered from the leading edge (kernel layout). [Pa]"""
         return np.ascontiguousarray(self.pressure[:, ::-1])

@@ -176,28 +176,37 @@ class ThirdBodyLaw:
         [J/m²] and ``speed`` the rolling speed [m/s]; only the ``film`` law reads them (a film law with a speed
         factor needs the speed).
         """
+        return self.evaluate_with_derivative(pressure, temperature, energy, speed)[:4]
+
+    def evaluate_with_derivative(self, pressure, temperature, energy=0.0, speed=None):
+        """τc1, τc2 [Pa], Le, Lp [m/Pa] and their derivatives with respect to the temperature [Pa/K, m/(Pa K)]
+        (vectorised; zero where the temperature is clamped to the calibrated range or a floor holds). The ECF
+        temperature iteration takes Newton steps with them (docs/model.md §6.3)."""
         p = np.clip(np.asarray(pressure, float) / MPA, *self.p_range)
-        T = np.clip(np.asarray(temperature, float), *self.T_range)
+        T_in = np.asarray(temperature, float)
+        inside = (T_in > self.T_range[0]) & (T_in < self.T_range[1])
+        T = np.clip(T_in, *self.T_range)
         c = self.coefficients
         if self.kind == "quadratic":
-
-            def f(k):
+            vals, ders = [], []
+            for k in QUANTITIES:
                 a = c[k]
-                return a[0] + a[1] * p + a[2] * T + a[3] * p * p + a[4] * p * T + a[5] * T * T
-
-            vals = [f(k) for k in QUANTITIES]
+                vals.append(a[0] + a[1] * p + a[2] * T + a[3] * p * p + a[4] * p * T + a[5] * T * T)
+                ders.append(a[2] + a[4] * p + 2.0 * a[5] * T)
         elif self.kind == "exponential":
-
-            def f(k):
+            vals, ders = [], []
+            for k in QUANTITIES:
                 a = c[k]
                 tref = a[6] if len(a) > 6 else 25.0
-                return (a[0] + a[1] * p + a[2] * p * p) * np.exp(-(a[3] + a[4] * p + a[5] * p * p) * (T - tref))
-
-            vals = [f(k) for k in QUANTITIES]
+                rate = a[3] + a[4] * p + a[5] * p * p
+                v = (a[0] + a[1] * p + a[2] * p * p) * np.exp(-rate * (T - tref))
+                vals.append(v)
+                ders.append(-rate * v)
         else:
             if self.kind == "film":
                 e = np.asarray(energy, float) * 1e-3
-                s = 1.0 / (1.0 + np.exp(-(e - c["E_transition"]) / c["dE_transition"]))
+                s = 1.0 / (1.0 + np.exp(-(e - c["E_transition"]) * (1.0 / c["dE_transition"])))
+                ds = 0.0
                 g = 1.0
                 if "v_c" in c:
                     if speed is None:
@@ -205,16 +214,32 @@ class ThirdBodyLaw:
                     v = np.asarray(speed, float) * 3.6
                     g = (c.get("v_ref", DEFAULT_V_REF) + c["v_c"]) / (v + c["v_c"])
             else:
-                s = 1.0 / (1.0 + np.exp(-(T - c["T_transition"]) / c["dT_transition"]))
+                i_dt = 1.0 / c["dT_transition"]
+                s = 1.0 / (1.0 + np.exp(-(T - c["T_transition"]) * i_dt))
+                ds = s * (1.0 - s) * i_dt
                 g = 1.0
             dT = np.maximum(T - c["T_ref"], 0.0)
-            sw, sd = g * np.exp(-dT / c["theta_wet"]), np.exp(-dT / c["theta_dry"])
-            t1 = p * ((1 - s) * c["a1_wet"] * sw + s * c["a1_dry"] * sd)
-            t2 = p * ((1 - s) * c["a2_wet"] * sw + s * c["a2_dry"] * sd)
-            le = c["Le"] + c.get("Le_p", 0.0) * p
-            lp = c["Lp"] + c.get("Lp_p", 0.0) * p
-            vals = [t1, t2, le, lp]
-        return _floor(vals[0] * MPA, vals[1] * MPA, vals[2] * UM_PER_MPA, vals[3] * UM_PER_MPA)
+            hot = dT > 0.0
+            # the reciprocals as the compiled kernel takes them (the same rounding)
+            i_tw, i_td = 1.0 / c["theta_wet"], 1.0 / c["theta_dry"]
+            sw, sd = g * np.exp(-dT * i_tw), np.exp(-dT * i_td)
+            dsw, dsd = np.where(hot, -sw * i_tw, 0.0), np.where(hot, -sd * i_td, 0.0)
+            vals, ders = [], []
+            for wet, dry in (("a1_wet", "a1_dry"), ("a2_wet", "a2_dry")):
+                aw, ad = c[wet], c[dry]
+                vals.append(p * ((1 - s) * aw * sw + s * ad * sd))
+                ders.append(p * (ds * (ad * sd - aw * sw) + (1 - s) * aw * dsw + s * ad * dsd))
+            vals += [c["Le"] + c.get("Le_p", 0.0) * p, c["Lp"] + c.get("Lp_p", 0.0) * p]
+            ders += [0.0, 0.0]
+        ders = [np.where(inside, d, 0.0) for d in ders]
+        t1v, t2v = vals[0] * MPA, vals[1] * MPA
+        lev, lpv = vals[2] * UM_PER_MPA, vals[3] * UM_PER_MPA
+        tc1, tc2, le, lp = _floor(t1v, t2v, lev, lpv)
+        d1 = np.where(t1v > lay.TAU_FLOOR, ders[0] * MPA, 0.0)
+        d2 = np.where(t2v > lay.TAU_RATIO_FLOOR * tc1, ders[1] * MPA, lay.TAU_RATIO_FLOOR * d1)
+        dle = np.where(lev > 0.0, ders[2] * UM_PER_MPA, 0.0)
+        dlp = np.where(lpv > lay.LP_FLOOR, ders[3] * UM_PER_MPA, 0.0)
+        return tc1, tc2, le, lp, d1, d2, dle, dlp
 
     def __call__(self, pressure, temperature, energy=0.0, speed=None):
         return self.evaluate(pressure, temperature, energy, speed)

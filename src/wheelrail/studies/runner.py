@@ -337,10 +337,12 @@ def _connect(scheduler: str):
 
 #: Dask settings of the local workers: no statistical profiler (a thread sampling every 10 ms) and a 128 MB
 #: malloc-trim threshold instead of Dask's 64 kB, which makes a worker return and re-fetch memory around numpy's
-#: allocations; together they cost the cases about 10-20 % of their speed on a worker (measured, 2 cores)
+#: allocations; together they cost the cases about 10-20 % of their speed on a worker (measured, 2 cores). The
+#: workers share the cores already: the ECF kernel runs on one thread in each (NUMBA_NUM_THREADS = 1)
 WORKER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 * 1024 * 1024,
+    "distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS": 1,
 }
 
 

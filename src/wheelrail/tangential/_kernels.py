@@ -14,7 +14,7 @@ import math
 from collections import namedtuple
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 import wheelrail.parameters.layout as lay
 import wheelrail.tangential._codes as _codes
@@ -52,6 +52,10 @@ NEWTON_STEP_RTOL = _codes.NEWTON_STEP_RTOL
 SERIES_ATOL, SERIES_MAXIT = _codes.SERIES_ATOL, _codes.SERIES_MAXIT
 MEMORY_MAXIT = _codes.MEMORY_MAXIT
 
+#: the summary the ECF kernel returns beside its maps (``stats``): largest temperature [°C] and stress magnitude [Pa],
+#: the area outside the adhesion range [m²] and the most evaluations of a cell
+STAT_T_MAX, STAT_TAU_MAX, STAT_SLIP_AREA, STAT_MAX_EVALS = range(4)
+STATS = 4
 #: scalars of the ECF kernel: flexibility L [m/Pa], dissipation kq [-], flash-temperature constant K, entry
 #: temperature [°C], rolling speed V [m/s], law code, temperature dependence, plastic-branch code, own-cell
 #: weight, temperature tolerance [K], evaluation cap, thermal-lag length ℓ [m], strip width [m], slip-memory
@@ -77,31 +81,63 @@ def _expo(c, o, p, T):
     )
 
 
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _dquad(c, o, p, T):
+    return c[o + 2] + c[o + 4] * p + 2.0 * c[o + 5] * T
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _expo_rate(c, o, p):
+    return c[o + 3] + c[o + 4] * p + c[o + 5] * p * p
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def law_inverses(c):
+    """Reciprocals of the transition and film laws' widths and softening temperatures (computed once per call of
+    a kernel): 1/ΔT_tr, 1/θ_wet, 1/θ_dry, 1/ΔE_tr."""
+    return 1.0 / c[DT_TRANSITION], 1.0 / c[THETA_WET], 1.0 / c[THETA_DRY], 1.0 / c[DE_TRANSITION]
+
+
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
-def law_eval(law, c, p_pa, T, E, V):
-    """τc1, τc2 [Pa], Le, Lp [m/Pa] of the built-in 3BL laws (see wheelrail.parameters.laws) at pressure p_pa
-    [Pa], temperature T [°C], frictional energy per unit area E [J/m²] and rolling speed V [m/s] (the last two
-    read by the film law only)."""
+def law_eval_d(law, c, p_pa, T, E, V):
+    """:func:`law_eval` and the four values' derivatives with respect to the temperature [Pa/K, m/(Pa K)]
+    (zero where T is clamped to the calibrated range or a floor holds)."""
+    return _law_d(law, c, law_inverses(c), p_pa, T, E, V)
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _law_d(law, c, inv, p_pa, T, E, V):
+    """:func:`law_eval_d` with the reciprocals of :func:`law_inverses` given."""
+    i_dt, i_tw, i_td, i_de = inv
     p = min(max(p_pa / MPA, c[P_LOW]), c[P_HIGH])
+    inside = c[T_LOW] < T < c[T_HIGH]
     T = min(max(T, c[T_LOW]), c[T_HIGH])
     if law == QUADRATIC:
         t1 = _quad(c, TAU_C1, p, T)
         t2 = _quad(c, TAU_C2, p, T)
         le = _quad(c, LE, p, T)
         lp = _quad(c, LP, p, T)
+        d1 = _dquad(c, TAU_C1, p, T)
+        d2 = _dquad(c, TAU_C2, p, T)
+        dle = _dquad(c, LE, p, T)
+        dlp = _dquad(c, LP, p, T)
     elif law == EXPONENTIAL:
         t1 = _expo(c, TAU_C1, p, T)
         t2 = _expo(c, TAU_C2, p, T)
         le = _expo(c, LE, p, T)
         lp = _expo(c, LP, p, T)
+        d1 = -_expo_rate(c, TAU_C1, p) * t1
+        d2 = -_expo_rate(c, TAU_C2, p) * t2
+        dle = -_expo_rate(c, LE, p) * le
+        dlp = -_expo_rate(c, LP, p) * lp
     else:
         g = 1.0
         if law == FILM:
-            z = (E * 1e-3 - c[E_TRANSITION]) / c[DE_TRANSITION]
+            z = (E * 1e-3 - c[E_TRANSITION]) * i_de
             if c[V_C] >= 0.0:
                 g = (c[V_REF] + c[V_C]) / (3.6 * V + c[V_C])
         else:
-            z = (T - c[T_TRANSITION]) / c[DT_TRANSITION]
+            z = (T - c[T_TRANSITION]) * i_dt
         dT = max(T - c[T_REF], 0.0)
         # far from the switch one layer has all the weight (below 1e-17 for the other): its exponential only
         s = 1.0
@@ -109,16 +145,45 @@ def law_eval(law, c, p_pa, T, E, V):
         sd = 1.0
         if z < SWITCH_FAR:
             s = 1.0 / (1.0 + math.exp(-z)) if z > -SWITCH_FAR else 0.0
-            sw = g * math.exp(-dT / c[THETA_WET]) if dT > 0.0 else g
+            sw = g * math.exp(-dT * i_tw) if dT > 0.0 else g
         if z > -SWITCH_FAR:
-            sd = math.exp(-dT / c[THETA_DRY]) if dT > 0.0 else 1.0
+            sd = math.exp(-dT * i_td) if dT > 0.0 else 1.0
+        ds = s * (1.0 - s) * i_dt if law != FILM else 0.0
+        dsw = -sw * i_tw if dT > 0.0 else 0.0
+        dsd = -sd * i_td if dT > 0.0 else 0.0
         t1 = p * ((1.0 - s) * c[A1_WET] * sw + s * c[A1_DRY] * sd)
         t2 = p * ((1.0 - s) * c[A2_WET] * sw + s * c[A2_DRY] * sd)
+        d1 = p * (ds * (c[A1_DRY] * sd - c[A1_WET] * sw) + (1.0 - s) * c[A1_WET] * dsw + s * c[A1_DRY] * dsd)
+        d2 = p * (ds * (c[A2_DRY] * sd - c[A2_WET] * sw) + (1.0 - s) * c[A2_WET] * dsw + s * c[A2_DRY] * dsd)
         le = c[LE0] + c[LE_P] * p
         lp = c[LP0] + c[LP_P] * p
-    t1 = max(t1 * MPA, TAU_FLOOR)
-    t2 = max(t2 * MPA, TAU_RATIO_FLOOR * t1)
-    return t1, t2, max(le * 1e-12, 0.0), max(lp * 1e-12, LP_FLOOR)
+        dle = 0.0
+        dlp = 0.0
+    if not inside:
+        d1 = 0.0
+        d2 = 0.0
+        dle = 0.0
+        dlp = 0.0
+    t1v = t1 * MPA
+    t1 = max(t1v, TAU_FLOOR)
+    d1 = d1 * MPA if t1v > TAU_FLOOR else 0.0
+    t2v = t2 * MPA
+    t2 = max(t2v, TAU_RATIO_FLOOR * t1)
+    d2 = d2 * MPA if t2v > TAU_RATIO_FLOOR * t1 else TAU_RATIO_FLOOR * d1
+    lev = le * 1e-12
+    lpv = lp * 1e-12
+    dle = dle * 1e-12 if lev > 0.0 else 0.0
+    dlp = dlp * 1e-12 if lpv > LP_FLOOR else 0.0
+    return t1, t2, max(lev, 0.0), max(lpv, LP_FLOOR), d1, d2, dle, dlp
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
+def law_eval(law, c, p_pa, T, E, V):
+    """τc1, τc2 [Pa], Le, Lp [m/Pa] of the built-in 3BL laws (see wheelrail.parameters.laws) at pressure p_pa
+    [Pa], temperature T [°C], frictional energy per unit area E [J/m²] and rolling speed V [m/s] (the last two
+    read by the film law only)."""
+    t1, t2, le, lp, _, _, _, _ = law_eval_d(law, c, p_pa, T, E, V)
+    return t1, t2, le, lp
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
@@ -149,85 +214,138 @@ def stress(u, L, t1, t2, le, lp, branch):
     return t2 - dt * math.exp(z), False
 
 
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _inc_setup(u, up_old, L, t1, t2, le, lp):
+    """The incremental law's constants (1/(L + Le), Δτ, 1/(Δτ Lp)), its trial stress and whether it is elastic."""
+    icl = 1.0 / (L + le)
+    dt = t2 - t1
+    ia = 1.0 / (dt * lp)
+    ttr = (u - up_old) * icl
+    # τ_y(u_p,old) lies in [τc1, τc2): its exponential is needed only for a trial stress in between
+    el = ttr <= t1 or (ttr <= t2 and ttr <= t2 - dt * math.exp(-up_old * ia))
+    return icl, dt, ia, ttr, el
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _inc_newton(x, u, icl, t2, dt, ia):
+    """One Newton step on f(x) = (u − x)/cl − τc2 + Δτ e^(−x/a) (convex, decreasing: Newton converges
+    monotonically from the left, and from a start on the right its first step lands on the left). Returns the new
+    x, Δτ e^(−x/a) at the old one and whether the step met the stopping test (quadratic convergence: the error
+    left is ~step²/(2a))."""
+    e = dt * math.exp(-x * ia)
+    f = (u - x) * icl - t2 + e
+    step = f / (icl + e * ia)
+    x += step
+    return x, e, abs(step) <= NEWTON_STEP_RTOL * (abs(x) + 1e-9)
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _inc_finish(x, e, u, icl, dt, ia, lp, d1, d2, dle, dlp):
+    """Stress at the solution x and the derivatives du_p/dT, dτ/dT by implicit differentiation of f(x, T) = 0."""
+    tau = (u - x) * icl
+    ddt = d2 - d1
+    da = ddt * lp + dt * dlp
+    dx = (-tau * dle * icl - d2 + e * ia * (ddt * lp + x * da * ia)) / (icl + e * ia)
+    return tau, dx, -(dx + tau * dle) * icl
+
+
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
-def stress_incremental(u, up_old, L, t1, t2, le, lp, guess):
+def stress_incremental(u, up_old, L, t1, t2, le, lp, d1, d2, dle, dlp, guess):
     """Incremental 3BL law: elastic predictor τ = (u − u_p)/(L + Le), Voce yield stress
     τ_y(u_p) = τc2 − Δτ exp(−u_p/(Δτ Lp)) with the current parameters, u_p never decreasing.
-    ``guess`` is a starting value for u_p (e.g. the last solution of the same cell). Returns (τ, elastic, u_p).
+    ``guess`` is a starting value for u_p (e.g. the last solution of the same cell); d1, d2, dle, dlp the
+    parameters' temperature derivatives. Returns (τ, elastic, u_p, du_p/dT, dτ/dT), the derivatives by implicit
+    differentiation of the yield condition.
     """
-    cl = L + le
-    dt = t2 - t1
-    a = dt * lp
-    ty = t2 - dt * math.exp(-up_old / a)
-    ttr = (u - up_old) / cl
-    if ttr <= ty:
-        return ttr, True, up_old
-    # f(x) = (u − x)/cl − τc2 + Δτ e^(−x/a): convex, decreasing; Newton converges monotonically from the left,
-    # and from a guess on the right its first step lands on the left
+    icl, dt, ia, ttr, el = _inc_setup(u, up_old, L, t1, t2, le, lp)
+    if el:
+        return ttr, True, up_old, 0.0, -ttr * dle * icl
     x = guess if guess > up_old else up_old
+    e = 0.0
     for _ in range(NEWTON_MAXIT):
-        e = dt * math.exp(-x / a)
-        f = (u - x) / cl - t2 + e
-        step = f / (1.0 / cl + e / a)
-        x += step
-        if abs(step) <= NEWTON_STEP_RTOL * (abs(x) + 1e-9):  # quadratic: the error left is ~step²/(2a)
+        x, e, small = _inc_newton(x, u, icl, t2, dt, ia)
+        if small:
             break
-    return (u - x) / cl, False, x
+    tau, dx, dtau = _inc_finish(x, e, u, icl, dt, ia, lp, d1, d2, dle, dlp)
+    return tau, False, x, dx, dtau
 
 
-@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
-def stress_incremental_2d(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp, guess):
-    """Two-dimensional incremental 3BL law (isotropic Voce yield on |τ|, flow along the stress): elastic
-    predictor τ_i = (u_i − u_p,i)/c_i, c = (L1 + Le, L2 + Le); where |τ_tr| exceeds τ_y(ū_p) the stress keeps the
-    predictor's direction n (as FASTSIM's tractions do; exact for c_x = c_y), its magnitude τ solves the 1-D law
-    along n with the compliance c_n = |(c_x n_x, c_y n_y)|, τ = τ_y(ū_p + c_n(|τ_tr| − τ)), and the plastic
-    displacement grows by c_i n_i (|τ_tr| − τ). With u_y = 0 it is :func:`stress_incremental`. ``guess`` a start
-    for ū_p. Returns (τx, τy, elastic, u_p,x, u_p,y, ū_p)."""
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _trial_2d(ux, uy, upx, upy, L1, L2, le):
+    """The two-dimensional elastic predictor: compliances c = (L1 + Le, L2 + Le), trial stress τ_tr, its
+    magnitude m, direction n and the compliance along it c_n = |(c_x n_x, c_y n_y)| (n = (1, 0), c_n = c_x where
+    m = 0)."""
     cx = L1 + le
     cy = L2 + le
     tx = (ux - upx) / cx
     ty = (uy - upy) / cy
     m = math.sqrt(tx * tx + ty * ty)
-    if m <= 0.0:
-        return tx, ty, True, upx, upy, ub
-    nx_ = tx / m
-    ny_ = ty / m
-    cn = math.sqrt((cx * nx_) ** 2 + (cy * ny_) ** 2)
-    tau, el, ub_new = stress_incremental(ub + cn * m, ub, cn, t1, t2, 0.0, lp, guess)
-    if el:
-        return tx, ty, True, upx, upy, ub
+    nx_ = tx / m if m > 0.0 else 1.0
+    ny_ = ty / m if m > 0.0 else 0.0
+    return cx, cy, tx, ty, m, nx_, ny_, math.sqrt((cx * nx_) ** 2 + (cy * ny_) ** 2)
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _plastic_2d(tau, dtau, m, nx_, ny_, cx, cy, upx, upy, dle):
+    """Stress and plastic displacements of a yielding two-dimensional cell from the magnitude τ along n, and
+    d(τ·Δu_p)/dT: the work is τ (m − τ)(c_x n_x² + c_y n_y²), with n, m, c_n fixed while Le is (else NaN)."""
     d = m - tau
-    return tau * nx_, tau * ny_, False, upx + cx * nx_ * d, upy + cy * ny_ * d, ub_new
+    dwork = dtau * (m - 2.0 * tau) * (cx * nx_ * nx_ + cy * ny_ * ny_) if dle == 0.0 else np.nan
+    return tau * nx_, tau * ny_, upx + cx * nx_ * d, upy + cy * ny_ * d, dwork
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy")
+def stress_incremental_2d(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp, d1, d2, dle, dlp, guess):
+    """Two-dimensional incremental 3BL law (isotropic Voce yield on |τ|, flow along the stress): elastic
+    predictor τ_i = (u_i − u_p,i)/c_i, c = (L1 + Le, L2 + Le); where |τ_tr| exceeds τ_y(ū_p) the stress keeps the
+    predictor's direction n (as FASTSIM's tractions do; exact for c_x = c_y), its magnitude τ solves the 1-D law
+    along n with the compliance c_n = |(c_x n_x, c_y n_y)|, τ = τ_y(ū_p + c_n(|τ_tr| − τ)), and the plastic
+    displacement grows by c_i n_i (|τ_tr| − τ). With u_y = 0 it is :func:`stress_incremental`. ``guess`` a start
+    for ū_p; d1, d2, dle, dlp the parameters' temperature derivatives. Returns (τx, τy, elastic, u_p,x, u_p,y, ū_p,
+    d(τ·Δu_p)/dT, dū_p/dT), the derivatives where Le does not depend on T (else NaN and 0)."""
+    cx, cy, tx, ty, m, nx_, ny_, cn = _trial_2d(ux, uy, upx, upy, L1, L2, le)
+    if m <= 0.0:
+        return tx, ty, True, upx, upy, ub, 0.0, 0.0
+    tau, el, ub_new, dx, dtau = stress_incremental(ub + cn * m, ub, cn, t1, t2, 0.0, lp, d1, d2, 0.0, dlp, guess)
+    if el:
+        return tx, ty, True, upx, upy, ub, 0.0, 0.0
+    tx, ty, upx, upy, dwork = _plastic_2d(tau, dtau, m, nx_, ny_, cx, cy, upx, upy, dle)
+    return tx, ty, False, upx, upy, ub_new, dwork, dx
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
 def _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E):
-    """Stress (x, y), elastic flag and plastic displacements (accumulated ū_p, then x, y) of one cell with the
-    layer at temperature Tl."""
-    t1, t2, le, lp = law_eval(s.law, coef, pk, Tl, E, s.V)
+    """Stress (x, y), elastic flag, plastic displacements (accumulated ū_p, then x, y) of one cell with the
+    layer at temperature Tl, and the derivatives of the work τ·Δu_p and of ū_p with respect to Tl where they are
+    known (the incremental law; NaN and 0 otherwise)."""
+    t1, t2, le, lp, d1, d2, dle, dlp = law_eval_d(s.law, coef, pk, Tl, E, s.V)
     if s.two_d:
-        tk, tyk, el, upx, upy, upk = stress_incremental_2d(
-            uk, uyk, upx_prev, upy_prev, up_prev, s.L, s.L2, t1, t2, le, lp, guess
+        tk, tyk, el, upx, upy, upk, dwork, dx = stress_incremental_2d(
+            uk, uyk, upx_prev, upy_prev, up_prev, s.L, s.L2, t1, t2, le, lp, d1, d2, dle, dlp, guess
         )
-        return tk, tyk, el, upk, upx, upy
+        return tk, tyk, el, upk, upx, upy, dwork, dx
     if s.branch == INCREMENTAL:
-        tk, el, upk = stress_incremental(uk, up_prev, s.L, t1, t2, le, lp, guess)
-    else:
-        tk, el = stress(uk, s.L, t1, t2, le, lp, s.branch)
-        upk = up_prev if el else max(up_prev, uk - (s.L + le) * tk)
-    return tk, 0.0, el, upk, upk, 0.0
+        tk, el, upk, dx, dtau = stress_incremental(uk, up_prev, s.L, t1, t2, le, lp, d1, d2, dle, dlp, guess)
+        return tk, 0.0, el, upk, upk, 0.0, dtau * (upk - up_prev) + tk * dx, dx
+    tk, el = stress(uk, s.L, t1, t2, le, lp, s.branch)
+    upk = up_prev if el else max(up_prev, uk - (s.L + le) * tk)
+    return tk, 0.0, el, upk, upk, 0.0, np.nan, 0.0
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
 def _cell(Tv, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, h, coef, s, E, th):
     """Stresses, elastic flag, plastic displacements, heat flux and layer temperature of one cell at the surface
-    temperature Tv. The layer sees T3 relaxed by the thermal lag (weight ``al``); with a slip memory
-    (``s.dc`` > 0) it sees instead θ = b θ_prev + (1 − b) T_lagged, b = e^(−Δū_p/d_c): its state follows the
-    surface only as it slips (Δū_p the cell's own plastic slip, solved by substitution from ``guess``). The heat
-    flux is kq τ·Δu_p V/Δx (= kq |τ| Δū_p V/Δx for flow along the stress)."""
+    temperature Tv, and the derivatives of the heat flux and of ū_p with respect to Tv (NaN and 0 where unknown).
+    The layer sees T3 relaxed by the thermal lag (weight ``al``); with a slip memory (``s.dc`` > 0) it sees
+    instead θ = b θ_prev + (1 − b) T_lagged, b = e^(−Δū_p/d_c): its state follows the surface only as it slips
+    (Δū_p the cell's own plastic slip, solved by substitution from ``guess``). The heat flux is kq τ·Δu_p V/Δx
+    (= kq |τ| Δū_p V/Δx for flow along the stress)."""
+    qf = s.kq * s.V / h
     if not s.temp_dep:
         Tl = s.T_entry
-        tk, tyk, el, upk, upx, upy = _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E)
+        tk, tyk, el, upk, upx, upy, dwork, dx = _stress_at(
+            Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E
+        )
     else:
         Tl = al * T3 + (1.0 - al) * Tv
         if s.dc > 0.0:
@@ -236,16 +354,31 @@ def _cell(Tv, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, h, coef, 
             for _ in range(MEMORY_MAXIT):
                 b = math.exp(-max(x - up_prev, 0.0) / s.dc)
                 Tm = b * th + (1.0 - b) * Tl
-                tk, tyk, el, upk, upx, upy = _stress_at(Tm, uk, uyk, pk, up_prev, upx_prev, upy_prev, x, coef, s, E)
+                tk, tyk, el, upk, upx, upy, dwork, dx = _stress_at(
+                    Tm, uk, uyk, pk, up_prev, upx_prev, upy_prev, x, coef, s, E
+                )
                 done = abs(upk - x) <= NEWTON_RTOL * (abs(upk) + 1e-9)
                 x = upk
                 if done:
                     break
             Tl = Tm
+            dwork = np.nan
+            dx = 0.0
         else:
-            tk, tyk, el, upk, upx, upy = _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E)
+            tk, tyk, el, upk, upx, upy, dwork, dx = _stress_at(
+                Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E
+            )
     work = tk * (upx - upx_prev) + tyk * (upy - upy_prev) if s.two_d else tk * (upk - up_prev)
-    return tk, tyk, el, upk, upx, upy, s.kq * work * s.V / h, Tl
+    w = 1.0 - al
+    return tk, tyk, el, upk, upx, upy, qf * work, Tl, w * qf * dwork, w * dx
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _dot(a, b, n):
+    acc = 0.0
+    for i in range(n):
+        acc += a[i] * b[i]
+    return acc
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")
@@ -253,17 +386,23 @@ def ecf_kernel(u, uy, p, dx, coef, s):
     """Steady/transient ECF with flash temperature, marching from the leading edge.
 
     In each cell the temperature solves T = base + K w_own q(T) (base: heat of the cells ahead). The lowest root
-    of r(T) = base + K w_own q(T) − T above T = base (where r ≥ 0) is approached from below by secant-accelerated
-    fixed-point steps (``climb``), then refined by the Illinois false-position method once bracketed. The layer
-    sees T3 with dT3/ds = (T − T3)/ℓ (ℓ = ``s.lag``; 0: T3 = T). E, the frictional energy per unit area the
-    surface has received ahead of a cell (Σ q Δx / V), feeds the film law; with ``s.dc`` > 0 the layer's
-    temperature θ carries a slip memory from cell to cell (see :func:`_cell`).
+    of r(T) = base + K w_own q(T) − T above T = base (where r ≥ 0) is approached from the cold side, then refined
+    once bracketed. Where the law gives dq/dT (the incremental plastic branch without slip memory: the built-in
+    laws' temperature derivatives and implicit differentiation of the yield condition), the steps are Newton's:
+    from base shortened by the curvature the strip's previous cell showed, in the bracket wherever they stay
+    inside it (else Illinois false position). Without dq/dT they are secant-accelerated fixed-point steps, then
+    Illinois. The strips are independent: they march together, cell k of every strip at a time, and where the
+    law is evaluated in stages (the incremental branch without slip memory) the strips' evaluations overlap in
+    the processor. The layer sees T3 with dT3/ds = (T − T3)/ℓ (ℓ = ``s.lag``; 0: T3 = T). E, the frictional
+    energy per unit area the surface has received ahead of a cell (Σ q Δx / V), feeds the film law; with
+    ``s.dc`` > 0 the layer's temperature θ carries a slip memory from cell to cell (see :func:`_cell`).
 
     Parameters: u, p bristle displacement [m] (≥ 0 unless ``s.two_d``) and pressure [Pa], shape (ny, nx); uy the
     lateral displacement [m] (read only if ``s.two_d``; any array otherwise); dx cell length per strip [m]; coef
     the law's coefficient vector; s an :data:`EcfScalars`. Returns (τ, τ_y, T, ū_p (u_p in 1-D), q, elastic,
     evaluations, number of cells whose fixed point did not reach ``s.tol`` [K] within ``s.maxit`` evaluations, the
-    forces Σ τ ΔA and Σ τ_y ΔA [N], the dissipated power Σ q ΔA [W], E at each cell [J/m²]).
+    forces Σ τ ΔA and Σ τ_y ΔA [N], the dissipated power Σ q ΔA [W], E at each cell [J/m²], the summary
+    ``stats`` (slots ``STAT_*``)).
     """
     ny, nx = u.shape
     tau = np.zeros((ny, nx))
@@ -274,123 +413,380 @@ def ecf_kernel(u, uy, p, dx, coef, s):
     elastic = np.ones((ny, nx), dtype=np.bool_)
     iters = np.zeros((ny, nx), dtype=np.int64)
     energy = np.zeros((ny, nx))
+    stats = np.zeros(STATS)
+    nonconv, force, force_y, power = _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy,
+                                                 stats)  # fmt: skip
+    return tau, tauy, T, up, q, elastic, iters, nonconv, force, force_y, power, energy, stats
+
+
+@njit(cache=True, fastmath=_FM, error_model="numpy", parallel=True)
+def ecf_kernel_threads(u, uy, p, dx, coef, s, chunks):
+    """:func:`ecf_kernel` with its strips (independent of one another) shared among ``chunks`` threads; the same
+    results (the force and power sums in another order)."""
+    ny, nx = u.shape
+    tau = np.zeros((ny, nx))
+    tauy = np.zeros((ny, nx))
+    T = np.full((ny, nx), s.T_entry)
+    up = np.zeros((ny, nx))
+    q = np.zeros((ny, nx))
+    elastic = np.ones((ny, nx), dtype=np.bool_)
+    iters = np.zeros((ny, nx), dtype=np.int64)
+    energy = np.zeros((ny, nx))
+    part = np.zeros((chunks, 4))
+    pstats = np.zeros((chunks, STATS))
+    for c in prange(chunks):
+        a = c * ny // chunks
+        b = (c + 1) * ny // chunks
+        nc, f, fy, pw = _ecf_strips(u[a:b], uy[a:b], p[a:b], dx[a:b], coef, s, tau[a:b], tauy[a:b], T[a:b],
+                                    up[a:b], q[a:b], elastic[a:b], iters[a:b], energy[a:b], pstats[c])  # fmt: skip
+        part[c, 0] = nc
+        part[c, 1] = f
+        part[c, 2] = fy
+        part[c, 3] = pw
+    nonconv = 0
+    stats = np.zeros(STATS)
+    for c in range(chunks):
+        nonconv += int(part[c, 0])
+        for i in range(STATS):
+            stats[i] = stats[i] + pstats[c, i] if i == STAT_SLIP_AREA else max(stats[i], pstats[c, i])
+    return (tau, tauy, T, up, q, elastic, iters, nonconv, part[:, 1].sum(), part[:, 2].sum(), part[:, 3].sum(),
+            energy, stats)  # fmt: skip
+
+
+@njit(cache=True, fastmath=_FM, error_model="numpy")
+def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats):
+    """The march of :func:`ecf_kernel` over the strips of the given arrays (outputs and ``stats`` filled in
+    place). Returns (unconverged cells, Σ τ ΔA, Σ τ_y ΔA, Σ q ΔA)."""
+    ny, nx = u.shape
     nonconv = 0
     force = 0.0
     force_y = 0.0
     power = 0.0
-    w = np.empty(nx)
+    T_max = s.T_entry
+    tau_max = 0.0
+    slip_area = 0.0
+    max_evals = 0
+    # the flash-temperature weights of a strip of cell length h are √h w[d − 1] at d cells behind a heat source;
+    # each strip's heat fluxes are also kept in reverse (qr[j, nx − 1 − i] = q[j, i]) so that the sum over the
+    # cells ahead is one contiguous dot product
+    w = np.zeros(max(nx - 1, 1))
+    for d in range(1, nx):
+        w[d - 1] = math.sqrt(d + 0.5) - math.sqrt(d - 0.5)
+    qr = np.zeros((ny, nx))
+    # per strip: what the march carries from cell to cell
+    sq = np.sqrt(np.maximum(dx, 0.0))
+    c_own = s.K * s.own_weight * np.sqrt(0.5 * np.maximum(dx, 0.0))
+    al = np.zeros(ny)
+    if s.lag > 0.0:
+        for j in range(ny):
+            al[j] = math.exp(-dx[j] / s.lag)
+    up_prev = np.zeros(ny)
+    upx_prev = np.zeros(ny)
+    upy_prev = np.zeros(ny)
+    dup_prev = np.zeros(ny)
+    T3 = np.full(ny, s.T_entry)
+    E = np.zeros(ny)
+    th = np.full(ny, s.T_entry)
+    # per strip: the iteration of its current cell (``phase`` 0: at base, 1: climbing from the cold side,
+    # 2: bracketed); the strips still iterating are listed in ``live``. The strips' cells are independent, so the
+    # processor overlaps one strip's evaluation with the next one's
+    base = np.zeros(ny)
+    Tt = np.zeros(ny)
+    phase = np.zeros(ny, dtype=np.int64)
+    nev = np.zeros(ny, dtype=np.int64)
+    side = np.zeros(ny, dtype=np.int64)
+    ta = np.zeros(ny)
+    ra = np.zeros(ny)
+    Tb = np.zeros(ny)
+    rb = np.zeros(ny)
+    xg = np.zeros(ny)
+    Tg = np.zeros(ny)
+    sg = np.zeros(ny)
+    live = np.zeros(ny, dtype=np.int64)
+    r0 = np.zeros(ny)
+    d0 = np.zeros(ny)
+    del0 = np.zeros(ny)
+    kap = np.zeros(ny)
+    # the staged evaluation (one-dimensional incremental law, temperature-dependent, no slip memory): per strip
+    # the results and the law's values of the current evaluation
+    staged = s.temp_dep and s.dc <= 0.0 and s.branch == INCREMENTAL
+    inv = law_inverses(coef)
+    qf = np.zeros(ny)
     for j in range(ny):
-        h = dx[j]
-        if h <= 0.0:
-            continue
-        area = h * s.dy
-        sq = math.sqrt(h)
-        for d in range(1, nx):
-            w[d] = sq * (math.sqrt(d + 0.5) - math.sqrt(d - 0.5))
-        c_own = s.K * s.own_weight * math.sqrt(0.5 * h)
-        up_prev = 0.0
-        upx_prev = 0.0
-        upy_prev = 0.0
-        dup_prev = 0.0
-        al = math.exp(-h / s.lag) if s.lag > 0.0 else 0.0
-        T3 = s.T_entry
-        E = 0.0
-        th = s.T_entry
-        for k in range(nx):
-            acc = 0.0
-            for i in range(k):
-                acc += q[j, i] * w[k - i]
-            base = s.T_entry + s.K * acc
-            pk = p[j, k]
-            energy[j, k] = E
-            if pk <= 0.0:
-                T[j, k] = base
-                T3 = al * T3 + (1.0 - al) * base
-                up[j, k] = up_prev
+        if dx[j] > 0.0:
+            qf[j] = s.kq * s.V / dx[j]
+    nl = np.zeros(ny, dtype=np.int64)
+    nl2 = np.zeros(ny, dtype=np.int64)
+    R_Tl = np.zeros(ny)
+    R_el = np.zeros(ny, dtype=np.bool_)
+    R_x = np.zeros(ny)
+    R_e = np.zeros(ny)
+    R_tk = np.zeros(ny)
+    R_dx = np.zeros(ny)
+    R_tyk = np.zeros(ny)
+    R_upx = np.zeros(ny)
+    R_upy = np.zeros(ny)
+    R_dw = np.zeros(ny)
+    L_u = np.zeros(ny)
+    L_n = np.zeros((ny, 5))
+    L_icl = np.zeros(ny)
+    L_dt = np.zeros(ny)
+    L_ia = np.zeros(ny)
+    L_t2 = np.zeros(ny)
+    L_lp = np.zeros(ny)
+    L_d = np.zeros((ny, 5))
+    for k in range(nx):
+        nlive = 0
+        for j in range(ny):
+            h = dx[j]
+            if h <= 0.0:
                 continue
-            uk = u[j, k]
-            uyk = uy[j, k] if s.two_d else 0.0
-            guess = up_prev + dup_prev  # Newton's start for u_p, then the last solution of this cell
-            # one evaluation per pass; ``phase`` 0: at base, 1: climbing from the cold side, 2: Illinois
-            Tt = base
-            phase = 0
-            nev = 0
-            side = 0
-            a = base
-            ra = 0.0
-            Tb = base
-            rb = 0.0
-            converged = False
-            while True:
-                tk, tyk, el, upk, upx, upy, qk, Tl = _cell(
-                    Tt, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, h, coef, s, E, th
-                )
-                guess = upk
-                nev += 1
-                r = base + c_own * qk - Tt
-                if phase == 0:
-                    ra = r
-                    rb = r
+            bj = s.T_entry + s.K * sq[j] * _dot(qr[j, nx - k :], w, k)
+            energy[j, k] = E[j]
+            if p[j, k] <= 0.0:
+                T[j, k] = bj
+                T_max = max(T_max, bj)
+                T3[j] = al[j] * T3[j] + (1.0 - al[j]) * bj
+                up[j, k] = up_prev[j]
+                continue
+            base[j] = bj
+            Tt[j] = bj
+            phase[j] = 0
+            nev[j] = 0
+            side[j] = 0
+            ta[j] = bj
+            ra[j] = 0.0
+            Tb[j] = bj
+            rb[j] = 0.0
+            # Newton's start for u_p: the previous cell's increment, then this cell's last solution moved along
+            # its temperature derivative
+            xg[j] = up_prev[j] + dup_prev[j]
+            Tg[j] = bj
+            sg[j] = 0.0
+            live[nlive] = j
+            nlive += 1
+        while nlive > 0:
+            if staged:
+                # every live strip's cell at once, stage by stage, so that their chains overlap: the law, the
+                # incremental law's set-up and elastic test (along the trial stress in two dimensions), then Newton
+                # on u_p over the strips still iterating, then the stresses and the derivatives
+                nn = 0
+                for n in range(nlive):
+                    j = live[n]
+                    Tl = al[j] * T3[j] + (1.0 - al[j]) * Tt[j]
+                    t1, t2, le, lp, d1, d2, dle, dlp = _law_d(s.law, coef, inv, p[j, k], Tl, E[j], s.V)
+                    R_Tl[j] = Tl
+                    R_upx[j] = upx_prev[j]
+                    R_upy[j] = upy_prev[j]
+                    R_dx[j] = 0.0
+                    R_dw[j] = 0.0
+                    if s.two_d:
+                        cx, cy, tx, ty, mm, nx_, ny_, cn = _trial_2d(u[j, k], uy[j, k], upx_prev[j], upy_prev[j], s.L,
+                                                                     s.L2, le)  # fmt: skip
+                        R_tk[j] = tx
+                        R_tyk[j] = ty
+                        el = True
+                        if mm > 0.0:
+                            uu = up_prev[j] + cn * mm
+                            icl, dt, ia, _, el = _inc_setup(uu, up_prev[j], cn, t1, t2, 0.0, lp)
+                            L_u[j] = uu
+                            L_n[j, 0] = nx_
+                            L_n[j, 1] = ny_
+                            L_n[j, 2] = mm
+                            L_n[j, 3] = cx
+                            L_n[j, 4] = cy
+                            dle_ = 0.0
+                    else:
+                        uu = u[j, k]
+                        icl, dt, ia, ttr, el = _inc_setup(uu, up_prev[j], s.L, t1, t2, le, lp)
+                        L_u[j] = uu
+                        R_tk[j] = ttr
+                        R_tyk[j] = 0.0
+                        dle_ = dle
+                    g = xg[j] + sg[j] * (Tt[j] - Tg[j])
+                    R_el[j] = el
+                    R_x[j] = up_prev[j] if el or g <= up_prev[j] else g
+                    if not el:
+                        L_icl[j] = icl
+                        L_dt[j] = dt
+                        L_ia[j] = ia
+                        L_t2[j] = t2
+                        L_lp[j] = lp
+                        L_d[j, 0] = d1
+                        L_d[j, 1] = d2
+                        L_d[j, 2] = dle_
+                        L_d[j, 3] = dlp
+                        L_d[j, 4] = dle
+                        nl[nn] = j
+                        nn += 1
+                nplastic = nn
+                for n in range(nn):
+                    nl2[n] = nl[n]
+                it = 0
+                while nn > 0 and it < NEWTON_MAXIT:
+                    m2 = 0
+                    for n in range(nn):
+                        j = nl2[n]
+                        x, e, small = _inc_newton(R_x[j], L_u[j], L_icl[j], L_t2[j], L_dt[j], L_ia[j])
+                        R_x[j] = x
+                        R_e[j] = e
+                        if not small:
+                            nl2[m2] = j
+                            m2 += 1
+                    nn = m2
+                    it += 1
+                for n in range(nplastic):
+                    j = nl[n]
+                    x = R_x[j]
+                    tk, dx_, dtau = _inc_finish(x, R_e[j], L_u[j], L_icl[j], L_dt[j], L_ia[j], L_lp[j], L_d[j, 0],
+                                                L_d[j, 1], L_d[j, 2], L_d[j, 3])  # fmt: skip
+                    R_dx[j] = dx_
+                    if s.two_d:
+                        R_tk[j], R_tyk[j], R_upx[j], R_upy[j], R_dw[j] = _plastic_2d(
+                            tk, dtau, L_n[j, 2], L_n[j, 0], L_n[j, 1], L_n[j, 3], L_n[j, 4], upx_prev[j], upy_prev[j],
+                            L_d[j, 4]
+                        )  # fmt: skip
+                    else:
+                        R_tk[j] = tk
+                        R_upx[j] = x
+                        R_dw[j] = dtau * (x - up_prev[j]) + tk * dx_
+            m = 0
+            for n in range(nlive):
+                j = live[n]
+                h = dx[j]
+                Tv = Tt[j]
+                if staged:
+                    tk = R_tk[j]
+                    tyk = R_tyk[j]
+                    el = R_el[j]
+                    upk = R_x[j]
+                    upx = R_upx[j] if s.two_d else upk
+                    upy = R_upy[j]
+                    Tl = R_Tl[j]
+                    if s.two_d:
+                        work = tk * (upx - upx_prev[j]) + tyk * (upy - upy_prev[j])
+                    else:
+                        work = tk * (upk - up_prev[j])
+                    qk = qf[j] * work
+                    dq = (1.0 - al[j]) * qf[j] * R_dw[j]
+                    dxv = (1.0 - al[j]) * R_dx[j]
+                else:
+                    tk, tyk, el, upk, upx, upy, qk, Tl, dq, dxv = _cell(
+                        Tv, T3[j], al[j], u[j, k], uy[j, k] if s.two_d else 0.0, p[j, k], up_prev[j], upx_prev[j],
+                        upy_prev[j], xg[j] + sg[j] * (Tv - Tg[j]), h, coef, s, E[j], th[j]
+                    )  # fmt: skip
+                xg[j] = upk
+                Tg[j] = Tv
+                sg[j] = dxv
+                nev[j] += 1
+                r = base[j] + c_own[j] * qk - Tv
+                dr = c_own[j] * dq - 1.0  # dr/dT where known (NaN otherwise)
+                newton = dr < 0.0
+                done = False
+                converged = False
+                if nev[j] == 2 and d0[j] != 0.0:
+                    # the curvature of r between the first two evaluations, for the next cell's first step
+                    kap[j] = 2.0 * (r - r0[j] - d0[j] * del0[j]) / (del0[j] * del0[j])
+                if phase[j] == 0:
+                    ra[j] = r
+                    rb[j] = r
                     if r < s.tol or not s.temp_dep:
+                        done = True
                         converged = True
-                        break
-                    phase = 1
-                    Tt = base + r
-                    continue
-                if phase == 1:
-                    if r >= s.tol:  # still below the root: secant-accelerated fixed-point step
-                        slope = (r - ra) / (Tt - a) if Tt != a else 0.0
+                    else:
+                        phase[j] = 1
+                        step = r
+                        d0[j] = 0.0
+                        if newton:
+                            # Newton, shortened by the curvature the strip's previous cell showed where r bends
+                            # down (then the root lies short of the tangent's): r + r' δ + κ δ²/2 = 0, at least
+                            # half the Newton step
+                            step = -r / dr
+                            if kap[j] < 0.0:
+                                step = max(2.0 * r / (-dr + math.sqrt(dr * dr - 2.0 * kap[j] * r)), 0.5 * step)
+                            step = min(step, 10.0 * r)
+                            r0[j] = r
+                            d0[j] = dr
+                            del0[j] = step
+                        Tt[j] = base[j] + step
+                elif phase[j] == 1 and r >= s.tol:
+                    # still below the root: Newton, or a secant-accelerated fixed-point step
+                    if newton:
+                        step = min(-r / dr, 10.0 * r)
+                    else:
+                        slope = (r - ra[j]) / (Tv - ta[j]) if Tv != ta[j] else 0.0
                         step = r
                         if slope < 0.0:
                             step = min(max(-r / slope, r), 10.0 * r)
-                        a = Tt
-                        ra = r
-                        Tb = Tt
-                        rb = r
-                        if nev >= s.maxit:
-                            break
-                        Tt = Tt + step
-                        continue
-                    Tb = Tt
-                    rb = r
-                    phase = 2
+                    ta[j] = Tv
+                    ra[j] = r
+                    Tb[j] = Tv
+                    rb[j] = r
+                    done = nev[j] >= s.maxit
+                    Tt[j] = Tv + step
                 else:
-                    if r * rb < 0.0:
-                        a = Tb
-                        ra = rb
-                        side = 0
+                    if phase[j] == 1:
+                        phase[j] = 2
+                    elif r * rb[j] < 0.0:
+                        ta[j] = Tb[j]
+                        ra[j] = rb[j]
+                        side[j] = 0
                     else:
-                        side += 1
-                        if side > 1:
-                            ra *= 0.5
-                    Tb = Tt
-                    rb = r
-                if abs(rb) < s.tol:
-                    converged = True
-                    break
-                if nev >= s.maxit:
-                    break
-                Tt = Tb - rb * (Tb - a) / (rb - ra)
-            if not converged:
-                nonconv += 1
-            tau[j, k] = tk
-            tauy[j, k] = tyk
-            T[j, k] = Tb + rb
-            T3 = al * T3 + (1.0 - al) * (Tb + rb)
-            up[j, k] = upk
-            q[j, k] = qk
-            elastic[j, k] = el
-            iters[j, k] = nev
-            dup_prev = upk - up_prev
-            up_prev = upk
-            upx_prev = upx
-            upy_prev = upy
-            th = Tl
-            E += qk * h / s.V
-            force += tk * area
-            force_y += tyk * area
-            power += qk * area
-    return tau, tauy, T, up, q, elastic, iters, nonconv, force, force_y, power, energy
+                        side[j] += 1
+                        if side[j] > 1:
+                            ra[j] *= 0.5
+                    Tb[j] = Tv
+                    rb[j] = r
+                    if abs(r) < s.tol:
+                        done = True
+                        converged = True
+                    elif nev[j] >= s.maxit:
+                        done = True
+                    else:
+                        # bracketed between ta and Tb: Newton where it stays inside, else Illinois false position
+                        a = ta[j]
+                        Tn = Tv - r / dr if newton else a
+                        if (a < Tn < Tv) or (Tv < Tn < a):
+                            Tt[j] = Tn
+                        else:
+                            Tt[j] = Tv - r * (Tv - a) / (r - ra[j])
+                if not done:
+                    live[m] = j
+                    m += 1
+                    continue
+                if not converged:
+                    nonconv += 1
+                Tk = Tb[j] + rb[j]
+                tau[j, k] = tk
+                tauy[j, k] = tyk
+                T[j, k] = Tk
+                T3[j] = al[j] * T3[j] + (1.0 - al[j]) * Tk
+                up[j, k] = upk
+                q[j, k] = qk
+                qr[j, nx - 1 - k] = qk
+                elastic[j, k] = el
+                iters[j, k] = nev[j]
+                dup_prev[j] = upk - up_prev[j]
+                up_prev[j] = upk
+                upx_prev[j] = upx
+                upy_prev[j] = upy
+                th[j] = Tl
+                E[j] += qk * h / s.V
+                area = h * s.dy
+                force += tk * area
+                force_y += tyk * area
+                power += qk * area
+                T_max = max(T_max, Tk)
+                tau_max = max(tau_max, math.sqrt(tk * tk + tyk * tyk) if s.two_d else abs(tk))
+                if not el:
+                    slip_area += area
+                max_evals = max(max_evals, nev[j])
+            nlive = m
+    stats[STAT_T_MAX] = T_max
+    stats[STAT_TAU_MAX] = tau_max
+    stats[STAT_SLIP_AREA] = slip_area
+    stats[STAT_MAX_EVALS] = max_evals
+    return nonconv, force, force_y, power
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")

@@ -47,6 +47,10 @@ from wheelrail.thermal.flash import HEAT_PARTITIONS, kernel_constant, kernel_wei
 __all__ = ["ECFOptions", "ecf", "steady_displacement", "PLASTIC_BRANCHES"]
 
 _BRANCH_CODE = {b.name.lower(): int(b) for b in PlasticBranch}
+#: the compiled kernel shares the strips among threads only where every thread gets at least this many (fewer
+#: strips per thread leave too little to overlap within a thread, and the threads' start costs ~3 µs)
+MIN_STRIPS_PER_THREAD = 8
+
 PLASTIC_BRANCHES = {
     "incremental": "incremental plasticity with the plastic displacement as state (default; grid-convergent)",
     "series": "deformation (total-displacement) Voce form, wheel/rail in series, continuous at tau_c1",
@@ -95,6 +99,11 @@ class ECFOptions:
     engine : {"numba", "numpy"}
         Compiled kernel (default) or the pure-numpy reference implementation. A law that is a plain callable
         (no :meth:`kernel_spec`) always runs on the numpy engine.
+    threads : int or None
+        Threads sharing the strips of the compiled kernel (the strips are independent, the results the same).
+        None (default): numba's thread count (``NUMBA_NUM_THREADS``, all cores unless set), as far as every
+        thread gets at least :data:`MIN_STRIPS_PER_THREAD` strips; 1: one thread. The sweep workers wheelrail
+        starts run with one thread each (they share the cores already).
     wheel_material, rail_material : Material
         Thermal properties of the two bodies.
     """
@@ -109,6 +118,7 @@ class ECFOptions:
     thermal_lag_time: float = 6e-6
     slip_memory_length: float = 0.0
     engine: str = "numba"
+    threads: int | None = None
     wheel_material: Material = STEEL
     rail_material: Material = STEEL
 
@@ -124,6 +134,8 @@ class ECFOptions:
         check.whole("max_iterations", self.max_iterations, 1)
         check.non_negative("thermal_lag_time", self.thermal_lag_time, "s")
         check.in_range("slip_memory_length", self.slip_memory_length, 0.0, 1e-2, "m")
+        if self.threads is not None:
+            check.whole("threads", self.threads, 1)
 
     @classmethod
     def from_dict(cls, values: dict) -> ECFOptions:
@@ -221,7 +233,7 @@ def ecf(
             raise InputError("combined creepage is steady in wheelrail's ECF: it takes no transient displacement")
         u, uy = combined_displacement(grid, flexibilities, state)
     elif displacement is None:
-        u = (abs(w) / V) * grid.distance_from_leading_edge  # the steady passage, Eq. 5.2
+        u = None  # the steady passage, Eq. 5.2, made below in kernel order
     else:
         u = np.abs(np.asarray(displacement, float))
         if u.shape != grid.shape:
@@ -229,7 +241,11 @@ def ecf(
     K = kernel_constant(
         state.wheel_speed, state.vehicle_speed, opts.wheel_material, opts.rail_material, opts.heat_partition
     )
-    uf = np.ascontiguousarray(u[:, ::-1])  # kernel order: leading edge first
+    # kernel order: leading edge first
+    if u is None:
+        uf = (abs(w) / V) * grid.distance_from_leading_edge_kernel
+    else:
+        uf = np.ascontiguousarray(u[:, ::-1])
     uyf = np.ascontiguousarray(uy[:, ::-1]) if two_d else uf
     pf = grid.pressure_from_leading_edge
     law = parameters
@@ -255,8 +271,16 @@ def ecf(
             L2=float(flexibilities.L2),
             two_d=two_d,
         )
-        out = ecf_kernel(uf, uyf, pf, grid.dx_contiguous, coef, scalars)
-        tau, tauy, T, up, q, el, its, nonconv, force, force_y, power, energy = out
+        chunks = min(kernel_threads(opts.threads), grid.shape[0] // MIN_STRIPS_PER_THREAD)
+        if chunks > 1:
+            from wheelrail.tangential._kernels import ecf_kernel_threads
+
+            out = ecf_kernel_threads(uf, uyf, pf, grid.dx_contiguous, coef, scalars, chunks)
+        else:
+            out = ecf_kernel(uf, uyf, pf, grid.dx_contiguous, coef, scalars)
+        tau, tauy, T, up, q, el, its, nonconv, force, force_y, power, energy, stats = out
+        summary = {"temperature_max": float(stats[0]), "tau_max": float(stats[1]),
+                   "slip_area": float(stats[2]), "max_iterations": int(stats[3])}  # fmt: skip
     else:
         L2 = float(flexibilities.L2) if two_d else None
         tau, tauy, T, up, q, el, its, nonconv, energy = _ecf_numpy(
@@ -264,6 +288,7 @@ def ecf(
         )
         force, power = float(np.sum(tau * grid.area)), float(np.sum(q * grid.area))
         force_y = float(np.sum(tauy * grid.area))
+        summary = None
     back = (slice(None), slice(None, None, -1))
     tau, tauy, T, up, q, el, its, energy = (a[back] for a in (tau, tauy, T, up, q, el, its, energy))
     moment = float(np.sum((grid.x * tauy - grid.y[:, None] * tau) * grid.area)) if two_d else 0.0
@@ -283,7 +308,17 @@ def ecf(
         n_unconverged=int(nonconv),
         extra={"plastic_displacement": up, "frictional_energy": energy},
         grid=grid,
+        summary=summary,
     )
+
+
+def kernel_threads(threads: int | None = None) -> int:
+    """Threads the compiled ECF kernel may use: ``threads``, or numba's thread count when None."""
+    if threads is not None:
+        return int(threads)
+    import numba
+
+    return int(numba.get_num_threads())
 
 
 # ------------------------------------------------------------------------------------------ numpy reference
@@ -308,42 +343,56 @@ def _stress_numpy(u, L, t1, t2, le, lp, branch):
     return np.where(elastic, tau, tp), elastic
 
 
-def _stress_incremental_numpy(u, up_old, L, t1, t2, le, lp, guess=None):
+def _stress_incremental_numpy(u, up_old, L, t1, t2, le, lp, guess=None, derivs=None):
     """The kernel's ``stress_incremental`` vectorised over strips: the same start (``guess`` where it lies right
-    of u_p,old) and each strip's Newton iteration stopped by the kernel's own test."""
-    cl = L + le
+    of u_p,old), the same elastic test and each strip's Newton iteration stopped by the kernel's own test.
+    ``derivs`` = (dτc1, dτc2, dLe, dLp)/dT. Returns (τ, elastic, u_p, du_p/dT, dτ/dT)."""
+    icl = 1.0 / (L + le)
     dt = t2 - t1
-    a = dt * lp
-    ty = t2 - dt * np.exp(-up_old / a)
-    ttr = (u - up_old) / cl
-    elastic = ttr <= ty
+    ia = 1.0 / (dt * lp)
+    ttr = (u - up_old) * icl
+    elastic = (ttr <= t1) | ((ttr <= t2) & (ttr <= t2 - dt * np.exp(-up_old * ia)))
     x = up_old.copy() if guess is None else np.where(guess > up_old, guess, up_old)
+    e = np.zeros_like(x)
     live = ~elastic
     for _ in range(NEWTON_MAXIT):
         if not np.any(live):
             break
-        e = dt * np.exp(-x / a)
-        f = (u - x) / cl - t2 + e
-        step = f / (1.0 / cl + e / a)
+        en = dt * np.exp(-x * ia)
+        f = (u - x) * icl - t2 + en
+        step = f / (icl + en * ia)
         x = np.where(live, x + step, x)
+        e = np.where(live, en, e)
         live = live & ~(np.abs(step) <= NEWTON_STEP_RTOL * (np.abs(x) + 1e-9))
-    return np.where(elastic, ttr, (u - x) / cl), elastic, np.where(elastic, up_old, x)
+    d1, d2, dle, dlp = (0.0, 0.0, 0.0, 0.0) if derivs is None else derivs
+    tau = (u - x) * icl
+    ddt = d2 - d1
+    da = ddt * lp + dt * dlp
+    dx = (-tau * dle * icl - d2 + e * ia * (ddt * lp + x * da * ia)) / (icl + e * ia)
+    dtau = -(dx + tau * dle) * icl
+    return (np.where(elastic, ttr, tau), elastic, np.where(elastic, up_old, x), np.where(elastic, 0.0, dx),
+            np.where(elastic, -ttr * dle * icl, dtau))  # fmt: skip
 
 
-def _stress_incremental_2d_numpy(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp, guess=None):
-    """The kernel's two-dimensional incremental law (``stress_incremental_2d``), vectorised over strips."""
+def _stress_incremental_2d_numpy(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp, guess=None, derivs=None):
+    """The kernel's two-dimensional incremental law (``stress_incremental_2d``), vectorised over strips.
+    Returns (τx, τy, elastic, u_p,x, u_p,y, ū_p, d(τ·Δu_p)/dT, dū_p/dT)."""
     cx, cy = L1 + le, L2 + le
     tx, ty = (ux - upx) / cx, (uy - upy) / cy
     m = np.hypot(tx, ty)
     safe = np.where(m > 0, m, 1.0)
     nx_, ny_ = np.where(m > 0, tx / safe, 1.0), np.where(m > 0, ty / safe, 0.0)
     cn = np.hypot(cx * nx_, cy * ny_)
-    tau, elastic, ub_new = _stress_incremental_numpy(ub + cn * m, ub, cn, t1, t2, np.zeros_like(cn), lp, guess)
+    d1, d2, dle, dlp = (0.0, 0.0, 0.0, 0.0) if derivs is None else derivs
+    zero = np.zeros_like(cn)
+    tau, elastic, ub_new, dx, dtau = _stress_incremental_numpy(ub + cn * m, ub, cn, t1, t2, zero, lp, guess,
+                                                               (d1, d2, zero, dlp))  # fmt: skip
     elastic = elastic | (m <= 0)
     d = m - tau
+    dwork = np.where(np.asarray(dle) == 0.0, dtau * (m - 2.0 * tau) * (cx * nx_ * nx_ + cy * ny_ * ny_), np.nan)
     return (np.where(elastic, tx, tau * nx_), np.where(elastic, ty, tau * ny_), elastic,
             np.where(elastic, upx, upx + cx * nx_ * d), np.where(elastic, upy, upy + cy * ny_ * d),
-            np.where(elastic, ub, ub_new))  # fmt: skip
+            np.where(elastic, ub, ub_new), np.where(elastic, 0.0, dwork), np.where(elastic, 0.0, dx))  # fmt: skip
 
 
 def _ecf_numpy(u, uy, p, dx, L, opts, K, T_start, V, law, L2=None):
@@ -368,28 +417,42 @@ def _ecf_numpy(u, uy, p, dx, L, opts, K, T_start, V, law, L2=None):
     T3 = np.full(ny, float(T_start))
     dc = opts.slip_memory_length
     history = getattr(law, "needs_history", False)
+    # the derivative of the heat flux with respect to the temperature (Newton steps) is known for the built-in
+    # laws with the incremental plastic branch and no slip memory; elsewhere the step needs no derivative
+    derivative = hasattr(law, "evaluate_with_derivative") and branch == "incremental" and dc <= 0
     E = np.zeros(ny)
     energy = np.zeros((ny, nx))
     theta = np.full(ny, float(T_start))
     dup_prev = np.zeros(ny)
+    kap = np.zeros(ny)
+    nan = np.full(ny, np.nan)
 
     def stress_at(Tl, uk, uyk, pk, guess):
-        """(τx, τy, elastic, ū_p, u_p,x, u_p,y) of every strip's cell with the layer at Tl."""
-        vals = law(pk, Tl, E, V) if history else law(pk, Tl)
-        t1, t2, le, lp = (np.broadcast_to(np.asarray(a, float), (ny,)) for a in vals)
-        if two_d:
-            tx, ty, ek, px, py, ub = _stress_incremental_2d_numpy(uk, uyk, upx_prev, upy_prev, up_prev, L, L2,
-                                                                  t1, t2, le, lp, guess)  # fmt: skip
-            return tx, ty, ek, ub, px, py
-        if branch == "incremental":
-            tk, ek, upk = _stress_incremental_numpy(uk, up_prev, L, t1, t2, le, lp, guess)
+        """(τx, τy, elastic, ū_p, u_p,x, u_p,y, d(τ·Δu_p)/dTl, dū_p/dTl) of every strip's cell with the layer at
+        Tl (the derivatives NaN and 0 where unknown)."""
+        args = (pk, Tl, E, V) if history else (pk, Tl)
+        if derivative:
+            vals = law.evaluate_with_derivative(*args)
         else:
-            tk, ek = _stress_numpy(uk, L, t1, t2, le, lp, branch)
-            upk = np.where(ek, up_prev, np.maximum(up_prev, uk - (L + le) * tk))
-        return tk, np.zeros(ny), ek, upk, upk, np.zeros(ny)
+            vals = (*law(*args), 0.0, 0.0, 0.0, 0.0)
+        t1, t2, le, lp, d1, d2, dle, dlp = (np.broadcast_to(np.asarray(a, float), (ny,)) for a in vals)
+        if two_d:
+            tx, ty, ek, px, py, ub, dw, dxl = _stress_incremental_2d_numpy(uk, uyk, upx_prev, upy_prev, up_prev, L,
+                                                                           L2, t1, t2, le, lp, guess,
+                                                                           (d1, d2, dle, dlp))  # fmt: skip
+            return tx, ty, ek, ub, px, py, (dw if derivative else nan), dxl
+        if branch == "incremental":
+            tk, ek, upk, dxl, dtau = _stress_incremental_numpy(uk, up_prev, L, t1, t2, le, lp, guess,
+                                                               (d1, d2, dle, dlp))  # fmt: skip
+            dw = dtau * (upk - up_prev) + tk * dxl if derivative else nan
+            return tk, np.zeros(ny), ek, upk, upk, np.zeros(ny), dw, dxl
+        tk, ek = _stress_numpy(uk, L, t1, t2, le, lp, branch)
+        upk = np.where(ek, up_prev, np.maximum(up_prev, uk - (L + le) * tk))
+        return tk, np.zeros(ny), ek, upk, upk, np.zeros(ny), nan, np.zeros(ny)
 
     def state(Tv, uk, uyk, pk, guess):
-        """The cell of every strip at surface temperature Tv: (τx, τy, elastic, ū_p, u_p,x, u_p,y, q, T_layer)."""
+        """The cell of every strip at surface temperature Tv: (τx, τy, elastic, ū_p, u_p,x, u_p,y, q, T_layer,
+        dq/dTv, dū_p/dTv)."""
         if not opts.temperature_dependence:
             Tl = np.full(ny, float(T_start))
             cell = stress_at(Tl, uk, uyk, pk, guess)
@@ -407,12 +470,14 @@ def _ecf_numpy(u, uy, p, dx, L, opts, K, T_start, V, law, L2=None):
                 todo = todo & ~conv
                 if not np.any(todo):
                     break
+            cell = (*cell[:6], nan, np.zeros(ny))
         else:
             Tl = al * T3 + (1 - al) * Tv
             cell = stress_at(Tl, uk, uyk, pk, guess)
-        tk, tyk, ek, ub, px, py = cell
+        tk, tyk, ek, ub, px, py, dw, dxl = cell
         work = tk * (px - upx_prev) + tyk * (py - upy_prev) if two_d else tk * (ub - up_prev)
-        return (*cell, opts.dissipation * work * V / h, Tl)
+        f = opts.dissipation * V / h
+        return tk, tyk, ek, ub, px, py, f * work, Tl, (1 - al) * f * dw, (1 - al) * dxl
 
     for k in range(nx):
         s = (q[:, :k] @ W[k, :k]) * sq if k else np.zeros(ny)
@@ -421,58 +486,72 @@ def _ecf_numpy(u, uy, p, dx, L, opts, K, T_start, V, law, L2=None):
         uyk = uy[:, k] if two_d else None
         active = (pk > 0) & (dx > 0)
         energy[:, k] = E
-        cur = state(base, uk, uyk, pk, up_prev + dup_prev)
-        guess = cur[3]
-        a = base.copy()
-        ra = c_own * cur[6]
-        b, rb = base.copy(), ra.copy()
-        nev = np.ones(ny, np.int64)
-        done = ~active | (ra < tol) | (not opts.temperature_dependence)
-        b = np.where(done, b, base + ra)
-
-        def evaluate(mask, Tv, uk=uk, uyk=uyk, pk=pk, base=base):
-            nonlocal cur, guess
-            new = state(Tv, uk, uyk, pk, guess)
-            cur = tuple(np.where(mask, n, o) for n, o in zip(new, cur))
-            guess = cur[3]
-            return base + c_own * new[6] - Tv
-
-        live = ~done
-        if np.any(live):
-            rb = np.where(live, evaluate(live, b), rb)
-            nev += live
-            expand = live & (rb >= tol)
-            while np.any(expand & (nev < maxit)):
-                ex = expand & (nev < maxit)
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    slope = (rb - ra) / (b - a)
-                    step = np.where(slope < 0, np.minimum(np.maximum(-rb / slope, rb), 10.0 * rb), rb)
-                a, ra = np.where(ex, b, a), np.where(ex, rb, ra)
-                b = np.where(ex, b + step, b)
-                rb = np.where(ex, evaluate(ex, b), rb)
-                nev += ex
-                expand = ex & (rb >= tol)
-            conv = np.abs(rb) < tol
-            side = np.zeros(ny, np.int64)
-            todo = live & ~conv & (nev < maxit)
-            while np.any(todo):
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    c = b - rb * (b - a) / (rb - ra)
-                rc = evaluate(todo, np.where(todo, c, b))
-                flip = todo & (rc * rb < 0)
-                keep = todo & ~flip
+        # the kernel's iteration on every strip at once (see ecf_kernel): ``phase`` 0 at base, 1 climbing from the
+        # cold side, 2 bracketed between ``ta`` and ``Tb``
+        Tt, Tb, ta = base.copy(), base.copy(), base.copy()
+        ra, rb, r0, d0, del0 = (np.zeros(ny) for _ in range(5))
+        phase, nev, side = (np.zeros(ny, np.int64) for _ in range(3))
+        xg, Tg, sg = up_prev + dup_prev, base.copy(), np.zeros(ny)
+        live = active.copy()
+        done_ok = ~active
+        cur = None
+        while np.any(live):
+            new = state(Tt, uk, uyk, pk, xg + sg * (Tt - Tg))
+            cur = new if cur is None else tuple(np.where(live, n, o) for n, o in zip(new, cur))
+            xg, Tg, sg = np.where(live, new[3], xg), np.where(live, Tt, Tg), np.where(live, new[9], sg)
+            nev = nev + live
+            with np.errstate(divide="ignore", invalid="ignore"):
+                r = base + c_own * new[6] - Tt
+                dr = c_own * new[8] - 1.0
+                newton = dr < 0.0
+                upd = live & (nev == 2) & (d0 != 0.0)
+                kap = np.where(upd, 2.0 * (r - r0 - d0 * del0) / (del0 * del0), kap)
+                # phase 0: at base
+                p0 = live & (phase == 0)
+                conv0 = p0 & ((r < tol) | (not opts.temperature_dependence))
+                go0 = p0 & ~conv0
+                sN = -r / dr
+                sK = np.maximum(2.0 * r / (-dr + np.sqrt(dr * dr - 2.0 * kap * r)), 0.5 * sN)
+                step0 = np.where(newton, np.minimum(np.where(kap < 0.0, sK, sN), 10.0 * r), r)
+                ra, rb = np.where(p0, r, ra), np.where(p0, r, rb)
+                r0 = np.where(go0 & newton, r, r0)
+                d0 = np.where(go0, np.where(newton, dr, 0.0), d0)
+                del0 = np.where(go0 & newton, step0, del0)
+                Tn_ = np.where(go0, base + step0, Tt)
+                # phase 1, still below the root: Newton, or a secant-accelerated fixed-point step
+                p1 = live & (phase == 1) & (r >= tol)
+                slope = np.where(Tt != ta, (r - ra) / (Tt - ta), 0.0)
+                sec = np.where(slope < 0.0, np.minimum(np.maximum(-r / slope, r), 10.0 * r), r)
+                step1 = np.where(newton, np.minimum(-r / dr, 10.0 * r), sec)
+                stop1 = p1 & (nev >= maxit)
+                ta, ra = np.where(p1, Tt, ta), np.where(p1, r, ra)
+                # the bracket (phase 1 on overshooting, then 2)
+                p2 = live & (phase >= 1) & ~p1
+                first = p2 & (phase == 1)
+                flip = p2 & ~first & (r * rb < 0.0)
+                keep = p2 & ~first & ~flip
+                ta, ra = np.where(flip, Tb, ta), np.where(flip, rb, ra)
                 side = np.where(flip, 0, np.where(keep, side + 1, side))
-                a, ra = np.where(flip, b, a), np.where(flip, rb, np.where(keep & (side > 1), 0.5 * ra, ra))
-                b, rb = np.where(todo, c, b), np.where(todo, rc, rb)
-                nev += todo
-                conv = np.abs(rb) < tol
-                todo = todo & ~conv & (nev < maxit)
-            done = done | conv
-        tk, tyk, ek, ub, px, py, qk, Tl = cur
-        nonconv += int(np.sum(active & ~done))
+                ra = np.where(keep & (side > 1), 0.5 * ra, ra)
+                Tb, rb = np.where(p1 | p2, Tt, Tb), np.where(p1 | p2, r, rb)
+                conv2 = p2 & (np.abs(r) < tol)
+                stop2 = p2 & ~conv2 & (nev >= maxit)
+                cont2 = p2 & ~conv2 & ~stop2
+                Tn = Tt - r / dr
+                inside = newton & (((ta < Tn) & (Tn < Tt)) | ((Tt < Tn) & (Tn < ta)))
+                Tn_ = np.where(p1, Tt + step1, Tn_)
+                Tn_ = np.where(cont2, np.where(inside, Tn, Tt - r * (Tt - ta) / (r - ra)), Tn_)
+            phase = np.where(go0, 1, np.where(first, 2, phase))
+            done_ok = done_ok | conv0 | conv2
+            live = live & ~(conv0 | stop1 | conv2 | stop2)
+            Tt = Tn_
+        if cur is None:
+            cur = state(base, uk, uyk, pk, up_prev)
+        tk, tyk, ek, ub, px, py, qk, Tl, _, _ = cur
+        nonconv += int(np.sum(active & ~done_ok))
         tau[:, k] = np.where(active, tk, 0.0)
         tauy[:, k] = np.where(active, tyk, 0.0)
-        T[:, k] = np.where(active, b + rb, base)
+        T[:, k] = np.where(active, Tb + rb, base)
         up[:, k] = np.where(active, ub, up_prev)
         q[:, k] = np.where(active, qk, 0.0)
         el[:, k] = np.where(active, ek, True)

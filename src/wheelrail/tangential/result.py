@@ -41,6 +41,9 @@ class TangentialResult:
         Cells whose iteration did not converge (0 for direct models).
     extra : dict
         Model-specific maps (ECF ``plastic_displacement`` [m]; FASTSIM ``slip_x``, ``slip_y`` [m/s]).
+    summary : dict or None
+        The maps' summary where the compiled kernel computed it on the way (``temperature_max``, ``tau_max``,
+        ``slip_area``, ``max_iterations``); the properties below read it instead of reducing the maps again.
     """
 
     model: str
@@ -58,6 +61,7 @@ class TangentialResult:
     n_unconverged: int = 0
     extra: dict = field(default_factory=dict, repr=False)
     grid: object = field(default=None, repr=False)
+    summary: dict | None = field(default=None, repr=False)
 
     @property
     def mu(self) -> float:
@@ -74,27 +78,37 @@ class TangentialResult:
         """Largest tangential stress magnitude (NaN for a model without maps). [Pa]"""
         if self.tau_x is None or self.tau_x.size == 0:
             return math.nan
-        mag = np.abs(self.tau_x) if self.tau_y is None else np.hypot(self.tau_x, self.tau_y)
-        return float(np.max(mag))
+        if self.summary is not None:
+            return self.summary["tau_max"]
+        if self.tau_y is None:
+            return float(max(self.tau_x.max(), -self.tau_x.min()))
+        return float(np.max(np.hypot(self.tau_x, self.tau_y)))
 
     @property
     def temperature_max(self) -> float:
         """Largest surface temperature (NaN for a model without temperature). [°C]"""
         if self.temperature is None or self.temperature.size == 0:
             return math.nan
-        return float(np.max(self.temperature))
+        if self.summary is not None:
+            return self.summary["temperature_max"]
+        return float(self.temperature.max())
 
     @property
     def max_iterations(self) -> int:
         """Largest number of evaluations of a cell (0 for direct models). [-]"""
-        return 0 if self.iterations is None or self.iterations.size == 0 else int(self.iterations.max())
+        if self.iterations is None or self.iterations.size == 0:
+            return 0
+        return self.summary["max_iterations"] if self.summary is not None else int(self.iterations.max())
 
     @property
     def slip_fraction(self) -> float:
         """Area fraction of the loaded cells outside the adhesion range (NaN without a map). [-]"""
         if self.elastic is None or self.grid is None:
             return math.nan
-        loaded = self.grid.pressure > 0
-        area = self.grid.area
-        tot = float(np.sum(area * loaded))
-        return float(np.sum(area * (loaded & ~self.elastic)) / tot) if tot > 0 else 0.0
+        g = self.grid
+        tot = g.loaded_area
+        if tot <= 0:
+            return 0.0
+        if self.summary is not None:
+            return min(self.summary["slip_area"] / tot, 1.0)  # (the kernel's sum in another order)
+        return float(np.sum(g.area * (g.loaded & ~self.elastic)) / tot)

@@ -87,8 +87,13 @@ def heat_partition(
     >>> round(float(heat_partition(0.7 * 83.3, 83.3)), 3)
     0.456
     """
-    vw, vr = _speeds(wheel_speed, rail_speed)
     bw, br = wheel.effusivity, rail.effusivity
+    if mode == "speed" and isinstance(wheel_speed, float) and isinstance(rail_speed, float):
+        if wheel_speed > 0 and rail_speed > 0 and math.isfinite(wheel_speed) and math.isfinite(rail_speed):
+            # one pair of speeds (a time step): the same formula without numpy's per-call cost
+            sw = bw * math.sqrt(wheel_speed)
+            return sw / (sw + br * math.sqrt(rail_speed))
+    vw, vr = _speeds(wheel_speed, rail_speed)
     if mode == "speed":
         a = bw * np.sqrt(vw) / (bw * np.sqrt(vw) + br * np.sqrt(vr))
     elif mode == "effusivity":
