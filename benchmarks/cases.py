@@ -60,8 +60,10 @@ def _tangential_cases():
     flh = hz.flexibilities
     sk = RollingState.from_kalker_creepage(1.0, 0.002)
     mu = FrictionLaw(0.33)
+    one = ECFOptions(threads=1)
     return [
-        ("ECF + temperature, 100x25, xi = 4 % (numba)", lambda: ecf(g, fl, s4, law), 200, "aim <= 1 ms"),
+        ("ECF + temperature, 100x25, xi = 4 % (numba)", lambda: ecf(g, fl, s4, law), 200, "aim <= 1 ms; threads"),
+        ("ECF + temperature, 100x25, xi = 4 % (1 thread)", lambda: ecf(g, fl, s4, law, one), 200, ""),
         ("ECF + temperature, 100x25, xi = 4 % (numpy ref)", lambda: ecf(g, fl, s4, law, numpy_opts), 3, ""),
         ("ECF + temperature, 100x25, xi = 30 % (numba)", lambda: ecf(g, fl, s30, law), 200, ""),
         (
@@ -203,20 +205,29 @@ def _warm_worker():
     BrakingSimulation(sc, model=ModelSetup(nx=20, ny=5)).run()
 
 
-def _timed_sweeps(spec, d, workers):
-    """(serial time, parallel time, cluster start time, store times) of one spec, workers warmed."""
+def _timed_sweeps(spec, d, workers, repeat=1):
+    """(serial time, parallel time, cluster start time, store times) of one spec, workers warmed; the times the
+    best of ``repeat`` runs (the machine's two cores are shared with other guests: single runs vary by ±10 %)."""
     import json
     import time
     from pathlib import Path
 
+    import numba
     from distributed import Client, LocalCluster
 
     from wheelrail.studies import sweep
 
     _warm_worker()  # the serial run gets the same warm start
-    t0 = time.perf_counter()
-    sweep(spec, Path(d) / "serial", workers=0)
-    t_serial = time.perf_counter() - t0
+    n = numba.get_num_threads()
+    numba.set_num_threads(1)  # one core, as each worker (parallel efficiency is against one core)
+    t_serial = t_par = float("inf")
+    try:
+        for r in range(repeat):  # best of ``repeat``, each into a store of its own
+            t0 = time.perf_counter()
+            sweep(spec, Path(d) / f"serial{r}", workers=0)
+            t_serial = min(t_serial, time.perf_counter() - t0)
+    finally:
+        numba.set_num_threads(n)
     t0 = time.perf_counter()
     import dask
 
@@ -229,14 +240,15 @@ def _timed_sweeps(spec, d, workers):
     client = Client(cluster)
     client.run(_warm_worker)  # imports, numba cache, profiles: the one-off cost of a fresh worker process
     t_start = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    sweep(spec, Path(d) / "parallel", scheduler=cluster.scheduler_address)
-    t_par = time.perf_counter() - t0
+    for r in range(repeat):
+        t0 = time.perf_counter()
+        sweep(spec, Path(d) / f"parallel{r}", scheduler=cluster.scheduler_address)
+        t_par = min(t_par, time.perf_counter() - t0)
     client.close()
     cluster.close()
     stores = [
         json.loads(p.read_text())["meta"]["store_s"]
-        for p in (Path(d) / "serial" / "cases").glob("*.json")
+        for p in (Path(d) / "serial0" / "cases").glob("*.json")
         if not p.name.endswith(".failed.json")
     ]
     return t_serial, t_par, t_start, stores
@@ -267,13 +279,14 @@ def aims(quick=False):
     import tracemalloc
     from pathlib import Path
 
+    import numba
     from baseline import use_baseline_kernel
 
     from wheelrail.normal import solve_contact
     from wheelrail.parameters import ParameterSet
     from wheelrail.simulation import BrakingScenario, BrakingSimulation, ModelSetup, SineProgramme
     from wheelrail.tangential import RollingState
-    from wheelrail.tangential.ecf import ecf
+    from wheelrail.tangential.ecf import ECFOptions, ecf, kernel_threads
 
     lines, ratios = [], {}
     patch = solve_contact(68670.0).main
@@ -281,26 +294,36 @@ def aims(quick=False):
     fl = patch.flexibilities
     reps = 3 if quick else 20
     grids = ((100, 25),) if quick else ((100, 25), (200, 50))
+    n = kernel_threads()  # the default: numba's thread count (all cores unless NUMBA_NUM_THREADS says otherwise)
+    one = ECFOptions(threads=1)
     for nx, ny in grids:
         g = patch.grid(nx, ny)
         for xi in (0.006, 0.04, 0.30):
             st = RollingState.from_creepage(300 / 3.6, xi)
-            now = _best(lambda g=g, st=st: ecf(g, fl, st, law), reps)
+            t1 = _best(lambda g=g, st=st: ecf(g, fl, st, law, one), reps)
+            tn = _best(lambda g=g, st=st: ecf(g, fl, st, law), reps)
             with use_baseline_kernel():
                 old = _best(lambda g=g, st=st: ecf(g, fl, st, law), reps)
-            lines.append(f"ECF {nx}x{ny}, xi = {xi * 100:g} %: previous {old * 1e3:.3f} ms, now {now * 1e3:.3f} ms, "
-                         f"ratio {old / now:.2f}")  # fmt: skip
+            lines.append(f"ECF {nx}x{ny}, xi = {xi * 100:g} %: previous {old * 1e3:.3f} ms, now {t1 * 1e3:.3f} ms "
+                         f"on 1 thread (ratio {old / t1:.2f}), {tn * 1e3:.3f} ms on {n} "
+                         f"(ratio {old / tn:.2f})")  # fmt: skip
             if (nx, ny, xi) == (100, 25, 0.04):
-                ratios["ecf_kernel_speedup"] = (old / now, 3.0)
+                ratios["ecf_kernel_speedup_1_thread"] = (old / t1, 3.0)
+                ratios[f"ecf_kernel_speedup_{n}_threads"] = (old / tn, 3.0)
     sc = BrakingScenario(programme=SineProgramme(0.30, 1.0 if quick else 10.0))
     sim = BrakingSimulation(sc)
-    now = _best(sim.run, 1)
+    tn = _best(sim.run, 1 if quick else 3)
+    numba.set_num_threads(1)
+    try:
+        t1 = _best(sim.run, 1 if quick else 3)
+    finally:
+        numba.set_num_threads(n)
     with use_baseline_kernel():
-        old = _best(sim.run, 1)
-    lines.append(
-        f"braking run ({(len(sc.times) - 1)} steps): previous {old:.3f} s, now {now:.3f} s, ratio {old / now:.2f}"
-    )
-    ratios["braking_speedup"] = (old / now, 3.0)
+        old = _best(sim.run, 1 if quick else 3)
+    lines.append(f"braking run ({(len(sc.times) - 1)} steps): previous {old:.3f} s, now {t1:.3f} s on 1 thread "
+                 f"(ratio {old / t1:.2f}), {tn:.3f} s on {n} (ratio {old / tn:.2f})")  # fmt: skip
+    ratios["braking_speedup_1_thread"] = (old / t1, 3.0)
+    ratios[f"braking_speedup_{n}_threads"] = (old / tn, 3.0)
     # start-up of a second command (warm caches): the aim is 0.5 s
     exe = [sys.executable, "-m", "wheelrail.cli"]
     for name, args in (("curve", ["curve", "--creepage", "1,2"]),
@@ -326,7 +349,7 @@ def aims(quick=False):
     return lines, ratios
 
 
-def sweep_benchmark(n_cases: int = 200, workers: int = 2, long_cases: int = 40):
+def sweep_benchmark(n_cases: int = 200, workers: int = 2, long_cases: int = 40, repeat: int = 3):
     """Serial versus local-cluster sweeps of short braking runs (21 steps) and of longer ones (101 steps on the
     paper's grid); prints the parallel efficiency and the store overhead."""
     import tempfile
@@ -338,7 +361,7 @@ def sweep_benchmark(n_cases: int = 200, workers: int = 2, long_cases: int = 40):
     ):
         spec = {"name": f"bench-{label}", "base": base, "vary": {"speed_kmh": [150.0 + i for i in range(n)]}}
         with tempfile.TemporaryDirectory() as d:
-            t_serial, t_par, t_start, stores = _timed_sweeps(spec, d, workers)
+            t_serial, t_par, t_start, stores = _timed_sweeps(spec, d, workers, repeat)
         eff = t_serial / (workers * t_par)
         EFFICIENCY[label] = eff
         lines.append(

@@ -49,7 +49,7 @@ def main(argv=None):
         for line in cases.braking_cli_ratio(1 if args.quick else 3):
             print(line)
     if not args.only or "sweep" in args.only:
-        for line in cases.sweep_benchmark(20, long_cases=4) if args.quick else cases.sweep_benchmark():
+        for line in cases.sweep_benchmark(20, long_cases=4, repeat=1) if args.quick else cases.sweep_benchmark():
             print(line)
     if not args.only or "aim" in args.only:
         lines, ratios = cases.aims(quick=args.quick)

@@ -120,7 +120,9 @@ def test_plain_callable_law_runs_on_numpy(kp_contact):
         assert a.n_unconverged == b.n_unconverged == 0
         assert np.max(np.abs(b.temperature - a.temperature)) < 3 * tol
         assert b.mu == pytest.approx(a.mu, rel=1e-3)
-        assert b.iterations.sum() > a.iterations.sum()  # the Newton steps save evaluations
+        loaded = g.pressure > 0
+        # the Newton steps save a quarter to a third of the evaluations (docs/tangential.md)
+        assert a.iterations[loaded].mean() < 0.9 * b.iterations[loaded].mean()
 
 
 @pytest.mark.parametrize("xi", [0.006, 0.02, 0.04, 0.3])
@@ -295,3 +297,45 @@ def test_film_set_reproduces_fig8_features_and_falls_with_speed_like_the_plannin
     planning = planning_adhesion(400.0) / planning_adhesion(200.0)
     assert first[200.0] > first[300.0] > first[400.0]
     assert first[400.0] / first[200.0] == pytest.approx(planning, abs=0.1)
+
+
+@pytest.mark.parametrize("lag", [0.0, 6e-6])
+def test_every_cell_takes_the_lowest_root_above_base(kp_contact, lag):
+    # docs/model.md §6.3: in each cell T solves r(T) = base + K w_own q(T) − T = 0, and of several roots (the
+    # literal model at 4 % has cells with three) the iteration reports the lowest above base: r stays positive
+    # from base up to the reported temperature (checked on a grid of temperatures in every cell)
+    from wheelrail.tangential._kernels import law_eval, stress_incremental
+    from wheelrail.thermal.flash import kernel_constant, kernel_weights
+
+    p = kp_contact.main
+    g = p.grid(100, 25)
+    law = ParameterSet("wet").law()
+    code, coef = law.kernel_spec()
+    opts = ECFOptions(thermal_lag_time=lag)
+    st = RollingState.from_creepage(V0, 0.04)
+    r = ecf(g, p.flexibilities, st, law, opts)
+    V, L = st.rolling_speed, p.flexibilities.L1
+    K = kernel_constant(st.wheel_speed, st.vehicle_speed)
+    back = (slice(None), slice(None, None, -1))  # kernel order: from the leading edge
+    q, T, up = r.heat_flux[back], r.temperature[back], r.extra["plastic_displacement"][back]
+    u = (st.sliding_speed / V) * g.distance_from_leading_edge[back]
+    pr = g.pressure_from_leading_edge
+    ny, nx = g.shape
+    checked = 0
+    for j in range(ny):
+        h = g.dx[j]
+        W = kernel_weights(nx, h, 0.0)
+        al = np.exp(-h / (V * lag)) if lag > 0 else 0.0
+        T3 = 25.0
+        for k in range(nx):
+            base = 25.0 + K * float(W[k, :k] @ q[j, :k])
+            up_prev = up[j, k - 1] if k else 0.0
+            for Tv in np.linspace(base, T[j, k] - 2 * opts.tolerance, 12):
+                Tl = al * T3 + (1 - al) * Tv
+                t1, t2, le, lp = law_eval(code, coef, pr[j, k], Tl, 0.0, V)
+                tau, _, x, _, _ = stress_incremental(u[j, k], up_prev, L, t1, t2, le, lp, 0.0, 0.0, 0.0, 0.0, up_prev)
+                res = base + K * np.sqrt(0.5 * h) * tau * (x - up_prev) * V / h - Tv
+                assert res > -opts.tolerance, (j, k, Tv, T[j, k])
+                checked += 1
+            T3 = al * T3 + (1 - al) * T[j, k]
+    assert checked == 12 * nx * ny and r.n_unconverged == 0

@@ -24,11 +24,117 @@ def test_compiled_kernel_equals_its_python_source(kp_contact):
         uy = 0.3 * u if two_d else u  # a lateral displacement of its own when the bristles move in 2-D
         args = (u, uy, g.pressure_from_leading_edge, np.ascontiguousarray(g.dx), coef, s)
         fast = ecf_kernel(*args)
-        slow = ecf_kernel.py_func(*args)
+        slow = _python_kernel(*args)
         for a, b in zip(fast[:7], slow[:7]):
             assert np.allclose(a, b, rtol=1e-10, atol=1e-12)
         assert fast[7] == slow[7] and fast[8] == pytest.approx(slow[8], rel=1e-10)
+        assert np.allclose(fast[12], slow[12], rtol=1e-10)
         assert (np.abs(fast[1]).max() > 0) == two_d
+
+
+def _python_kernel(u, uy, p, dx, coef, s):
+    """:func:`ecf_kernel` with its march (``_ecf_strips``) run as plain Python."""
+    from wheelrail.tangential._kernels import STATS, _ecf_strips
+
+    ny, nx = u.shape
+    out = [np.zeros((ny, nx)), np.zeros((ny, nx)), np.full((ny, nx), s.T_entry), np.zeros((ny, nx)),
+           np.zeros((ny, nx)), np.ones((ny, nx), bool), np.zeros((ny, nx), np.int64), np.zeros((ny, nx))]  # fmt: skip
+    stats = np.zeros(STATS)
+    nonconv, force, force_y, power = _ecf_strips.py_func(u, uy, p, dx, coef, s, *out, stats)
+    return (*out[:7], nonconv, force, force_y, power, out[7], stats)
+
+
+@pytest.mark.parametrize("xi, eta, spin", [(0.006, 0.0, 0.0), (0.04, 0.0, 0.0), (0.3, 0.0, 0.0), (0.04, 0.01, 0.1)])
+def test_threads_share_the_strips_with_the_same_results(kp_contact, xi, eta, spin):
+    from wheelrail.tangential.ecf import ECFOptions
+
+    p = kp_contact.main
+    g = p.grid(60, 24)  # three threads' worth of strips
+    law = ParameterSet("wet").law()
+    st = RollingState.from_creepage(83.3, xi, eta, spin)
+    one = ecf(g, p.flexibilities, st, law, ECFOptions(threads=1))
+    for n in (2, 3):
+        many = ecf(g, p.flexibilities, st, law, ECFOptions(threads=n))
+        for name in ("tau_x", "temperature", "heat_flux", "elastic", "iterations"):
+            assert np.array_equal(getattr(one, name), getattr(many, name)), name
+        assert many.force_x == pytest.approx(one.force_x, rel=1e-13)
+        assert many.dissipated_power == pytest.approx(one.dissipated_power, rel=1e-13)
+        assert many.slip_fraction == pytest.approx(one.slip_fraction, rel=1e-13)
+
+
+def test_kernel_summary_is_the_maps_summary(kp_contact):
+    import dataclasses
+
+    p = kp_contact.main
+    g = p.grid(40, 10)
+    for st in (RollingState.from_creepage(83.3, 0.002), RollingState.from_creepage(83.3, 0.04, 0.01, 0.2)):
+        r = ecf(g, p.flexibilities, st, ParameterSet("wet").law())
+        plain = dataclasses.replace(r, summary=None)  # the properties reduce the maps themselves
+        assert r.summary is not None
+        for name in ("temperature_max", "tau_max", "slip_fraction", "max_iterations"):
+            assert getattr(r, name) == pytest.approx(getattr(plain, name), rel=1e-12), name
+
+
+@pytest.mark.parametrize("name", ["wet", "wet-film", "dry"])
+def test_law_temperature_derivatives_are_the_slopes(name):
+    from wheelrail.parameters.laws import ThirdBodyLaw
+    from wheelrail.tangential._kernels import law_eval_d
+
+    laws = [ParameterSet(name).law()]
+    if name == "dry":  # and the polynomial families, with a floor and the clamp of the calibrated range
+        laws += [
+            ThirdBodyLaw("quadratic", {"tau_c1": [5, 0.03, -0.05, 0, 0, 1e-4], "tau_c2": [8, 0.05, -0.08, 0, 0, 2e-4],
+                                       "Le": [0.8, 0, 1e-3, 0, 0, 0], "Lp": [3, 0, 0.01, 0, 0, 0]},
+                         T_range=(-50.0, 150.0)),
+            ThirdBodyLaw("exponential", {"tau_c1": [5, 0.03, 0, 0.01, 0, 0], "tau_c2": [8, 0.05, 0, 0.012, 0, 0],
+                                         "Le": [0.8, 0, 0, 0.002, 0, 0], "Lp": [3, 0, 0, -0.004, 0, 0]}),
+        ]  # fmt: skip
+    for law in laws:
+        code, coef = law.kernel_spec()
+        for p in (80e6, 600e6, 1500e6):
+            for T in (10.0, 38.5, 39.5, 80.0, 140.0, 160.0):
+                for E in (1000.0, 3300.0, 6000.0):
+                    h = 1e-4
+                    hi = law.evaluate(p, T + h, E, 83.3)
+                    lo = law.evaluate(p, T - h, E, 83.3)
+                    k = law_eval_d(code, coef, p, T, E, 83.3)
+                    v = law.evaluate_with_derivative(p, T, E, 83.3)
+                    for i in range(4):
+                        slope = (float(hi[i]) - float(lo[i])) / (2 * h)
+                        scale = abs(float(v[i])) / 10.0 + 1e-30  # a value's change over 10 K
+                        assert float(v[4 + i]) == pytest.approx(slope, rel=1e-5, abs=1e-7 * scale)
+                        assert k[4 + i] == pytest.approx(float(v[4 + i]), rel=1e-12, abs=1e-30)
+                        assert k[i] == pytest.approx(float(v[i]), rel=1e-12)
+
+
+def test_incremental_law_derivatives_are_the_slopes():
+    # du_p/dT and dτ/dT by implicit differentiation against central differences through the law, in 1-D and 2-D
+    from wheelrail.tangential._kernels import law_eval_d, stress_incremental, stress_incremental_2d
+
+    law = ParameterSet("wet").law()
+    code, coef = law.kernel_spec()
+    L1, L2, p, up_old = 4.7e-14, 5.8e-14, 600e6, 3e-6
+
+    def one_d(T):
+        t1, t2, le, lp, d1, d2, dle, dlp = law_eval_d(code, coef, p, T, 0.0, 83.3)
+        tau, el, x, dx, dtau = stress_incremental(4e-5, up_old, L1, t1, t2, le, lp, d1, d2, dle, dlp, up_old)
+        return tau, x, tau * (x - up_old), dx, dtau
+
+    def two_d(T):
+        t1, t2, le, lp, d1, d2, dle, dlp = law_eval_d(code, coef, p, T, 0.0, 83.3)
+        tx, ty, el, px, py, ub, dw, dx = stress_incremental_2d(3e-5, 2e-5, 1e-6, 5e-7, up_old, L1, L2, t1, t2, le, lp,
+                                                               d1, d2, dle, dlp, up_old)  # fmt: skip
+        assert not el
+        return ub, tx * (px - 1e-6) + ty * (py - 5e-7), dx, dw
+
+    h = 1e-3
+    for T in (30.0, 39.0, 60.0):
+        lo, hi, mid = one_d(T - h), one_d(T + h), one_d(T)
+        assert mid[3] == pytest.approx((hi[1] - lo[1]) / (2 * h), rel=1e-5)
+        assert mid[4] == pytest.approx((hi[0] - lo[0]) / (2 * h), rel=1e-5)
+        lo, hi, mid = two_d(T - h), two_d(T + h), two_d(T)
+        assert mid[2] == pytest.approx((hi[0] - lo[0]) / (2 * h), rel=1e-5)
+        assert mid[3] == pytest.approx((hi[1] - lo[1]) / (2 * h), rel=1e-5)
 
 
 def test_wrapper_result_is_the_kernel_output(kp_contact):
