@@ -271,6 +271,22 @@ def _best(fn, repeat):
     return best
 
 
+def _best_interleaved(fns, repeat):
+    """Best time of each callable over ``repeat`` rounds that call them in turn: a machine whose speed drifts
+    (a shared VM's cores) slows all of them alike, so their ratios hold."""
+    import time
+
+    for fn in fns:
+        fn()
+    best = [float("inf")] * len(fns)
+    for _ in range(repeat):
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            best[i] = min(best[i], time.perf_counter() - t0)
+    return best
+
+
 def aims(quick=False):
     """The issue-14 figures against the previous version in the same run, and the aim lines
     ``ratio NAME VALUE aim AIM`` (every VALUE should be at least its AIM)."""
@@ -300,10 +316,15 @@ def aims(quick=False):
         g = patch.grid(nx, ny)
         for xi in (0.006, 0.04, 0.30):
             st = RollingState.from_creepage(300 / 3.6, xi)
-            t1 = _best(lambda g=g, st=st: ecf(g, fl, st, law, one), reps)
-            tn = _best(lambda g=g, st=st: ecf(g, fl, st, law), reps)
-            with use_baseline_kernel():
-                old = _best(lambda g=g, st=st: ecf(g, fl, st, law), reps)
+            baseline = use_baseline_kernel()
+
+            def previous(g=g, st=st, baseline=baseline):
+                with baseline:
+                    ecf(g, fl, st, law)
+
+            t1, tn, old = _best_interleaved(
+                [lambda g=g, st=st: ecf(g, fl, st, law, one), lambda g=g, st=st: ecf(g, fl, st, law), previous], reps
+            )
             lines.append(f"ECF {nx}x{ny}, xi = {xi * 100:g} %: previous {old * 1e3:.3f} ms, now {t1 * 1e3:.3f} ms "
                          f"on 1 thread (ratio {old / t1:.2f}), {tn * 1e3:.3f} ms on {n} "
                          f"(ratio {old / tn:.2f})")  # fmt: skip
@@ -312,14 +333,19 @@ def aims(quick=False):
                 ratios[f"ecf_kernel_speedup_{n}_threads"] = (old / tn, 3.0)
     sc = BrakingScenario(programme=SineProgramme(0.30, 1.0 if quick else 10.0))
     sim = BrakingSimulation(sc)
-    tn = _best(sim.run, 1 if quick else 3)
-    numba.set_num_threads(1)
-    try:
-        t1 = _best(sim.run, 1 if quick else 3)
-    finally:
-        numba.set_num_threads(n)
-    with use_baseline_kernel():
-        old = _best(sim.run, 1 if quick else 3)
+
+    def one_thread():
+        numba.set_num_threads(1)
+        try:
+            sim.run()
+        finally:
+            numba.set_num_threads(n)
+
+    def previous():
+        with use_baseline_kernel():
+            sim.run()
+
+    t1, tn, old = _best_interleaved([one_thread, sim.run, previous], 1 if quick else 3)
     lines.append(f"braking run ({(len(sc.times) - 1)} steps): previous {old:.3f} s, now {t1:.3f} s on 1 thread "
                  f"(ratio {old / t1:.2f}), {tn:.3f} s on {n} (ratio {old / tn:.2f})")  # fmt: skip
     ratios["braking_speedup_1_thread"] = (old / t1, 3.0)
