@@ -296,6 +296,7 @@ def aims(quick=False):
     from pathlib import Path
 
     import numba
+    import numpy as np
     from baseline import use_baseline_kernel
 
     from wheelrail.normal import solve_contact
@@ -325,9 +326,14 @@ def aims(quick=False):
             t1, tn, old = _best_interleaved(
                 [lambda g=g, st=st: ecf(g, fl, st, law, one), lambda g=g, st=st: ecf(g, fl, st, law), previous], reps
             )
+            r_now = ecf(g, fl, st, law)
+            with baseline:
+                r_old = ecf(g, fl, st, law)
+            cells = float(np.sum(g.pressure > 0))
             lines.append(f"ECF {nx}x{ny}, xi = {xi * 100:g} %: previous {old * 1e3:.3f} ms, now {t1 * 1e3:.3f} ms "
                          f"on 1 thread (ratio {old / t1:.2f}), {tn * 1e3:.3f} ms on {n} "
-                         f"(ratio {old / tn:.2f})")  # fmt: skip
+                         f"(ratio {old / tn:.2f}); evaluations per cell {r_old.iterations.sum() / cells:.2f} -> "
+                         f"{r_now.iterations.sum() / cells:.2f}")  # fmt: skip
             if (nx, ny, xi) == (100, 25, 0.04):
                 ratios["ecf_kernel_speedup_1_thread"] = (old / t1, 3.0)
                 ratios[f"ecf_kernel_speedup_{n}_threads"] = (old / tn, 3.0)

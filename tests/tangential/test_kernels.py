@@ -143,3 +143,33 @@ def test_wrapper_result_is_the_kernel_output(kp_contact):
     r = ecf(g, p.flexibilities, RollingState.from_creepage(83.3, 0.04), ParameterSet("wet").law())
     assert r.force_x == pytest.approx(float(np.sum(r.tau_x * g.area)))
     assert r.dissipated_power == pytest.approx(float(np.sum(r.heat_flux * g.area)))
+
+
+@pytest.mark.parametrize("name", ["wet", "dry"])
+def test_results_are_the_previous_kernels_with_fewer_evaluations(kp_contact, name):
+    # issue 14: the kernel as it was (benchmarks/baseline, kept for `make bench`) against the current one; both
+    # converge every cell to the 0.01 K tolerance, so they agree to what that tolerance moves downstream. (The
+    # baseline predates the film law: the sets it knew.)
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+    from baseline import use_baseline_kernel
+
+    from wheelrail.tangential.ecf import ECFOptions
+
+    p = kp_contact.main
+    g = p.grid(60, 15)
+    law = ParameterSet(name).law()
+    tol = ECFOptions().tolerance
+    ratios = []
+    for xi in (0.006, 0.02, 0.04, 0.3):
+        st = RollingState.from_creepage(83.3, xi)
+        now = ecf(g, p.flexibilities, st, law)
+        with use_baseline_kernel():
+            before = ecf(g, p.flexibilities, st, law)
+        assert now.n_unconverged == before.n_unconverged == 0
+        assert now.force_x == pytest.approx(before.force_x, rel=3e-4)
+        assert np.max(np.abs(now.temperature - before.temperature)) < 3 * tol
+        ratios.append(now.iterations.sum() / before.iterations.sum())
+    assert max(ratios) < 0.92 and np.mean(ratios) < 0.8, ratios
