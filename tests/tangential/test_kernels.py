@@ -34,11 +34,9 @@ def test_compiled_kernel_equals_its_python_source(kp_contact):
 
 def _python_kernel(u, uy, p, dx, coef, s):
     """:func:`ecf_kernel` with its march (``_ecf_strips``) run as plain Python."""
-    from wheelrail.tangential._kernels import STATS, _ecf_strips
+    from wheelrail.tangential._kernels import STATS, _ecf_strips, ecf_outputs
 
-    ny, nx = u.shape
-    out = [np.zeros((ny, nx)), np.zeros((ny, nx)), np.full((ny, nx), s.T_entry), np.zeros((ny, nx)),
-           np.zeros((ny, nx)), np.ones((ny, nx), bool), np.zeros((ny, nx), np.int64), np.zeros((ny, nx))]  # fmt: skip
+    out = list(ecf_outputs(*u.shape, s.T_entry))
     stats = np.zeros(STATS)
     nonconv, force, force_y, power = _ecf_strips.py_func(u, uy, p, dx, coef, s, *out, stats)
     return (*out[:7], nonconv, force, force_y, power, out[7], stats)

@@ -381,6 +381,14 @@ def _dot(a, b, n):
     return acc
 
 
+@njit(cache=True, error_model="numpy")
+def ecf_outputs(ny, nx, T_entry):
+    """The ECF kernel's maps before the march: τ, τ_y, T (the entry temperature), ū_p, q, elastic, evaluations, E."""
+    return (np.zeros((ny, nx)), np.zeros((ny, nx)), np.full((ny, nx), T_entry), np.zeros((ny, nx)),
+            np.zeros((ny, nx)), np.ones((ny, nx), dtype=np.bool_), np.zeros((ny, nx), dtype=np.int64),
+            np.zeros((ny, nx)))  # fmt: skip
+
+
 @njit(cache=True, fastmath=_FM, error_model="numpy")
 def ecf_kernel(u, uy, p, dx, coef, s):
     """Steady/transient ECF with flash temperature, marching from the leading edge.
@@ -405,14 +413,7 @@ def ecf_kernel(u, uy, p, dx, coef, s):
     ``stats`` (slots ``STAT_*``)).
     """
     ny, nx = u.shape
-    tau = np.zeros((ny, nx))
-    tauy = np.zeros((ny, nx))
-    T = np.full((ny, nx), s.T_entry)
-    up = np.zeros((ny, nx))
-    q = np.zeros((ny, nx))
-    elastic = np.ones((ny, nx), dtype=np.bool_)
-    iters = np.zeros((ny, nx), dtype=np.int64)
-    energy = np.zeros((ny, nx))
+    tau, tauy, T, up, q, elastic, iters, energy = ecf_outputs(ny, nx, s.T_entry)
     stats = np.zeros(STATS)
     nonconv, force, force_y, power = _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy,
                                                  stats)  # fmt: skip
@@ -424,14 +425,7 @@ def ecf_kernel_threads(u, uy, p, dx, coef, s, chunks):
     """:func:`ecf_kernel` with its strips (independent of one another) shared among ``chunks`` threads; the same
     results (the force and power sums in another order)."""
     ny, nx = u.shape
-    tau = np.zeros((ny, nx))
-    tauy = np.zeros((ny, nx))
-    T = np.full((ny, nx), s.T_entry)
-    up = np.zeros((ny, nx))
-    q = np.zeros((ny, nx))
-    elastic = np.ones((ny, nx), dtype=np.bool_)
-    iters = np.zeros((ny, nx), dtype=np.int64)
-    energy = np.zeros((ny, nx))
+    tau, tauy, T, up, q, elastic, iters, energy = ecf_outputs(ny, nx, s.T_entry)
     part = np.zeros((chunks, 4))
     pstats = np.zeros((chunks, STATS))
     for c in prange(chunks):
@@ -507,8 +501,8 @@ def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, ener
     d0 = np.zeros(ny)
     del0 = np.zeros(ny)
     kap = np.zeros(ny)
-    # the staged evaluation (one-dimensional incremental law, temperature-dependent, no slip memory): per strip
-    # the results and the law's values of the current evaluation
+    # the staged evaluation (the incremental law, in one or two dimensions, temperature-dependent, without slip
+    # memory): per strip the results (R_) and the law's values (L_) of the current evaluation
     staged = s.temp_dep and s.dc <= 0.0 and s.branch == INCREMENTAL
     inv = law_inverses(coef)
     qf = np.zeros(ny)
