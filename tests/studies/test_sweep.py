@@ -263,3 +263,30 @@ def test_batched_local_cluster_gives_the_serial_results(tmp_path):
     assert par.sizes["case"] == 12
     assert np.array_equal(par.mu_max.values, ser.mu_max.values)
     assert len(list((tmp_path / "par" / "cases").glob("*.nc"))) == 12
+
+
+def test_worker_tasks_run_the_kernel_on_one_thread_and_leave_the_environment_alone(tmp_path):
+    # the workers share the cores already: a worker's task sets numba's thread count of its own thread to 1 (the
+    # ECF kernel then runs serially); NUMBA_NUM_THREADS is left as it was, since numba refuses to see it change
+    # once its threads run (a sweep in the same process followed by a new compilation would fail)
+    import threading
+
+    import numba
+
+    from wheelrail.studies.runner import WORKER_CONFIG, run_cases
+    from wheelrail.tangential.ecf import kernel_threads
+
+    before = os.environ.get("NUMBA_NUM_THREADS")
+    seen = {}
+
+    def task():
+        run_cases([], str(tmp_path))
+        seen["threads"] = kernel_threads()
+
+    t = threading.Thread(target=task)
+    t.start()
+    t.join()
+    assert seen["threads"] == 1
+    assert kernel_threads() == numba.get_num_threads()  # this thread's count is untouched
+    assert os.environ.get("NUMBA_NUM_THREADS") == before
+    assert not any("NUMBA" in k for k in WORKER_CONFIG)

@@ -207,7 +207,14 @@ def _run(spec, out, workers, scheduler, progress, retry_failed):
 
 def run_cases(batch: list, out: str, kind: str = "braking") -> list:
     """Run a batch of cases one after the other on a worker, each stored as it finishes (:func:`run_case`);
-    ``batch`` is a list of (fields, case id). Returns their records."""
+    ``batch`` is a list of (fields, case id). Returns their records.
+
+    The workers share the machine's cores already, so the ECF kernel runs on one thread here (numba's thread count
+    of the calling thread; not through NUMBA_NUM_THREADS, which numba refuses to see change once its threads run).
+    """
+    import numba
+
+    numba.set_num_threads(1)
     return [run_case(f, out, kind, cid) for f, cid in batch]
 
 
@@ -337,12 +344,10 @@ def _connect(scheduler: str):
 
 #: Dask settings of the local workers: no statistical profiler (a thread sampling every 10 ms) and a 128 MB
 #: malloc-trim threshold instead of Dask's 64 kB, which makes a worker return and re-fetch memory around numpy's
-#: allocations; together they cost the cases about 10-20 % of their speed on a worker (measured, 2 cores). The
-#: workers share the cores already: the ECF kernel runs on one thread in each (NUMBA_NUM_THREADS = 1)
+#: allocations; together they cost the cases about 10-20 % of their speed on a worker (measured, 2 cores)
 WORKER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 * 1024 * 1024,
-    "distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS": 1,
 }
 
 
