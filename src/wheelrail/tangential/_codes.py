@@ -7,7 +7,6 @@ from enum import IntEnum
 __all__ = [
     "PlasticBranch",
     "NEWTON_RTOL",
-    "NEWTON_STEP_RTOL",
     "NEWTON_MAXIT",
     "SERIES_ATOL",
     "SERIES_MAXIT",
@@ -23,12 +22,10 @@ class PlasticBranch(IntEnum):
     INCREMENTAL = 2
 
 
-#: Newton on the plastic displacement of the incremental law: relative step tolerance and iteration cap. The
-#: iteration stops after a step below NEWTON_RTOL (relative) or, as Newton converges quadratically from the left on
-#: this convex function, after one below NEWTON_STEP_RTOL, whose remaining error is about step²/(2a) ≲ 1e-11
-#: relative (a = Δτ Lp, of the order of u_p): one exponential fewer per plastic evaluation
+#: Newton on the plastic displacement of the incremental law: relative tolerance and iteration cap. The iteration
+#: stops after a step δ whose remaining error, κ δ²/2 with κ = f''/|f'| (Newton's quadratic convergence on this
+#: convex function), is below NEWTON_RTOL |u_p|: most evaluations from a good start then take one step
 NEWTON_RTOL = 1e-10
-NEWTON_STEP_RTOL = 1e-6
 NEWTON_MAXIT = 80
 #: Newton on z = ln((τc2 − τ)/Δτ) of the series (deformation) law: absolute tolerance and cap
 SERIES_ATOL = 1e-13

@@ -48,7 +48,6 @@ TAU_FLOOR, TAU_RATIO_FLOOR, LP_FLOOR = lay.TAU_FLOOR, lay.TAU_RATIO_FLOOR, lay.L
 #: |z| of the transition/film switch beyond which the far layer's weight e^(−|z|) < 1e-17 is dropped
 SWITCH_FAR = 40.0
 NEWTON_RTOL, NEWTON_MAXIT = _codes.NEWTON_RTOL, _codes.NEWTON_MAXIT
-NEWTON_STEP_RTOL = _codes.NEWTON_STEP_RTOL
 SERIES_ATOL, SERIES_MAXIT = _codes.SERIES_ATOL, _codes.SERIES_MAXIT
 MEMORY_MAXIT = _codes.MEMORY_MAXIT
 
@@ -230,13 +229,14 @@ def _inc_setup(u, up_old, L, t1, t2, le, lp):
 def _inc_newton(x, u, icl, t2, dt, ia):
     """One Newton step on f(x) = (u − x)/cl − τc2 + Δτ e^(−x/a) (convex, decreasing: Newton converges
     monotonically from the left, and from a start on the right its first step lands on the left). Returns the new
-    x, Δτ e^(−x/a) at the old one and whether the step met the stopping test (quadratic convergence: the error
-    left is ~step²/(2a))."""
+    x, Δτ e^(−x/a) at the old one and whether the iteration may stop: Newton's error after a step δ is
+    κ δ²/2 with κ = f''/|f'| (quadratic convergence), and it stops once that is below NEWTON_RTOL |x|."""
     e = dt * math.exp(-x * ia)
     f = (u - x) * icl - t2 + e
-    step = f / (icl + e * ia)
+    g = icl + e * ia
+    step = f / g
     x += step
-    return x, e, abs(step) <= NEWTON_STEP_RTOL * (abs(x) + 1e-9)
+    return x, e, e * ia * ia * step * step <= 2.0 * NEWTON_RTOL * (abs(x) + 1e-9) * g
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")

@@ -35,7 +35,6 @@ from wheelrail.tangential._codes import (
     MEMORY_MAXIT,
     NEWTON_MAXIT,
     NEWTON_RTOL,
-    NEWTON_STEP_RTOL,
     SERIES_ATOL,
     SERIES_MAXIT,
     PlasticBranch,
@@ -360,10 +359,11 @@ def _stress_incremental_numpy(u, up_old, L, t1, t2, le, lp, guess=None, derivs=N
             break
         en = dt * np.exp(-x * ia)
         f = (u - x) * icl - t2 + en
-        step = f / (icl + en * ia)
+        g = icl + en * ia
+        step = f / g
         x = np.where(live, x + step, x)
         e = np.where(live, en, e)
-        live = live & ~(np.abs(step) <= NEWTON_STEP_RTOL * (np.abs(x) + 1e-9))
+        live = live & ~(en * ia * ia * step * step <= 2.0 * NEWTON_RTOL * (np.abs(x) + 1e-9) * g)
     d1, d2, dle, dlp = (0.0, 0.0, 0.0, 0.0) if derivs is None else derivs
     tau = (u - x) * icl
     ddt = d2 - d1
