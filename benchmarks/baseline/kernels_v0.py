@@ -1,6 +1,7 @@
 """BASELINE for the benchmarks: the compiled kernels as they were when issue 14 was filed (wheelrail commit c905e49,
 src/wheelrail/tangential/_kernels.py), kept unchanged so that `make bench` can time the current kernel against the
-previous one in the same run. Not used by the package.
+previous one in the same run. Not used by the package. Its FASTSIM kernel and scalars, which the benchmarks do not
+need, are left out; the ECF kernel below is the old one line for line.
 
 Compiled (numba) kernels of FASTSIM and the ECF model. Imported lazily: numba loads only when they are used.
 
@@ -56,9 +57,6 @@ SERIES_ATOL, SERIES_MAXIT = _codes.SERIES_ATOL, _codes.SERIES_MAXIT
 EcfScalars = namedtuple(
     "EcfScalars", "L kq K T_entry V law temp_dep branch own_weight tol maxit lag dy", module=__name__
 )
-#: scalars of the FASTSIM kernel: creepages ξ, η [-], spin φ [1/m], flexibilities L1–L3 [m/Pa], friction μ0 and
-#: falling-law A [-], B [s/m], rolling speed V [m/s], falling friction on/off, strip width [m]
-FastsimScalars = namedtuple("FastsimScalars", "xi eta phi L1 L2 L3 mu0 A B V falling dy", module=__name__)
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
@@ -292,73 +290,3 @@ def ecf_kernel(u, p, dx, coef, s):
             force += tk * area
             power += qk * area
     return tau, T, up, q, elastic, iters, nonconv, force, power
-
-
-@njit(cache=True, fastmath=_FM, error_model="numpy")
-def fastsim_kernel(x, xlead, y, dx, p, s):
-    """Kalker's FASTSIM on strips, cells from the leading edge. Tractions in the direction of the creepages.
-
-    x: cell centres (ny, nx) from the front; p: traction bound pressure; s a :data:`FastsimScalars`: friction μ0
-    (constant) or μ(w) = μ0[(1 − A) e^(−B w) + A] with the local slip speed w (falling). Returns tractions px, py
-    [Pa], the slip velocity components sx, sy [m/s] and the integrals F_x, F_y [N], M_z [N m] and the frictional
-    power Σ (px sx + py sy) ΔA [W].
-    """
-    ny, nx = x.shape
-    px = np.zeros((ny, nx))
-    py = np.zeros((ny, nx))
-    sx = np.zeros((ny, nx))
-    sy = np.zeros((ny, nx))
-    fx = 0.0
-    fy = 0.0
-    mz = 0.0
-    power = 0.0
-    L1, L2, L3 = s.L1, s.L2, s.L3
-    for j in range(ny):
-        h = dx[j]
-        area = h * s.dy
-        tx = 0.0
-        ty = 0.0
-        xprev = xlead[j]
-        for k in range(nx):
-            d = xlead[j] - x[j, 0] if k == 0 else h
-            xm = 0.5 * (xprev + x[j, k])
-            xprev = x[j, k]
-            if h <= 0.0 or p[j, k] <= 0.0:
-                tx = 0.0
-                ty = 0.0
-                continue
-            tx += d * (s.xi / L1 - s.phi * y[j] / L3)
-            ty += d * (s.eta / L2 + s.phi * xm / L3)
-            mag = math.sqrt(tx * tx + ty * ty)
-            g = s.mu0 * p[j, k]
-            if mag > g:
-                ex = tx / mag
-                ey = ty / mag
-                leff = math.sqrt((L1 * ex) ** 2 + (L2 * ey) ** 2)
-                if s.falling:
-                    lo = s.mu0 * s.A * p[j, k]
-                    hi = g
-                    for _ in range(50):
-                        mid = 0.5 * (lo + hi)
-                        wv = s.V * leff * (mag - mid) / d
-                        hm = mid - s.mu0 * ((1.0 - s.A) * math.exp(-s.B * wv) + s.A) * p[j, k]
-                        if hm > 0.0:
-                            hi = mid
-                        else:
-                            lo = mid
-                        if hi - lo < 1e-10 * g:
-                            break
-                    g = 0.5 * (lo + hi)
-                nx_ = g * ex
-                ny_ = g * ey
-                sx[j, k] = s.V * L1 * (tx - nx_) / d
-                sy[j, k] = s.V * L2 * (ty - ny_) / d
-                tx = nx_
-                ty = ny_
-            px[j, k] = tx
-            py[j, k] = ty
-            fx += tx * area
-            fy += ty * area
-            mz += (x[j, k] * ty - y[j] * tx) * area
-            power += (tx * sx[j, k] + ty * sy[j, k]) * area
-    return px, py, sx, sy, fx, fy, mz, power
