@@ -314,11 +314,11 @@ def stress_incremental_2d(ux, uy, upx, upy, ub, L1, L2, t1, t2, le, lp, d1, d2, 
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
-def _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E):
+def _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, inv, s, E):
     """Stress (x, y), elastic flag, plastic displacements (accumulated ū_p, then x, y) of one cell with the
     layer at temperature Tl, and the derivatives of the work τ·Δu_p and of ū_p with respect to Tl where they are
     known (the incremental law; NaN and 0 otherwise)."""
-    t1, t2, le, lp, d1, d2, dle, dlp = law_eval_d(s.law, coef, pk, Tl, E, s.V)
+    t1, t2, le, lp, d1, d2, dle, dlp = _law_d(s.law, coef, inv, pk, Tl, E, s.V)
     if s.two_d:
         tk, tyk, el, upx, upy, upk, dwork, dx = stress_incremental_2d(
             uk, uyk, upx_prev, upy_prev, up_prev, s.L, s.L2, t1, t2, le, lp, d1, d2, dle, dlp, guess
@@ -333,18 +333,17 @@ def _stress_at(Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E):
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
-def _cell(Tv, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, h, coef, s, E, th):
+def _cell(Tv, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, qf, coef, inv, s, E, th):
     """Stresses, elastic flag, plastic displacements, heat flux and layer temperature of one cell at the surface
     temperature Tv, and the derivatives of the heat flux and of ū_p with respect to Tv (NaN and 0 where unknown).
     The layer sees T3 relaxed by the thermal lag (weight ``al``); with a slip memory (``s.dc`` > 0) it sees
     instead θ = b θ_prev + (1 − b) T_lagged, b = e^(−Δū_p/d_c): its state follows the surface only as it slips
-    (Δū_p the cell's own plastic slip, solved by substitution from ``guess``). The heat flux is kq τ·Δu_p V/Δx
-    (= kq |τ| Δū_p V/Δx for flow along the stress)."""
-    qf = s.kq * s.V / h
+    (Δū_p the cell's own plastic slip, solved by substitution from ``guess``). The heat flux is qf τ·Δu_p,
+    qf = kq V/Δx of the strip (= qf |τ| Δū_p for flow along the stress); ``inv`` the law's :func:`law_inverses`."""
     if not s.temp_dep:
         Tl = s.T_entry
         tk, tyk, el, upk, upx, upy, dwork, dx = _stress_at(
-            Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E
+            Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, inv, s, E
         )
     else:
         Tl = al * T3 + (1.0 - al) * Tv
@@ -355,7 +354,7 @@ def _cell(Tv, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, h, coef, 
                 b = math.exp(-max(x - up_prev, 0.0) / s.dc)
                 Tm = b * th + (1.0 - b) * Tl
                 tk, tyk, el, upk, upx, upy, dwork, dx = _stress_at(
-                    Tm, uk, uyk, pk, up_prev, upx_prev, upy_prev, x, coef, s, E
+                    Tm, uk, uyk, pk, up_prev, upx_prev, upy_prev, x, coef, inv, s, E
                 )
                 done = abs(upk - x) <= NEWTON_RTOL * (abs(upk) + 1e-9)
                 x = upk
@@ -366,7 +365,7 @@ def _cell(Tv, T3, al, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, h, coef, 
             dx = 0.0
         else:
             tk, tyk, el, upk, upx, upy, dwork, dx = _stress_at(
-                Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, s, E
+                Tl, uk, uyk, pk, up_prev, upx_prev, upy_prev, guess, coef, inv, s, E
             )
     work = tk * (upx - upx_prev) + tyk * (upy - upy_prev) if s.two_d else tk * (upk - up_prev)
     w = 1.0 - al
@@ -667,7 +666,7 @@ def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, ener
                 else:
                     tk, tyk, el, upk, upx, upy, qk, Tl, dq, dxv = _cell(
                         Tv, T3[j], al[j], u[j, k], uy[j, k] if s.two_d else 0.0, p[j, k], up_prev[j], upx_prev[j],
-                        upy_prev[j], xg[j] + sg[j] * (Tv - Tg[j]), h, coef, s, E[j], th[j]
+                        upy_prev[j], xg[j] + sg[j] * (Tv - Tg[j]), qf[j], coef, inv, s, E[j], th[j]
                     )  # fmt: skip
                 xg[j] = upk
                 Tg[j] = Tv
