@@ -3,8 +3,12 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# the kernels compiled ahead of time (so that a short command never loads numba): rebuilt when their sources change
+KERNELS := $(VENV)/.kernels
+KERNEL_SOURCES := $(addprefix src/wheelrail/,tangential/_kernels.py tangential/_scalars.py tangential/_codes.py \
+	parameters/layout.py normal/_elliptic_kernel.py)
 
-.PHONY: demo test bench lint format install clean
+.PHONY: demo test bench lint format install kernels clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -14,16 +18,25 @@ $(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install -q -e ".[dev]"
 	@touch $(STAMP)
 
-install: $(STAMP)
+# never fails: without a C compiler it says so and the JIT kernels are used
+$(KERNELS): $(STAMP) $(KERNEL_SOURCES)
+	$(BIN)/python -m wheelrail._build_kernels
+	@touch $(KERNELS)
 
-demo: $(STAMP)
+install: $(STAMP) $(KERNELS)
+
+kernels: $(STAMP)
+	$(BIN)/python -m wheelrail._build_kernels
+	@touch $(KERNELS)
+
+demo: $(STAMP) $(KERNELS)
 	$(BIN)/wheelrail contact --load 14t-axle
 	$(BIN)/wheelrail paper --out results
 
-test: $(STAMP)
+test: $(STAMP) $(KERNELS)
 	$(BIN)/python -m pytest -q
 
-bench: $(STAMP)
+bench: $(STAMP) $(KERNELS)
 	$(BIN)/python benchmarks/run.py
 
 lint: $(STAMP)
@@ -35,4 +48,4 @@ format: $(STAMP)
 	$(BIN)/ruff check --fix src tests benchmarks examples
 
 clean:
-	rm -rf $(VENV) results .pytest_cache .benchmarks
+	rm -rf $(VENV) results .pytest_cache .benchmarks src/wheelrail/_aot_*

@@ -94,6 +94,16 @@ def _braking_cases():
     return [("braking: 300 km/h, 10 s, 1001 steps, 100x25, temperature on", lambda: sim.run(), 1, "aim < 1 s")]
 
 
+def warm_env(**extra):
+    """The environment of a user's second command: Python may keep its bytecode cache (this machine's
+    ``PYTHONDONTWRITEBYTECODE=1`` would recompile every wheelrail module at each start, ≈ 0.1 s), plus ``extra``."""
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env.update(extra)
+    return env
+
+
 def braking_cli_ratio(repeat: int = 3):
     """Wall time of the whole ``wheelrail braking --json`` process over the runtime_s it reports (aim <= 1.5).
 
@@ -104,11 +114,12 @@ def braking_cli_ratio(repeat: int = 3):
     import time
 
     cmd = [sys.executable, "-m", "wheelrail.cli", "braking", "--json"]
-    subprocess.run(cmd, capture_output=True, check=True)  # warm the caches
+    env = warm_env()
+    subprocess.run(cmd, capture_output=True, check=True, env=env)  # warm the caches
     best = None
     for _ in range(repeat):
         t0 = time.perf_counter()
-        out = subprocess.run(cmd, capture_output=True, check=True, text=True).stdout
+        out = subprocess.run(cmd, capture_output=True, check=True, text=True, env=env).stdout
         wall = time.perf_counter() - t0
         runtime = json.loads(out)["runtime_s"]
         if best is None or wall / runtime < best[0] / best[1]:
@@ -356,13 +367,18 @@ def aims(quick=False):
                  f"(ratio {old / t1:.2f}), {tn:.3f} s on {n} (ratio {old / tn:.2f})")  # fmt: skip
     ratios["braking_speedup_1_thread"] = (old / t1, 3.0)
     ratios[f"braking_speedup_{n}_threads"] = (old / tn, 3.0)
-    # start-up of a second command (warm caches): the aim is 0.5 s
+    # start-up of a second command (warm caches): the aim is 0.5 s; "previous": the JIT kernels only, as before the
+    # compiled-ahead module (WHEELRAIL_AOT=0), timed in turn
     exe = [sys.executable, "-m", "wheelrail.cli"]
+    envs = (warm_env(), warm_env(WHEELRAIL_AOT="0"))
     for name, args in (("curve", ["curve", "--creepage", "1,2"]),
                        ("braking", ["braking", "--speed", "100", "--duration", "0.2", "--dt", "0.1", "--nx", "20",
                                     "--ny", "5"])):  # fmt: skip
-        t = _best(lambda args=args: subprocess.run([*exe, *args], capture_output=True, check=True), 1 if quick else 3)
-        lines.append(f"start-up: wheelrail {name} (short, warm) {t:.2f} s (aim <= 0.5 s)")
+        t, t_jit = _best_interleaved(
+            [lambda args=args, env=env: subprocess.run([*exe, *args], capture_output=True, check=True, env=env)
+             for env in envs], 1 if quick else 3)  # fmt: skip
+        lines.append(f"start-up: wheelrail {name} (short, warm) {t:.2f} s, JIT kernels only {t_jit:.2f} s "
+                     f"(ratio {t_jit / t:.2f}; aim <= 0.5 s)")  # fmt: skip
         ratios[f"startup_{name}"] = (0.5 / t, 1.0)
     # memory of a braking run against the stated bound
     for nx, ny in ((100, 25), (200, 50)):

@@ -10,7 +10,7 @@ SRC = Path(wheelrail.__file__).parent
 
 #: components from the ground up; a component may import only from its own layer or a lower one
 LAYERS = [
-    {"errors", "citations", "constants", "_validate", "registry", "_io", "units", "_version"},
+    {"errors", "citations", "constants", "_validate", "registry", "_io", "units", "_version", "_aot"},
     {"materials", "profiles", "analysis", "plotting"},
     {"geometry", "kalker", "thermal", "parameters"},
     {"normal"},
@@ -19,7 +19,7 @@ LAYERS = [
     {"dynamics"},
     {"inputs", "calibration"},
     {"studies", "paper"},
-    {"cli"},
+    {"cli", "_build_kernels"},
 ]
 LAYER = {c: i for i, layer in enumerate(LAYERS) for c in layer}
 

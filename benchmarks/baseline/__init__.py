@@ -33,15 +33,21 @@ class use_baseline_kernel:
     """Context manager: the package's ECF runs on the baseline kernel inside it (one thread, as it did)."""
 
     def __enter__(self):
+        import wheelrail._aot as aot
         import wheelrail.tangential._kernels as kernels
 
-        self._kernels = kernels
+        self._kernels, self._aot = kernels, aot
         self._current = kernels.ecf_kernel, kernels.ecf_kernel_threads
         kernels.ecf_kernel, kernels.ecf_kernel_threads = ecf_kernel, ecf_kernel_threads
+        # and no compiled-ahead module (the previous version had none): every call goes to the (patched) JIT name
+        self._wrapped = dict(aot._wrapped)
+        aot._wrapped["ecf_kernel"] = None
         return self
 
     def __exit__(self, *exc):
         self._kernels.ecf_kernel, self._kernels.ecf_kernel_threads = self._current
+        self._aot._wrapped.clear()
+        self._aot._wrapped.update(self._wrapped)
         return False
 
 

@@ -34,11 +34,13 @@ def test_compiled_kernel_equals_its_python_source(kp_contact):
 
 def _python_kernel(u, uy, p, dx, coef, s):
     """:func:`ecf_kernel` with its march (``_ecf_strips``) run as plain Python."""
-    from wheelrail.tangential._kernels import STATS, _ecf_strips, ecf_outputs
+    from wheelrail.tangential._kernels import STATS, SUMS, _ecf_strips, _strip_totals, ecf_outputs
 
     out = list(ecf_outputs(*u.shape, s.T_entry))
     stats = np.zeros(STATS)
-    nonconv, force, force_y, power = _ecf_strips.py_func(u, uy, p, dx, coef, s, *out, stats)
+    sums = np.zeros((u.shape[0], SUMS))
+    nonconv = _ecf_strips.py_func(u, uy, p, dx, coef, s, *out, stats, sums)
+    force, force_y, power = _strip_totals.py_func(sums, stats)
     return (*out[:7], nonconv, force, force_y, power, out[7], stats)
 
 
@@ -55,9 +57,9 @@ def test_threads_share_the_strips_with_the_same_results(kp_contact, xi, eta, spi
         many = ecf(g, p.flexibilities, st, law, ECFOptions(threads=n))
         for name in ("tau_x", "temperature", "heat_flux", "elastic", "iterations"):
             assert np.array_equal(getattr(one, name), getattr(many, name)), name
-        assert many.force_x == pytest.approx(one.force_x, rel=1e-13)
-        assert many.dissipated_power == pytest.approx(one.dissipated_power, rel=1e-13)
-        assert many.slip_fraction == pytest.approx(one.slip_fraction, rel=1e-13)
+        # each strip's sums are added in strip order whatever the sharing: the totals agree to the last bit
+        for name in ("force_x", "force_y", "dissipated_power", "slip_fraction", "temperature_max", "tau_max"):
+            assert getattr(many, name) == getattr(one, name), name
 
 
 def test_kernel_summary_is_the_maps_summary(kp_contact):

@@ -13,11 +13,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import ellipe, ellipk
 
 from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
+from wheelrail.normal.elliptic import complete_elliptic
 
 __all__ = [
     "HertzSolution",
@@ -75,7 +75,7 @@ def curvature_ratio(m):
         A2/A1 = [E(m)/(1−m) − K(m)] / [K(m) − E(m)] (Johnson Eq. 4.39). [-]
     """
     m = np.asarray(m, float)
-    k, e = ellipk(m), ellipe(m)
+    k, e = complete_elliptic(m)
     with np.errstate(divide="ignore", invalid="ignore"):
         r = (e / (1 - m) - k) / (k - e)
     r = np.where(m < 1e-8, 1.0 + 1.5 * m, r)  # series: A2/A1 = 1 + 3m/2 + ...
@@ -168,7 +168,7 @@ def _unit_solution(A, B, contact_modulus):
         k = math.pi / 2
         amaj = (3.0 / (8.0 * contact_modulus * A1)) ** (1 / 3)
     else:
-        k, e = float(ellipk(m)), float(ellipe(m))
+        k, e = (float(v) for v in complete_elliptic(m))
         amaj = (3.0 * (k - e) / (2 * math.pi * contact_modulus * m * A1)) ** (1 / 3)
     bmin = amaj * math.sqrt(1 - m)
     p0 = 3.0 / (2 * math.pi * amaj * bmin)

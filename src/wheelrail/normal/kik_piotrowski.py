@@ -14,11 +14,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import ellipe, ellipk
 
 from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import ConvergenceError, InputError, NoContactError
+from wheelrail.normal.elliptic import complete_elliptic
 from wheelrail.normal.patch import Patch
 
 __all__ = ["kp_for_approach", "kp_for_load", "strip_kernel_integral", "EPSILON_KP"]
@@ -53,7 +53,8 @@ def strip_kernel_integral(half_length, distance):
     with np.errstate(divide="ignore", invalid="ignore"):
         m = np.where(r2 > 0, xl**2 / r2, 0.0)
     m = np.minimum(m, 1.0 - 1e-16)
-    return 2.0 * np.sqrt(r2) * (ellipk(m) - ellipe(m))
+    k, e = complete_elliptic(m)
+    return 2.0 * np.sqrt(r2) * (k - e)
 
 
 def _runs(mask):

@@ -23,6 +23,7 @@ from wheelrail.constants import warn_if_molten
 from wheelrail.errors import InputError
 from wheelrail.simulation.scenario import BrakingScenario
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
+from wheelrail.tangential.ecf import prefer_threads
 from wheelrail.tangential.kinematics import SlidingHistory
 from wheelrail.tangential.state import RollingState
 from wheelrail.thermal.flash import entry_temperature, heat_partition
@@ -308,6 +309,8 @@ class BrakingSimulation:
         )
         history = SlidingHistory()
         rec = _Recorder(len(times))
+        if model.name == "ecf":  # a long run shares its strips among threads (loading numba pays off)
+            prefer_threads(len(times) * sum(g.loaded.sum() for g in grids))
         states, entries = [], []
         for i, t in enumerate(times):
             state = RollingState.from_creepage(v[i], xi[i])

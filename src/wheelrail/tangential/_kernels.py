@@ -11,13 +11,24 @@ them; the arithmetic it calls may use all flags (a NaN it produces still fails t
 from __future__ import annotations
 
 import math
-from collections import namedtuple
 
 import numpy as np
 from numba import njit, prange
 
 import wheelrail.parameters.layout as lay
 import wheelrail.tangential._codes as _codes
+from wheelrail.tangential._scalars import (  # noqa: F401 (re-exported: the kernels' records)
+    ECF_SCALAR_TYPES,
+    FASTSIM_SCALAR_TYPES,
+    STAT_MAX_EVALS,
+    STAT_SLIP_AREA,
+    STAT_T_MAX,
+    STAT_TAU_MAX,
+    STATS,
+    SUMS,
+    EcfScalars,
+    FastsimScalars,
+)
 
 MPA = 1e6
 #: flags of the functions that decide and report convergence (the cell loop): NaN and infinity keep their meaning
@@ -50,22 +61,6 @@ SWITCH_FAR = 40.0
 NEWTON_RTOL, NEWTON_MAXIT = _codes.NEWTON_RTOL, _codes.NEWTON_MAXIT
 SERIES_ATOL, SERIES_MAXIT = _codes.SERIES_ATOL, _codes.SERIES_MAXIT
 MEMORY_MAXIT = _codes.MEMORY_MAXIT
-
-#: the summary the ECF kernel returns beside its maps (``stats``): largest temperature [°C] and stress magnitude [Pa],
-#: the area outside the adhesion range [m²] and the most evaluations of a cell
-STAT_T_MAX, STAT_TAU_MAX, STAT_SLIP_AREA, STAT_MAX_EVALS = range(4)
-STATS = 4
-#: scalars of the ECF kernel: flexibility L [m/Pa], dissipation kq [-], flash-temperature constant K, entry
-#: temperature [°C], rolling speed V [m/s], law code, temperature dependence, plastic-branch code, own-cell
-#: weight, temperature tolerance [K], evaluation cap, thermal-lag length ℓ [m], strip width [m], slip-memory
-#: length d_c [m] (0: none), lateral flexibility L2 [m/Pa] and whether the bristles move in two dimensions
-#: (combined creepage: ``uy`` is then the lateral displacement, the plastic branch incremental)
-EcfScalars = namedtuple(
-    "EcfScalars", "L kq K T_entry V law temp_dep branch own_weight tol maxit lag dy dc L2 two_d", module=__name__
-)
-#: scalars of the FASTSIM kernel: creepages ξ, η [-], spin φ [1/m], flexibilities L1–L3 [m/Pa], friction μ0 and
-#: falling-law A [-], B [s/m], rolling speed V [m/s], falling friction on/off, strip width [m]
-FastsimScalars = namedtuple("FastsimScalars", "xi eta phi L1 L2 L3 mu0 A B V falling dy", module=__name__)
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
@@ -414,50 +409,61 @@ def ecf_kernel(u, uy, p, dx, coef, s):
     ny, nx = u.shape
     tau, tauy, T, up, q, elastic, iters, energy = ecf_outputs(ny, nx, s.T_entry)
     stats = np.zeros(STATS)
-    nonconv, force, force_y, power = _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy,
-                                                 stats)  # fmt: skip
+    sums = np.zeros((ny, SUMS))
+    nonconv = _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats, sums)
+    force, force_y, power = _strip_totals(sums, stats)
     return tau, tauy, T, up, q, elastic, iters, nonconv, force, force_y, power, energy, stats
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy", parallel=True)
 def ecf_kernel_threads(u, uy, p, dx, coef, s, chunks):
     """:func:`ecf_kernel` with its strips (independent of one another) shared among ``chunks`` threads; the same
-    results (the force and power sums in another order)."""
+    results to the last bit (each strip's sums are kept apart and added in strip order, as on one thread)."""
     ny, nx = u.shape
     tau, tauy, T, up, q, elastic, iters, energy = ecf_outputs(ny, nx, s.T_entry)
-    part = np.zeros((chunks, 4))
+    sums = np.zeros((ny, SUMS))
+    nc = np.zeros(chunks, dtype=np.int64)
     pstats = np.zeros((chunks, STATS))
     for c in prange(chunks):
         a = c * ny // chunks
         b = (c + 1) * ny // chunks
-        nc, f, fy, pw = _ecf_strips(u[a:b], uy[a:b], p[a:b], dx[a:b], coef, s, tau[a:b], tauy[a:b], T[a:b],
-                                    up[a:b], q[a:b], elastic[a:b], iters[a:b], energy[a:b], pstats[c])  # fmt: skip
-        part[c, 0] = nc
-        part[c, 1] = f
-        part[c, 2] = fy
-        part[c, 3] = pw
+        nc[c] = _ecf_strips(u[a:b], uy[a:b], p[a:b], dx[a:b], coef, s, tau[a:b], tauy[a:b], T[a:b], up[a:b],
+                            q[a:b], elastic[a:b], iters[a:b], energy[a:b], pstats[c], sums[a:b])  # fmt: skip
     nonconv = 0
     stats = np.zeros(STATS)
     for c in range(chunks):
-        nonconv += int(part[c, 0])
+        nonconv += nc[c]
         for i in range(STATS):
-            stats[i] = stats[i] + pstats[c, i] if i == STAT_SLIP_AREA else max(stats[i], pstats[c, i])
-    return (tau, tauy, T, up, q, elastic, iters, nonconv, part[:, 1].sum(), part[:, 2].sum(), part[:, 3].sum(),
-            energy, stats)  # fmt: skip
+            stats[i] = max(stats[i], pstats[c, i])
+    force, force_y, power = _strip_totals(sums, stats)
+    return tau, tauy, T, up, q, elastic, iters, nonconv, force, force_y, power, energy, stats
 
 
-@njit(cache=True, fastmath=_FM, error_model="numpy")
-def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats):
-    """The march of :func:`ecf_kernel` over the strips of the given arrays (outputs and ``stats`` filled in
-    place). Returns (unconverged cells, Σ τ ΔA, Σ τ_y ΔA, Σ q ΔA)."""
-    ny, nx = u.shape
-    nonconv = 0
+@njit(cache=True, error_model="numpy")
+def _strip_totals(sums, stats):
+    """The strips' sums (``sums[j]``: Σ τ ΔA, Σ τ_y ΔA, Σ q ΔA, slip area) added in strip order, so the totals
+    do not depend on how the strips were shared among threads; the slip area goes into ``stats``."""
     force = 0.0
     force_y = 0.0
     power = 0.0
+    slip = 0.0
+    for j in range(sums.shape[0]):
+        force += sums[j, 0]
+        force_y += sums[j, 1]
+        power += sums[j, 2]
+        slip += sums[j, 3]
+    stats[STAT_SLIP_AREA] = slip
+    return force, force_y, power
+
+
+@njit(cache=True, fastmath=_FM, error_model="numpy")
+def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats, sums):
+    """The march of :func:`ecf_kernel` over the strips of the given arrays (outputs, ``stats`` and the strips'
+    ``sums`` (Σ τ ΔA, Σ τ_y ΔA, Σ q ΔA, slip area per strip) filled in place). Returns the unconverged cells."""
+    ny, nx = u.shape
+    nonconv = 0
     T_max = s.T_entry
     tau_max = 0.0
-    slip_area = 0.0
     max_evals = 0
     # the flash-temperature weights of a strip of cell length h are √h w[d − 1] at d cells behind a heat source;
     # each strip's heat fluxes are also kept in reverse (qr[j, nx − 1 − i] = q[j, i]) so that the sum over the
@@ -766,20 +772,19 @@ def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, ener
                 th[j] = Tl
                 E[j] += qk * h / s.V
                 area = h * s.dy
-                force += tk * area
-                force_y += tyk * area
-                power += qk * area
+                sums[j, 0] += tk * area
+                sums[j, 1] += tyk * area
+                sums[j, 2] += qk * area
                 T_max = max(T_max, Tk)
                 tau_max = max(tau_max, math.sqrt(tk * tk + tyk * tyk) if s.two_d else abs(tk))
                 if not el:
-                    slip_area += area
+                    sums[j, 3] += area
                 max_evals = max(max_evals, nev[j])
             nlive = m
     stats[STAT_T_MAX] = T_max
     stats[STAT_TAU_MAX] = tau_max
-    stats[STAT_SLIP_AREA] = slip_area
     stats[STAT_MAX_EVALS] = max_evals
-    return nonconv, force, force_y, power
+    return nonconv
 
 
 @njit(cache=True, fastmath=_FM, error_model="numpy")

@@ -17,6 +17,8 @@ References
 
 from __future__ import annotations
 
+import os
+import sys
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
@@ -27,6 +29,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from wheelrail import _aot
 from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
@@ -99,10 +102,13 @@ class ECFOptions:
         Compiled kernel (default) or the pure-numpy reference implementation. A law that is a plain callable
         (no :meth:`kernel_spec`) always runs on the numpy engine.
     threads : int or None
-        Threads sharing the strips of the compiled kernel (the strips are independent, the results the same).
-        None (default): numba's thread count (``NUMBA_NUM_THREADS``, all cores unless set), as far as every
-        thread gets at least :data:`MIN_STRIPS_PER_THREAD` strips; 1: one thread. The sweep workers wheelrail
-        starts run with one thread each (they share the cores already).
+        Threads sharing the strips of the compiled kernel (the strips are independent; the results are the same
+        to the last bit). None (default): numba's thread count (``NUMBA_NUM_THREADS``, all cores unless set), as
+        far as every thread gets at least :data:`MIN_STRIPS_PER_THREAD` strips, once numba is loaded in the
+        process; until then one thread on the compiled-ahead kernel when it is built (``make install`` builds it:
+        a short command then never pays numba's half-second load; a long braking run loads numba first, see
+        :func:`prefer_threads` and ``docs/tangential.md``). 1: one thread.
+        The sweep workers wheelrail starts run with one thread each (they share the cores already).
     wheel_material, rail_material : Material
         Thermal properties of the two bodies.
     """
@@ -249,7 +255,7 @@ def ecf(
     pf = grid.pressure_from_leading_edge
     law = parameters
     if opts.engine == "numba" and hasattr(law, "kernel_spec"):
-        from wheelrail.tangential._kernels import EcfScalars, ecf_kernel
+        from wheelrail.tangential._scalars import EcfScalars
 
         code, coef = law.kernel_spec()
         scalars = EcfScalars(
@@ -271,12 +277,13 @@ def ecf(
             two_d=two_d,
         )
         chunks = min(kernel_threads(opts.threads), grid.shape[0] // MIN_STRIPS_PER_THREAD)
+        args = (uf, uyf, pf, grid.dx_contiguous, coef, scalars)
         if chunks > 1:
             from wheelrail.tangential._kernels import ecf_kernel_threads
 
-            out = ecf_kernel_threads(uf, uyf, pf, grid.dx_contiguous, coef, scalars, chunks)
+            out = ecf_kernel_threads(*args, chunks)
         else:
-            out = ecf_kernel(uf, uyf, pf, grid.dx_contiguous, coef, scalars)
+            out = _aot.run("ecf_kernel", args)
         tau, tauy, T, up, q, el, its, nonconv, force, force_y, power, energy, stats = out
         summary = {"temperature_max": float(stats[0]), "tau_max": float(stats[1]),
                    "slip_area": float(stats[2]), "max_iterations": int(stats[3])}  # fmt: skip
@@ -311,10 +318,28 @@ def ecf(
     )
 
 
+#: cells a job must march (time steps × loaded cells) before its default threads load numba: about 2 s of the
+#: single-thread kernel, several times what loading numba costs (≈ 0.5 s), which the threads then save back
+THREADS_MIN_WORK = 10_000_000
+
+
+def prefer_threads(work_cells: float) -> bool:
+    """Before a long job: load numba (so that ``threads=None`` shares the strips among its threads) when the job
+    marches at least :data:`THREADS_MIN_WORK` cells on a machine of more than one core. Returns whether the
+    default threads are numba's now. A short job keeps the compiled-ahead kernel and never loads numba."""
+    if "numba" not in sys.modules and work_cells >= THREADS_MIN_WORK and (os.cpu_count() or 1) > 1:
+        import numba  # noqa: F401
+
+    return "numba" in sys.modules or _aot.load() is None
+
+
 def kernel_threads(threads: int | None = None) -> int:
-    """Threads the compiled ECF kernel may use: ``threads``, or numba's thread count when None."""
+    """Threads the compiled ECF kernel may use: ``threads``; when None numba's thread count once numba is loaded
+    (or when there is no compiled-ahead kernel), else 1 (the compiled-ahead kernel, without loading numba)."""
     if threads is not None:
         return int(threads)
+    if "numba" not in sys.modules and _aot.load() is not None:
+        return 1
     import numba
 
     return int(numba.get_num_threads())

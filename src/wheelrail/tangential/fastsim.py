@@ -165,7 +165,7 @@ def fastsim(
     xf = np.ascontiguousarray(grid.x[rev])
     pf = np.ascontiguousarray(p[rev])
     fl = flexibilities
-    args = (xf, np.asarray(grid.x_lead, float), np.asarray(grid.y, float), np.asarray(grid.dx, float), pf)
+    args = (xf, *(np.ascontiguousarray(a, float) for a in (grid.x_lead, grid.y, grid.dx)), pf)
     scal = (
         float(state.kalker_creepage),
         float(state.lateral_creepage),
@@ -181,9 +181,10 @@ def fastsim(
         float(grid.dy),
     )
     if opts.engine == "numba":
-        from wheelrail.tangential._kernels import FastsimScalars, fastsim_kernel
+        from wheelrail import _aot
+        from wheelrail.tangential._scalars import FastsimScalars
 
-        px, py, sx, sy, fx, fy, mz, power = fastsim_kernel(*args, FastsimScalars(*scal))
+        px, py, sx, sy, fx, fy, mz, power = _aot.run("fastsim_kernel", (*args, FastsimScalars(*scal)))
     else:
         px, py, sx, sy, fx, fy, mz, power = _fastsim_numpy(*args, *scal)
     px, py, sx, sy = (a[rev] for a in (px, py, sx, sy))

@@ -1,0 +1,172 @@
+"""The compiled kernels built ahead of time, so that a short command never loads numba.
+
+Loading numba and its first cached kernel costs about half a second per process (numba's import, then its
+registries of typing and lowering, which in turn import ``scipy.linalg``), more than a short ``wheelrail curve``
+computes. ``make install`` therefore also compiles the kernels of :data:`KERNELS` (the ECF and FASTSIM kernels,
+the complete elliptic integrals) into one extension module with numba's ahead-of-time compiler
+(``numba.pycc``; the same source, the same compiler flags, the build machine's processor), which imports in a
+millisecond and needs only numpy. The module's name carries a fingerprint of the sources that decide the compiled
+code (:data:`SOURCES`): after an edit the old module is simply not found, and the JIT kernels run until it is
+rebuilt (``python -m wheelrail._build_kernels``). Without a C compiler the build is skipped and everything runs
+on the JIT kernels; ``WHEELRAIL_AOT=0`` in the environment turns the module off. The results are the JIT kernels'
+to the last bit (tested).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import os
+from pathlib import Path
+
+import numpy as np
+
+_HERE = Path(__file__).resolve().parent
+#: the files whose text decides the compiled code (a change to any gives another module name)
+SOURCES = tuple(
+    _HERE / f
+    for f in (
+        "tangential/_kernels.py",
+        "tangential/_scalars.py",
+        "tangential/_codes.py",
+        "parameters/layout.py",
+        "normal/_elliptic_kernel.py",
+    )
+)
+PREFIX = "_aot_"
+_TANGENTIAL = "wheelrail.tangential._kernels"
+#: the exported kernels: their module, the dimensions of their arguments (0: the scalars record, named with the
+#: Python types of its fields in that module). Every array argument must be C-contiguous float64 of that
+#: dimension, else the JIT kernel runs (the compiled module cannot check layouts)
+KERNELS = {
+    "ecf_kernel": (_TANGENTIAL, (2, 2, 2, 1, 1, 0), "EcfScalars", "ECF_SCALAR_TYPES"),
+    "fastsim_kernel": (_TANGENTIAL, (2, 1, 1, 1, 2, 0), "FastsimScalars", "FASTSIM_SCALAR_TYPES"),
+    "complete_elliptic": ("wheelrail.normal._elliptic_kernel", (1, 1, 1), None, None),
+}
+_UNSET = object()
+_module = _UNSET
+_wrapped: dict = {}
+
+
+def fingerprint() -> str:
+    """16 hex digits of the SHA-256 of :data:`SOURCES`: the compiled module's name is ``_aot_<fingerprint>``."""
+    h = hashlib.sha256()
+    for f in SOURCES:
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def module_name() -> str:
+    return PREFIX + fingerprint()
+
+
+def load():
+    """The compiled-ahead module for the current sources, or None (not built, stale, or ``WHEELRAIL_AOT=0``)."""
+    global _module
+    if _module is _UNSET:
+        _module = None
+        if os.environ.get("WHEELRAIL_AOT", "1") != "0":
+            try:
+                _module = importlib.import_module(f"{__package__}.{module_name()}")
+            except ImportError:
+                pass
+    return _module
+
+
+def kernel(name: str):
+    """``name`` from the compiled-ahead module wrapped so that it returns None (run the JIT kernel instead) when
+    an argument is not an array of the compiled layout; None if there is no module."""
+    if name in _wrapped:
+        return _wrapped[name]
+    mod = load()
+    call = None
+    if mod is not None:
+        fn = getattr(mod, name)
+        dims = KERNELS[name][1]
+
+        def call(*args):
+            for a, nd in zip(args, dims):
+                if nd and not (
+                    isinstance(a, np.ndarray) and a.ndim == nd and a.dtype == np.float64 and a.flags.c_contiguous
+                ):
+                    return None
+            return fn(*args)
+
+    _wrapped[name] = call
+    return call
+
+
+def run(name: str, args: tuple):
+    """Kernel ``name`` of :data:`KERNELS` on ``args``: compiled ahead when that module is built and takes the
+    arguments, else the JIT kernel (the same results)."""
+    fn = kernel(name)
+    out = fn(*args) if fn is not None else None
+    if out is None:
+        out = getattr(importlib.import_module(KERNELS[name][0]), name)(*args)
+    return out
+
+
+def _export_signature(dispatcher, dims, record_type):
+    """The kernel's signature for the given argument dimensions and scalars record, its return type as the JIT
+    compiler types it."""
+    from numba import types
+
+    argtypes = tuple(types.Array(types.float64, nd, "C") if nd else record_type for nd in dims)
+    dispatcher.compile(argtypes)
+    return dispatcher.overloads[argtypes].signature.return_type(*argtypes)
+
+
+def build(directory: str | os.PathLike | None = None) -> Path:
+    """Compile :data:`KERNELS` into ``_aot_<fingerprint>`` in ``directory`` (default: beside this file), removing
+    the modules of earlier sources there. Needs numba and a C compiler; returns the extension's path."""
+    import warnings
+
+    import numba
+    from numba.pycc import CC
+
+    out = Path(directory) if directory is not None else _HERE
+    name = module_name()
+    cc = CC(name)
+    cc.output_dir = str(out)
+    cc.target_cpu = "host"  # the JIT kernels' target: the same instructions, the same results
+    cc.verbose = False
+    for kname, (modname, dims, record, field_types) in KERNELS.items():
+        mod = importlib.import_module(modname)
+        rec_type = None
+        if record is not None:
+            rec_type = numba.typeof(getattr(mod, record)(*(t(1) for t in getattr(mod, field_types))))
+        sig = _export_signature(getattr(mod, kname), dims, rec_type)
+        cc.export(kname, sig)(_forward(getattr(mod, kname), len(dims)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cc.compile()
+    built = sorted(out.glob(f"{name}.*"))
+    if not built:
+        raise RuntimeError(f"numba.pycc wrote no {name} module into {out}")
+    for old in out.glob(f"{PREFIX}*"):
+        if not old.name.startswith(name + "."):
+            old.unlink()
+    return built[0]
+
+
+def _forward(dispatcher, n):
+    """A function of ``n`` arguments calling ``dispatcher`` (what ``numba.pycc`` exports)."""
+    if n == 3:
+        return lambda a0, a1, a2: dispatcher(a0, a1, a2)
+    if n == 6:
+        return lambda a0, a1, a2, a3, a4, a5: dispatcher(a0, a1, a2, a3, a4, a5)
+    raise ValueError(f"no forwarding function of {n} arguments")
+
+
+def main() -> int:
+    """``python -m wheelrail._build_kernels``: build the module; on failure say why (the JIT kernels remain)."""
+    import time
+
+    t0 = time.perf_counter()
+    try:
+        path = build()
+    except Exception as exc:  # no compiler, no Python headers, ...: the package still works on the JIT kernels
+        print(f"compiled-ahead kernels not built ({type(exc).__name__}: {exc}); the JIT kernels will be used")
+        return 0
+    print(f"compiled-ahead kernels: {path.name} ({time.perf_counter() - t0:.0f} s)")
+    return 0

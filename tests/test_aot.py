@@ -1,0 +1,160 @@
+"""The kernels compiled ahead of time (wheelrail._aot): the JIT kernels' results, found only for the current
+sources, skipped for arguments of another layout, and what they are for: a short command never loads numba."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wheelrail import _aot
+from wheelrail.parameters import ParameterSet
+from wheelrail.tangential import RollingState
+from wheelrail.tangential.ecf import ECFOptions, ecf
+from wheelrail.tangential.fastsim import fastsim
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def kp_contact():
+    from wheelrail.normal import solve_contact
+
+    return solve_contact(68670.0)
+
+
+built = pytest.mark.skipif(_aot.load() is None, reason="compiled-ahead module not built (make install builds it)")
+
+
+def test_makefile_rebuilds_on_the_same_sources():
+    """``make`` rebuilds the module when a file of _aot.SOURCES changes: the two lists must be the same."""
+    text = (ROOT / "Makefile").read_text().replace("\\\n", " ")
+    listed = re.search(r"KERNEL_SOURCES := \$\(addprefix src/wheelrail/,([^)]*)\)", text).group(1).split()
+    assert sorted(listed) == sorted(str(f.relative_to(ROOT / "src" / "wheelrail")) for f in _aot.SOURCES)
+
+
+def test_a_changed_source_is_another_module(monkeypatch):
+    name = _aot.module_name()
+    assert re.fullmatch(r"_aot_[0-9a-f]{16}", name)
+    monkeypatch.setattr(_aot, "fingerprint", lambda: "0" * 16)
+    monkeypatch.setattr(_aot, "_module", _aot._UNSET)
+    monkeypatch.setattr(_aot, "_wrapped", {})
+    assert _aot.load() is None and _aot.kernel("ecf_kernel") is None  # stale or absent: the JIT kernels run
+
+
+def _captured(monkeypatch, name, call):
+    """Run ``call()`` and return the arguments it gave kernel ``name``."""
+    seen = []
+    real = _aot.run
+
+    def spy(kname, args):
+        if kname == name:
+            seen.append(args)
+        return real(kname, args)
+
+    monkeypatch.setattr(_aot, "run", spy)
+    call()
+    monkeypatch.setattr(_aot, "run", real)
+    assert seen, f"{name} was not called"
+    return seen[-1]
+
+
+CASES = [
+    ("wet", 0.006, 0.0, 0.0, {}),
+    ("wet", 0.04, 0.0, 0.0, {}),
+    ("wet", 0.30, 0.0, 0.0, {}),
+    ("wet", 0.04, 0.01, 0.2, {}),
+    ("wet-film", 0.04, 0.0, 0.0, {}),
+    ("dry", 0.04, 0.0, 0.0, {"slip_memory_length": 2e-4, "thermal_lag_time": 0.0}),
+    ("wet", 0.04, 0.0, 0.0, {"plastic_branch": "paper"}),
+]
+
+
+@built
+@pytest.mark.parametrize("law, xi, eta, spin, opts", CASES)
+def test_compiled_ahead_ecf_kernel_is_the_jit_kernel(monkeypatch, kp_contact, law, xi, eta, spin, opts):
+    import wheelrail.tangential._kernels as jit
+
+    p = kp_contact.main
+    g = p.grid(50, 14)
+    st = RollingState.from_creepage(83.3, xi, eta, spin)
+    args = _captured(
+        monkeypatch,
+        "ecf_kernel",
+        lambda: ecf(g, p.flexibilities, st, ParameterSet(law).law(), ECFOptions(threads=1, **opts)),
+    )
+    ahead, now = _aot.kernel("ecf_kernel")(*args), jit.ecf_kernel(*args)
+    assert len(ahead) == len(now)
+    for a, b in zip(ahead, now):
+        assert np.array_equal(a, b)  # the same source, flags and processor: the same bits
+    assert np.abs(now[0]).max() > 0
+
+
+@built
+def test_compiled_ahead_fastsim_kernel_is_the_jit_kernel(monkeypatch, kp_contact):
+    import wheelrail.tangential._kernels as jit
+
+    p = kp_contact.main
+    args = _captured(
+        monkeypatch,
+        "fastsim_kernel",
+        lambda: fastsim(p.grid(40, 12), p.flexibilities, RollingState.from_creepage(30.0, 0.002, 0.001, 0.3)),
+    )
+    for a, b in zip(_aot.kernel("fastsim_kernel")(*args), jit.fastsim_kernel(*args)):
+        assert np.array_equal(a, b)
+
+
+@built
+def test_another_layout_runs_the_jit_kernel():
+    """The compiled module cannot check array layouts: the wrapper declines a strided array (None), and
+    :func:`_aot.run` then gives the JIT kernel's answer."""
+    m = np.linspace(0.0, 0.99, 40)
+    k, e = np.empty(40), np.empty(40)
+    assert _aot.kernel("complete_elliptic")(m, k, e) == 0
+    strided = np.repeat(m, 2)[::2]  # the same values, every other element of a longer array
+    assert not strided.flags.c_contiguous
+    assert _aot.kernel("complete_elliptic")(strided, np.empty(40), np.empty(40)) is None
+    k2, e2 = np.empty(40), np.empty(40)
+    _aot.run("complete_elliptic", (strided, k2, e2))
+    assert np.array_equal(k2, k) and np.array_equal(e2, e)
+
+
+_PROBE = """
+import sys
+from wheelrail.cli import main
+code = main({args!r})
+print("LOADED", [m for m in ("numba", "scipy.special", "scipy.linalg") if m in sys.modules])
+"""
+
+
+def _loaded(args):
+    out = subprocess.run([sys.executable, "-c", _PROBE.format(args=args)], capture_output=True, text=True, check=True)
+    return out.stdout.rsplit("LOADED", 1)[1].strip()
+
+
+@built
+def test_short_commands_load_neither_numba_nor_scipy():
+    """What the module is for: ``wheelrail curve`` and a short ``wheelrail braking`` start without numba's
+    half-second load or scipy.special's fifth of a second."""
+    assert _loaded(["curve", "--creepage", "1,2"]) == "[]"
+    assert _loaded(["braking", "--speed", "100", "--duration", "0.2", "--dt", "0.1", "--nx", "20", "--ny", "5"]) == "[]"
+
+
+def test_a_long_run_loads_numba_for_its_threads():
+    """prefer_threads: below THREADS_MIN_WORK cells the compiled-ahead kernel stays; above it numba is loaded
+    so that the default threads share the strips (on a machine of more than one core)."""
+    import os
+
+    probe = (
+        "import sys; from wheelrail.tangential.ecf import THREADS_MIN_WORK as W, prefer_threads as p; "
+        "a = p(W / 10); b = 'numba' in sys.modules; c = p(W); print(a, b, c, 'numba' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
+    if _aot.load() is None:
+        assert out[0] == "True"  # no compiled-ahead kernel: numba's threads are the default anyway
+    else:
+        assert out[:2] == ["False", "False"]
+        multi = (os.cpu_count() or 1) > 1
+        assert out[2:] == [str(multi), str(multi)]
