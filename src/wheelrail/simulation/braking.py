@@ -96,34 +96,35 @@ class BrakingResult:
     def _build_dataset(self):
         import xarray as xr
 
-        ds = xr.Dataset(coords={"time": ("time", self.times, {"units": "s", "long_name": "time"})})
-        for k, (unit, desc) in SERIES.items():
-            ds[k] = ("time", self.series[k], {"units": unit, "long_name": desc})
+        # one constructor call (adding the variables one by one aligns the growing dataset each time: ~10x slower)
+        data = {k: ("time", self.series[k], {"units": unit, "long_name": desc}) for k, (unit, desc) in SERIES.items()}
         g = self.maps["grid"]
-        ds = ds.assign_coords(strip=np.arange(g["x"].shape[0]), cell=np.arange(g["x"].shape[1]))
-        ds["x"] = (("strip", "cell"), g["x"], {"units": "m", "long_name": "rolling-direction coordinate"})
-        ds["y"] = ("strip", g["y"], {"units": "m", "long_name": "lateral coordinate in the contact plane"})
-        ds["pressure"] = (("strip", "cell"), g["pressure"], {"units": "Pa", "long_name": "normal pressure"})
+        data["x"] = (("strip", "cell"), g["x"], {"units": "m", "long_name": "rolling-direction coordinate"})
+        data["y"] = ("strip", g["y"], {"units": "m", "long_name": "lateral coordinate in the contact plane"})
+        data["pressure"] = (("strip", "cell"), g["pressure"], {"units": "Pa", "long_name": "normal pressure"})
+        coords = {
+            "time": ("time", self.times, {"units": "s", "long_name": "time"}),
+            "strip": np.arange(g["x"].shape[0]),
+            "cell": np.arange(g["x"].shape[1]),
+        }
         names = self.maps.get("points", [])
         if names:
-            ds = ds.assign_coords(point=names)
+            coords["point"] = names
             for key, unit, desc in (
                 ("tau_map", "Pa", "tangential stress at the points"),
                 ("T_map", "degC", "temperature at the points"),
                 ("elastic_map", "1", "1 where the contact is in adhesion (third-body layer elastic)"),
             ):
-                ds[key] = (("point", "strip", "cell"), self.maps[key], {"units": unit, "long_name": desc})
-        ds.attrs.update(
-            {
-                "title": "wheelrail transient braking run",
-                "setup": json.dumps(self.meta["setup"]),
-                "parameter_set": self.meta["parameter_set"] or "",
-                "parameter_status": self.meta["provenance"].get("status", ""),
-                "model_options": json.dumps(self.meta["options"]),
-                "points_missing": json.dumps(self.points.get("missing", {})),
-            }
-        )
-        return ds
+                data[key] = (("point", "strip", "cell"), self.maps[key], {"units": unit, "long_name": desc})
+        attrs = {
+            "title": "wheelrail transient braking run",
+            "setup": json.dumps(self.meta["setup"]),
+            "parameter_set": self.meta["parameter_set"] or "",
+            "parameter_status": self.meta["provenance"].get("status", ""),
+            "model_options": json.dumps(self.meta["options"]),
+            "points_missing": json.dumps(self.points.get("missing", {})),
+        }
+        return xr.Dataset(data, coords=coords, attrs=attrs)
 
     def point_table(self) -> list[dict]:
         """Table 1: time, creepage, μ, T_max, τ_max at A–E (present points only)."""
