@@ -80,8 +80,8 @@ def kernel(name: str):
         return _wrapped[name]
     mod = load()
     call = None
-    if mod is not None:
-        fn = getattr(mod, name)
+    fn = getattr(mod, name, None)  # None also for a module built before ``name`` joined KERNELS
+    if fn is not None:
         dims = KERNELS[name][1]
 
         def call(*args):
