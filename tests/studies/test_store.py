@@ -150,3 +150,31 @@ def test_random_damage_never_counts_a_damaged_case_as_done(finished, tmp_path):
         assert st["done"] + st["pending"] == 4
         ds = sweep(SMALL, out, workers=0)  # a re-run repairs the store
         assert ds.sizes["case"] == 4 and sweep_status(out)["done"] == 4
+
+
+def test_a_sweep_does_not_read_back_what_it_wrote(tmp_path, monkeypatch):
+    """The process that writes a case remembers it verified (by the stats of its files): the index, the dataset
+    and the status after the run read no case back (their cost would otherwise follow the last case, serially)."""
+    import wheelrail.studies.store as store
+
+    real, reread = store._verified_record, []
+
+    def spy(d, cid):
+        rec, why = real(d, cid)
+        if rec is not None:
+            reread.append(cid)
+        return rec, why
+
+    monkeypatch.setattr(store, "_verified_record", spy)
+    ds = sweep(SMALL, tmp_path / "s", workers=0)
+    assert ds.sizes["case"] == 4 and reread == []
+
+
+def test_what_this_process_wrote_is_checked_again_once_changed(tmp_path):
+    out = tmp_path / "s"
+    sweep(SMALL, out, workers=0)
+    victim = sorted((out / "cases").glob("*.nc"))[0]
+    data = bytearray(victim.read_bytes())
+    data[len(data) // 2] ^= 0x01
+    victim.write_bytes(bytes(data))  # in place: the same size and inode, another modification time
+    assert "checksum" in sweep_status(out)["damaged"][victim.stem]

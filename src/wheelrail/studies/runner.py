@@ -196,13 +196,17 @@ def _run(spec, out, workers, scheduler, progress, retry_failed):
             for rec in _run_batched(client, pending, ids, out, kind, n_slots):
                 n_done += rec["status"] == "done"
                 n_failed += rec["status"] == "failed"
+                if rec["status"] == "done":
+                    # check the stored case now, while the workers compute: the index and the dataset at the
+                    # end then find it verified (else ~1 ms a case, after the last one, on this process alone)
+                    verified_record(out, rec["case"])
                 report(dash)
         finally:
             client.close()
             if cluster is not None:
                 cluster.close()
     write_index(out)
-    return open_sweep(out)
+    return open_sweep(out, (spec, [ids[id(f)] for f in cases]))
 
 
 def run_cases(batch: list, out: str, kind: str = "braking") -> list:
@@ -348,6 +352,11 @@ def _connect(scheduler: str):
 WORKER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 * 1024 * 1024,
+    # the scheduler and every worker sample CPU and memory every 0.5 s by default, and the scheduler steals
+    # tasks between workers: on a small machine that is a few per cent of a core the cases could use (the tasks
+    # are batched and handed out as workers free up, so there is nothing to steal)
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.scheduler.work-stealing": False,
 }
 
 

@@ -90,13 +90,19 @@ def verified_record(out: Path, cid: str):
         if _stats([d / name for name in rec["files"]]) == files_key:
             return rec, ""
     rec, why = _verified_record(d, cid)
-    if rec is not None and key:
-        files_key = _stats([d / name for name in rec["files"]])
-        if files_key is not None:
-            if len(_VERIFIED) > 100_000:
-                _VERIFIED.clear()
-            _VERIFIED[key] = (rec, files_key)
+    if rec is not None:
+        _remember(d, cid, rec, key)
     return rec, why
+
+
+def _remember(d: Path, cid: str, rec: dict, key=None) -> None:
+    """Cache a verified (or just written) record by the stats of its JSON and its files."""
+    key = key or _stats([d / f"{cid}.json"])
+    files_key = _stats([d / name for name in rec["files"]]) if key else None
+    if files_key is not None:
+        if len(_VERIFIED) > 100_000:
+            _VERIFIED.clear()
+        _VERIFIED[key] = (rec, files_key)
 
 
 def _verified_record(d: Path, cid: str):
@@ -177,7 +183,10 @@ def write_record(out: Path, cid: str, record: dict) -> None:
     record = {**record, "files": {f"{cid}.nc": file_sha256(cases / f"{cid}.nc")}}
     record["record_sha256"] = _record_digest(record)
     (cases / f"{cid}.failed.json").unlink(missing_ok=True)
-    write_atomic(cases / f"{cid}.json", to_json(record, indent=1, sort_keys=True))
+    text = to_json(record, indent=1, sort_keys=True)
+    write_atomic(cases / f"{cid}.json", text)
+    # this process knows what it wrote: its later checks of the case (index, dataset, status) are stat calls
+    _remember(cases, cid, json.loads(text))
 
 
 def write_failed(out: Path, cid: str, record: dict) -> None:
@@ -209,12 +218,18 @@ def sweep_status(out: str | Path) -> dict:
             "errors": {},
             "damaged": {"spec.json": f"{exc}; run the sweep again with its SPEC to repair it"},
         }
+    return _status(out, spec)
+
+
+def _status(out: Path, spec: SweepSpec, ids: list[str] | None = None) -> dict:
+    """:func:`sweep_status` of a store whose spec is known (``ids``: its cases' identities, if known)."""
     cases = spec.cases()
-    ids = [case_id(f, spec.kind) for f in cases]
+    ids = ids if ids is not None else [case_id(f, spec.kind) for f in cases]
     done, failed, pending, damaged = case_state(out, cases, spec.kind, ids)
     errors = {}
+    by_fields = {id(f): cid for f, cid in zip(cases, ids)}
     for f in failed:
-        cid = case_id(f, spec.kind)
+        cid = by_fields[id(f)]
         rec, _ = _read_json(out / "cases" / f"{cid}.failed.json")
         errors[cid] = str(rec.get("error", ""))
     return {
@@ -258,8 +273,9 @@ def write_index(out: Path) -> None:
     write_atomic(out / "index.csv", "\n".join(lines) + "\n")
 
 
-def open_sweep(out: str | Path):
-    """The finished cases of a sweep directory as an xarray Dataset (dimension ``case``)."""
+def open_sweep(out: str | Path, _status_of: tuple | None = None):
+    """The finished cases of a sweep directory as an xarray Dataset (dimension ``case``). (``_status_of``: the
+    spec and case identities, when the caller knows them.)"""
     import numpy as np
     import xarray as xr
 
@@ -268,15 +284,19 @@ def open_sweep(out: str | Path):
         raise InputError(f"{out} is not a sweep directory")
     recs = _records(out)
     kind = _kind(out)
-    ds = xr.Dataset(coords={"case": [r["case"] for r in recs]})
+    coords = {"case": [r["case"] for r in recs]}
     for k, (unit, desc) in field_units(kind).items():
         vals = [r["fields"][k] for r in recs]
         is_num = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals) and vals
         arr = np.array(vals, dtype=None if is_num or all(isinstance(v, bool) for v in vals) else object)
-        ds = ds.assign_coords({k: ("case", arr)})
-        ds[k].attrs.update(units=unit, long_name=desc)
+        coords[k] = ("case", arr, {"units": unit, "long_name": desc})
+    data = {}
     for m in KINDS[kind][1]:
         vals = [np.nan if r["metrics"].get(m) is None else r["metrics"][m] for r in recs]
-        ds[m] = ("case", np.array(vals, float))
-    ds.attrs["status"] = json.dumps(sweep_status(out)) if (out / "spec.json").exists() else ""
-    return ds
+        data[m] = ("case", np.array(vals, float))
+    if _status_of is not None:
+        status = json.dumps(_status(out, *_status_of))
+    else:
+        status = json.dumps(sweep_status(out)) if (out / "spec.json").exists() else ""
+    # one constructor call (adding the variables one by one re-aligns the growing dataset each time)
+    return xr.Dataset(data, coords=coords, attrs={"status": status})
