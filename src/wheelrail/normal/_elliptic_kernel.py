@@ -1,6 +1,7 @@
 """Compiled complete elliptic integrals K(m) and E(m) (numba; built ahead of time with the other kernels).
 
-The rational-logarithmic approximations of the Cephes library (S. L. Moshier, ``ellpk.c`` and ``ellpe.c``, the
+The rational-logarithmic approximations of the Cephes library (S. L. Moshier, *Methods and Programs for
+Mathematical Functions*, 1989, CITATIONS.bib ``Moshier1989``: ``ellpk.c`` and ``ellpe.c``, the
 code behind ``scipy.special.ellipk``/``ellipe``; coefficients as published there):
 K(m) = P_K(x) − ln(x) Q_K(x) and E(m) = P_E(x) − x ln(x) Q_E(x) with x = 1 − m, relative error ≤ 2.5e-16 on
 0 ≤ m < 1 (Cephes' stated accuracy); K(m) = ln 4 − ln(x)/2 below x = 2⁻⁵³, K(1) = ∞, E(1) = 1.
