@@ -35,6 +35,15 @@ def test_makefile_rebuilds_on_the_same_sources():
     assert sorted(listed) == sorted(str(f.relative_to(ROOT / "src" / "wheelrail")) for f in _aot.SOURCES)
 
 
+def test_another_processor_is_another_module(monkeypatch):
+    """The module is built for the build machine's processor: another one (a shared directory, a copied image)
+    does not find it and runs the JIT kernels."""
+    name = _aot.module_name()
+    assert "\n" in _aot.cpu_tag()  # the architecture and at least one more line of identity
+    monkeypatch.setattr(_aot, "cpu_tag", lambda: "x86_64\nflags=sse2")
+    assert _aot.module_name() != name
+
+
 def test_a_changed_source_is_another_module(monkeypatch):
     name = _aot.module_name()
     assert re.fullmatch(r"_aot_[0-9a-f]{16}", name)

@@ -6,8 +6,9 @@ computes. ``make install`` therefore also compiles the kernels of :data:`KERNELS
 the complete elliptic integrals) into one extension module with numba's ahead-of-time compiler
 (``numba.pycc``; the same source, the same compiler flags, the build machine's processor), which imports in a
 millisecond and needs only numpy. The module's name carries a fingerprint of the sources that decide the compiled
-code (:data:`SOURCES`): after an edit the old module is simply not found, and the JIT kernels run until it is
-rebuilt (``python -m wheelrail._build_kernels``). Without a C compiler the build is skipped and everything runs
+code (:data:`SOURCES`) and of the processor (:func:`cpu_tag`): after an edit, or on another machine sharing the
+directory, the module is simply not found, and the JIT kernels run until it is rebuilt
+(``python -m wheelrail._build_kernels``). Without a C compiler the build is skipped and everything runs
 on the JIT kernels; ``WHEELRAIL_AOT=0`` in the environment turns the module off. The results are the JIT kernels'
 to the last bit (tested).
 """
@@ -48,11 +49,35 @@ _module = _UNSET
 _wrapped: dict = {}
 
 
+def cpu_tag() -> str:
+    """What identifies this machine's processor for compiled code: the architecture and, on Linux, the first
+    processor's vendor, family, model and instruction-set flags (the module is built for the build machine's
+    processor, so another processor must not load it: it could lack an instruction the module uses)."""
+    import platform
+
+    tag = [platform.machine()]
+    keys = ("vendor_id", "cpu family", "model", "model name", "flags", "CPU implementer", "CPU part", "Features")
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
+            first = fh.read(1 << 16).split("\n\n", 1)[0]
+    except OSError:
+        first = ""
+    for line in first.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() in keys:
+            tag.append(f"{key.strip()}={value.strip()}")
+    if len(tag) == 1:
+        tag.append(platform.processor())
+    return "\n".join(tag)
+
+
 def fingerprint() -> str:
-    """16 hex digits of the SHA-256 of :data:`SOURCES`: the compiled module's name is ``_aot_<fingerprint>``."""
+    """16 hex digits of the SHA-256 of :data:`SOURCES` and :func:`cpu_tag`: the compiled module's name is
+    ``_aot_<fingerprint>``."""
     h = hashlib.sha256()
     for f in SOURCES:
         h.update(f.read_bytes())
+    h.update(cpu_tag().encode())
     return h.hexdigest()[:16]
 
 
