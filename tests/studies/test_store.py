@@ -178,3 +178,32 @@ def test_what_this_process_wrote_is_checked_again_once_changed(tmp_path):
     data[len(data) // 2] ^= 0x01
     victim.write_bytes(bytes(data))  # in place: the same size and inode, another modification time
     assert "checksum" in sweep_status(out)["damaged"][victim.stem]
+
+
+def test_a_case_a_worker_stored_is_adopted_only_with_the_stats_it_saw(tmp_path, monkeypatch):
+    """The client takes a worker's case as verified without reading it back when the record's and the files'
+    stats are those the worker saw after writing; a file changed since then is read and checked again."""
+    import wheelrail.studies.store as store
+    from wheelrail.studies.runner import STORED_KEY, run_case
+    from wheelrail.studies.spec import SweepSpec
+
+    out = tmp_path / "s"
+    spec = SweepSpec(SMALL)
+    store.prepare(out, spec)
+    fields = spec.cases()[0]
+    rec = run_case(fields, str(out))
+    seen = rec.pop(STORED_KEY)
+    assert rec == json.loads((out / "cases" / f"{rec['case']}.json").read_text())  # the record as stored
+    reread = []
+    real = store._verified_record
+    monkeypatch.setattr(store, "_verified_record", lambda d, cid: (reread.append(cid), real(d, cid))[1])
+    store._VERIFIED.clear()  # as in the client: it did not write the case
+    assert store.adopt_record(out, rec["case"], rec, seen)
+    assert store.verified_record(out, rec["case"])[0] == rec and reread == []
+    store._VERIFIED.clear()
+    nc = out / "cases" / f"{rec['case']}.nc"
+    data = bytearray(nc.read_bytes())
+    data[len(data) // 2] ^= 0x01
+    nc.write_bytes(bytes(data))
+    assert not store.adopt_record(out, rec["case"], rec, seen)
+    assert store.verified_record(out, rec["case"])[0] is None and reread == [rec["case"]]

@@ -16,11 +16,13 @@ from wheelrail.errors import InputError, WheelRailError
 from wheelrail.inputs import setup_from_fields, stop_from_fields
 from wheelrail.studies.spec import SweepSpec, case_id
 from wheelrail.studies.store import (
+    adopt_record,
     case_state,
     metrics,
     open_sweep,
     prepare,
     store_lock,
+    stored_stats,
     verified_record,
     write_dataset,
     write_failed,
@@ -44,6 +46,10 @@ def _version() -> str:
     from wheelrail import __version__
 
     return __version__
+
+
+#: the key of a returned record that carries its stored files' stats (not part of the stored record)
+STORED_KEY = "_stored_stats"
 
 
 def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = None) -> dict:
@@ -81,7 +87,9 @@ def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = No
         }
         write_dataset(out, cid, lambda tmp: _to_netcdf_local(res.dataset, tmp))
         record["meta"]["store_s"] = time.perf_counter() - t_store  # the result store's share (netCDF + JSON)
-        write_record(out, cid, record)
+        record = write_record(out, cid, record)
+        # the files' stats as written, so that the client can take the case as verified without reading it back
+        record = {**record, STORED_KEY: stored_stats(out, cid, record)}
     except Exception as exc:  # a failing case is recorded and does not stop the others
         msg = str(exc).replace("\n", " ") if isinstance(exc, WheelRailError) else f"{type(exc).__name__}: {exc}"
         record = {
@@ -197,9 +205,12 @@ def _run(spec, out, workers, scheduler, progress, retry_failed):
                 n_done += rec["status"] == "done"
                 n_failed += rec["status"] == "failed"
                 if rec["status"] == "done":
-                    # check the stored case now, while the workers compute: the index and the dataset at the
-                    # end then find it verified (else ~1 ms a case, after the last one, on this process alone)
-                    verified_record(out, rec["case"])
+                    # take the case as verified now (its files are those the worker wrote and checked, if their
+                    # stats agree; else read it back), so that the index and the dataset at the end find every
+                    # case verified (else ~1 ms a case after the last one, on this process alone)
+                    stored = {k: v for k, v in rec.items() if k != STORED_KEY}
+                    if not adopt_record(out, rec["case"], stored, rec.get(STORED_KEY)):
+                        verified_record(out, rec["case"])
                 report(dash)
         finally:
             client.close()

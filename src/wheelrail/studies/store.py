@@ -22,6 +22,8 @@ __all__ = [
     "case_state",
     "sweep_status",
     "write_index",
+    "stored_stats",
+    "adopt_record",
     "open_sweep",
     "store_lock",
     "METRICS",
@@ -177,8 +179,9 @@ def write_dataset(out: Path, cid: str, dataset_writer) -> None:
     write_atomic(out / "cases" / f"{cid}.nc", dataset_writer)
 
 
-def write_record(out: Path, cid: str, record: dict) -> None:
-    """Store the JSON record that marks a case finished (after its netCDF), with the netCDF's checksum."""
+def write_record(out: Path, cid: str, record: dict) -> dict:
+    """Store the JSON record that marks a case finished (after its netCDF), with the netCDF's checksum; returns
+    the record as stored."""
     cases = out / "cases"
     record = {**record, "files": {f"{cid}.nc": file_sha256(cases / f"{cid}.nc")}}
     record["record_sha256"] = _record_digest(record)
@@ -186,7 +189,31 @@ def write_record(out: Path, cid: str, record: dict) -> None:
     text = to_json(record, indent=1, sort_keys=True)
     write_atomic(cases / f"{cid}.json", text)
     # this process knows what it wrote: its later checks of the case (index, dataset, status) are stat calls
-    _remember(cases, cid, json.loads(text))
+    stored = json.loads(text)
+    _remember(cases, cid, stored)
+    return stored
+
+
+def stored_stats(out: Path, cid: str, record: dict):
+    """The stats (modification time, size, inode) of a stored case's record and files as this process sees them
+    (what :func:`adopt_record` compares), or None."""
+    d = out / "cases"
+    st = _stats([d / f"{cid}.json", *(d / name for name in record["files"])])
+    return None if st is None else [list(x[1:]) for x in st]
+
+
+def adopt_record(out: Path, cid: str, record: dict, seen) -> bool:
+    """Take a record another process (a worker) stored and verified as verified here, if its record's and files'
+    stats here are those the writer saw right after writing (``seen``, from :func:`stored_stats`): then they are
+    the files it wrote, and reading them back would only repeat its checks. Returns whether it was adopted."""
+    d = out / "cases"
+    st = _stats([d / f"{cid}.json", *(d / name for name in record.get("files", {}))])
+    if not seen or st is None or [list(x[1:]) for x in st] != [list(x) for x in seen]:
+        return False
+    if len(_VERIFIED) > 100_000:
+        _VERIFIED.clear()
+    _VERIFIED[st[:1]] = (record, st[1:])
+    return True
 
 
 def write_failed(out: Path, cid: str, record: dict) -> None:
