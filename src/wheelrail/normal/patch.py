@@ -206,15 +206,16 @@ class Patch:
         r = math.sqrt(self.length / self.width)
         return c * r, c / r
 
-    @property
+    @cached_property
     def kalker(self) -> KalkerCoefficients:
-        """Kalker coefficients of the equivalent ellipse."""
+        """Kalker coefficients of the equivalent ellipse (computed once per patch: the patch is immutable)."""
         a, b = self.equivalent_ellipse
         return kalker_coefficients(a, b, self.poisson_ratio)
 
-    @property
+    @cached_property
     def flexibilities(self) -> Flexibilities:
-        """FASTSIM flexibilities L1, L2, L3 of the equivalent ellipse (reference paper Eq. 21). [m/Pa]"""
+        """FASTSIM flexibilities L1, L2, L3 of the equivalent ellipse (reference paper Eq. 21), computed once per
+        patch. [m/Pa]"""
         a, b = self.equivalent_ellipse
         return flexibilities(a, b, self.shear_modulus, self.poisson_ratio)
 
