@@ -165,6 +165,7 @@ def build(directory: str | os.PathLike | None = None) -> Path:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         cc.compile()
+    _warm_jit_cache(numba)
     built = sorted(out.glob(f"{name}.*"))
     if not built:
         raise RuntimeError(f"numba.pycc wrote no {name} module into {out}")
@@ -172,6 +173,19 @@ def build(directory: str | os.PathLike | None = None) -> Path:
         if not old.name.startswith(name + "."):
             old.unlink()
     return built[0]
+
+
+def _warm_jit_cache(numba) -> None:
+    """Compile the threaded ECF kernel into numba's on-disk cache as well (the JIT kernels of :data:`KERNELS` are
+    compiled above): a long run that loads numba for its threads then finds it compiled instead of compiling it
+    (tens of seconds) on first use."""
+    from numba import types
+
+    import wheelrail.tangential._kernels as K
+
+    rec = numba.typeof(K.EcfScalars(*(t(1) for t in K.ECF_SCALAR_TYPES)))
+    arrays = tuple(types.Array(types.float64, nd, "C") for nd in (2, 2, 2, 1, 1))
+    K.ecf_kernel_threads.compile((*arrays, rec, types.int64))
 
 
 def _forward(dispatcher, n):
