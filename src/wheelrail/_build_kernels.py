@@ -1,7 +1,96 @@
 """``python -m wheelrail._build_kernels``: compile the kernels ahead of time (``make install`` runs it; see
-:mod:`wheelrail._aot`). Never fails: without a compiler it says so and the JIT kernels are used."""
+:mod:`wheelrail._aot`, which finds and runs the module). Never fails: without a compiler it says so and the JIT
+kernels are used. A build tool, so it sits at the top of the layers: it imports the kernels it compiles."""
 
-from wheelrail._aot import main
+from __future__ import annotations
+
+import importlib
+import os
+from pathlib import Path
+
+from wheelrail import _aot
+
+
+def _export_signature(dispatcher, dims, record_type):
+    """The kernel's signature for the given argument dimensions and scalars record, its return type as the JIT
+    compiler types it."""
+    from numba import types
+
+    argtypes = tuple(types.Array(types.float64, nd, "C") if nd else record_type for nd in dims)
+    dispatcher.compile(argtypes)
+    return dispatcher.overloads[argtypes].signature.return_type(*argtypes)
+
+
+def build(directory: str | os.PathLike | None = None) -> Path:
+    """Compile :data:`wheelrail._aot.KERNELS` into ``_aot_<fingerprint>`` in ``directory`` (default: the
+    package's directory, where :func:`wheelrail._aot.load` looks), removing the modules of earlier sources there.
+    Needs numba and a C compiler; returns the extension's path."""
+    import warnings
+
+    import numba
+    from numba.pycc import CC
+
+    out = Path(directory) if directory is not None else Path(_aot.__file__).resolve().parent
+    name = _aot.module_name()
+    cc = CC(name)
+    cc.output_dir = str(out)
+    cc.target_cpu = "host"  # the JIT kernels' target: the same instructions, the same results
+    cc.verbose = False
+    for kname, (modname, dims, record, field_types) in _aot.KERNELS.items():
+        mod = importlib.import_module(modname)
+        rec_type = None
+        if record is not None:
+            rec_type = numba.typeof(getattr(mod, record)(*(t(1) for t in getattr(mod, field_types))))
+        sig = _export_signature(getattr(mod, kname), dims, rec_type)
+        cc.export(kname, sig)(_forward(getattr(mod, kname), len(dims)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cc.compile()
+    _warm_jit_cache(numba)
+    built = sorted(out.glob(f"{name}.*"))
+    if not built:
+        raise RuntimeError(f"numba.pycc wrote no {name} module into {out}")
+    for old in out.glob(f"{_aot.PREFIX}*"):
+        if not old.name.startswith(name + "."):
+            old.unlink()
+    return built[0]
+
+
+def _warm_jit_cache(numba) -> None:
+    """Compile the threaded ECF kernel into numba's on-disk cache as well (the JIT kernels of :data:`KERNELS` are
+    compiled above): a long run that loads numba for its threads then finds it compiled instead of compiling it
+    (tens of seconds) on first use."""
+    from numba import types
+
+    import wheelrail.tangential._kernels as K
+
+    rec = numba.typeof(K.EcfScalars(*(t(1) for t in K.ECF_SCALAR_TYPES)))
+    arrays = tuple(types.Array(types.float64, nd, "C") for nd in (2, 2, 2, 1, 1))
+    K.ecf_kernel_threads.compile((*arrays, rec, types.int64))
+
+
+def _forward(dispatcher, n):
+    """A function of ``n`` arguments calling ``dispatcher`` (what ``numba.pycc`` exports)."""
+    if n == 3:
+        return lambda a0, a1, a2: dispatcher(a0, a1, a2)
+    if n == 6:
+        return lambda a0, a1, a2, a3, a4, a5: dispatcher(a0, a1, a2, a3, a4, a5)
+    raise ValueError(f"no forwarding function of {n} arguments")
+
+
+def main() -> int:
+    """``python -m wheelrail._build_kernels``: build the module; on failure say why (the JIT kernels remain)."""
+    import time
+
+    t0 = time.perf_counter()
+    try:
+        path = build()
+    except Exception as exc:  # no compiler, no Python headers, ...: the package still works on the JIT kernels
+        print(f"compiled-ahead kernels not built ({type(exc).__name__}: {exc}); the JIT kernels will be used")
+        return 0
+    print(f"compiled-ahead kernels: {path.name} ({time.perf_counter() - t0:.0f} s)")
+    return 0
+
 
 if __name__ == "__main__":
     raise SystemExit(main())
