@@ -57,7 +57,7 @@ def build(directory: str | os.PathLike | None = None) -> Path:
 
 
 def _warm_jit_cache(numba) -> None:
-    """Compile the threaded ECF kernel into numba's on-disk cache as well (the JIT kernels of :data:`KERNELS` are
+    """Compile the threaded ECF kernel into numba's on-disk cache as well (the JIT kernels of the exported ones are
     compiled above): a long run that loads numba for its threads then finds it compiled instead of compiling it
     (tens of seconds) on first use."""
     from numba import types
