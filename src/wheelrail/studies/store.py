@@ -92,19 +92,23 @@ def verified_record(out: Path, cid: str):
         if _stats([d / name for name in rec["files"]]) == files_key:
             return rec, ""
     rec, why = _verified_record(d, cid)
-    if rec is not None:
-        _remember(d, cid, rec, key)
+    if rec is not None and key is not None:
+        # the record's stats from before it was read: a change while it was checked is not cached
+        _remember(rec, (*key, *(_stats([d / name for name in rec["files"]]) or (None,))))
     return rec, why
 
 
-def _remember(d: Path, cid: str, rec: dict, key=None) -> None:
-    """Cache a verified (or just written) record by the stats of its JSON and its files."""
-    key = key or _stats([d / f"{cid}.json"])
-    files_key = _stats([d / name for name in rec["files"]]) if key else None
-    if files_key is not None:
+def _case_stats(d: Path, cid: str, rec: dict):
+    """The stats of a case's record (first) and of its files, or None if one is missing."""
+    return _stats([d / f"{cid}.json", *(d / name for name in rec.get("files", {}))])
+
+
+def _remember(rec: dict, stats) -> None:
+    """Cache a verified (or just written) record by the stats of its JSON and its files (:func:`_case_stats`)."""
+    if stats is not None and None not in stats:
         if len(_VERIFIED) > 100_000:
             _VERIFIED.clear()
-        _VERIFIED[key] = (rec, files_key)
+        _VERIFIED[stats[:1]] = (rec, stats[1:])
 
 
 def _verified_record(d: Path, cid: str):
@@ -190,15 +194,14 @@ def write_record(out: Path, cid: str, record: dict) -> dict:
     write_atomic(cases / f"{cid}.json", text)
     # this process knows what it wrote: its later checks of the case (index, dataset, status) are stat calls
     stored = json.loads(text)
-    _remember(cases, cid, stored)
+    _remember(stored, _case_stats(cases, cid, stored))
     return stored
 
 
 def stored_stats(out: Path, cid: str, record: dict):
     """The stats (modification time, size, inode) of a stored case's record and files as this process sees them
     (what :func:`adopt_record` compares), or None."""
-    d = out / "cases"
-    st = _stats([d / f"{cid}.json", *(d / name for name in record["files"])])
+    st = _case_stats(out / "cases", cid, record)
     return None if st is None else [list(x[1:]) for x in st]
 
 
@@ -206,13 +209,10 @@ def adopt_record(out: Path, cid: str, record: dict, seen) -> bool:
     """Take a record another process (a worker) stored and verified as verified here, if its record's and files'
     stats here are those the writer saw right after writing (``seen``, from :func:`stored_stats`): then they are
     the files it wrote, and reading them back would only repeat its checks. Returns whether it was adopted."""
-    d = out / "cases"
-    st = _stats([d / f"{cid}.json", *(d / name for name in record.get("files", {}))])
+    st = _case_stats(out / "cases", cid, record)
     if not seen or st is None or [list(x[1:]) for x in st] != [list(x) for x in seen]:
         return False
-    if len(_VERIFIED) > 100_000:
-        _VERIFIED.clear()
-    _VERIFIED[st[:1]] = (record, st[1:])
+    _remember(record, st)
     return True
 
 
