@@ -330,6 +330,12 @@ def prefer_threads(work_cells: float) -> bool:
     if "numba" not in sys.modules and work_cells >= THREADS_MIN_WORK and (os.cpu_count() or 1) > 1:
         import numba  # noqa: F401
 
+    return _numba_threads_by_default()
+
+
+def _numba_threads_by_default() -> bool:
+    """Whether ``threads=None`` means numba's threads: once numba is loaded, or when there is no compiled-ahead
+    kernel (else it means that kernel, on one thread, without loading numba)."""
     return "numba" in sys.modules or _aot.load() is None
 
 
@@ -338,7 +344,7 @@ def kernel_threads(threads: int | None = None) -> int:
     (or when there is no compiled-ahead kernel), else 1 (the compiled-ahead kernel, without loading numba)."""
     if threads is not None:
         return int(threads)
-    if "numba" not in sys.modules and _aot.load() is not None:
+    if not _numba_threads_by_default():
         return 1
     import numba
 

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wheelrail import _aot
 from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
@@ -181,7 +182,6 @@ def fastsim(
         float(grid.dy),
     )
     if opts.engine == "numba":
-        from wheelrail import _aot
         from wheelrail.tangential._scalars import FastsimScalars
 
         px, py, sx, sy, fx, fy, mz, power = _aot.run("fastsim_kernel", (*args, FastsimScalars(*scal)))
