@@ -456,13 +456,31 @@ def _strip_totals(sums, stats):
     return force, force_y, power
 
 
+#: columns of the strips' state array S in :func:`_ecf_strips`: carried from cell to cell (u_p (ū_p in 2-D), u_p,x,
+#: u_p,y, the last increment of u_p, T3, E, θ); the iteration of the current cell (base, trial T, bracket ends ta/ra
+#: and Tb/rb, the u_p start xg + sg (T − Tg), the first step's r0, d0, δ0 and the curvature κ); the staged
+#: evaluation's results (R_) and law values (L_); _L_N + 0..4: n_x, n_y, |τ_tr|, c_x, c_y; _L_D + 0..4: dτc1/dT,
+#: dτc2/dT, dLe/dT (0 in 2-D), dLp/dT, dLe/dT
+(_UP_PREV, _UPX_PREV, _UPY_PREV, _DUP_PREV, _T3, _E, _TH, _BASE, _TT, _TA, _RA, _TB, _RB, _XG, _TG, _SG, _R0, _D0,
+ _DEL0, _KAP, _R_TL, _R_X, _R_E, _R_TK, _R_DX, _R_TYK, _R_UPX, _R_UPY, _R_DW, _L_U, _L_ICL, _L_DT, _L_IA, _L_T2,
+ _L_LP, _L_N) = range(36)  # fmt: skip
+_L_D = _L_N + 5
+LANES = _L_D + 5
+
+
 @njit(cache=True, fastmath=_FM, error_model="numpy")
 def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats, sums):
     """The march of :func:`ecf_kernel` over the strips of the given arrays (outputs, ``stats`` and the strips'
     ``sums`` (Σ τ ΔA, Σ τ_y ΔA, Σ q ΔA, slip area per strip) filled in place). Returns the unconverged cells."""
     ny, nx = u.shape
+    # the scalars as locals: the compiler keeps them out of the loops (a record field it would reload after every
+    # store to an array, which might alias it)
+    s_two_d, s_law, s_V, s_L, s_L2, s_tol, s_temp_dep, s_maxit = (s.two_d, s.law, s.V, s.L, s.L2, s.tol, s.temp_dep,
+                                                                   s.maxit)  # fmt: skip
+    s_dy, s_T_entry, s_K, s_dc, s_branch, s_lag, s_kq, s_own_weight = (s.dy, s.T_entry, s.K, s.dc, s.branch, s.lag,
+                                                                       s.kq, s.own_weight)  # fmt: skip
     nonconv = 0
-    T_max = s.T_entry
+    T_max = s_T_entry
     tau_max = 0.0
     max_evals = 0
     # the flash-temperature weights of a strip of cell length h are √h w[d − 1] at d cells behind a heat source;
@@ -472,96 +490,66 @@ def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, ener
     for d in range(1, nx):
         w[d - 1] = math.sqrt(d + 0.5) - math.sqrt(d - 0.5)
     qr = np.zeros((ny, nx))
-    # per strip: what the march carries from cell to cell
+    # per strip, one row of S (columns _UP_PREV ... _L_D + 4, see LANES): what the march carries from cell to cell
+    # (plastic displacements, T3, E, θ), the iteration of its current cell and the staged evaluation's values. One
+    # array rather than forty: the compiler keeps one base address in a register instead of spilling forty (≈ 5 %)
+    S = np.zeros((ny, LANES))
+    for j in range(ny):
+        S[j, _T3] = s_T_entry
+        S[j, _TH] = s_T_entry
     sq = np.sqrt(np.maximum(dx, 0.0))
-    c_own = s.K * s.own_weight * np.sqrt(0.5 * np.maximum(dx, 0.0))
+    c_own = s_K * s_own_weight * np.sqrt(0.5 * np.maximum(dx, 0.0))
     al = np.zeros(ny)
-    if s.lag > 0.0:
+    if s_lag > 0.0:
         for j in range(ny):
-            al[j] = math.exp(-dx[j] / s.lag)
-    up_prev = np.zeros(ny)
-    upx_prev = np.zeros(ny)
-    upy_prev = np.zeros(ny)
-    dup_prev = np.zeros(ny)
-    T3 = np.full(ny, s.T_entry)
-    E = np.zeros(ny)
-    th = np.full(ny, s.T_entry)
+            al[j] = math.exp(-dx[j] / s_lag)
     # per strip: the iteration of its current cell (``phase`` 0: at base, 1: climbing from the cold side,
     # 2: bracketed); the strips still iterating are listed in ``live``. The strips' cells are independent, so the
     # processor overlaps one strip's evaluation with the next one's
-    base = np.zeros(ny)
-    Tt = np.zeros(ny)
     phase = np.zeros(ny, dtype=np.int64)
     nev = np.zeros(ny, dtype=np.int64)
     side = np.zeros(ny, dtype=np.int64)
-    ta = np.zeros(ny)
-    ra = np.zeros(ny)
-    Tb = np.zeros(ny)
-    rb = np.zeros(ny)
-    xg = np.zeros(ny)
-    Tg = np.zeros(ny)
-    sg = np.zeros(ny)
-    live = np.zeros(ny, dtype=np.int64)
-    r0 = np.zeros(ny)
-    d0 = np.zeros(ny)
-    del0 = np.zeros(ny)
-    kap = np.zeros(ny)
+    # (unsigned: an index read from an array needs no test for negative values)
+    live = np.zeros(ny, dtype=np.uint64)
     # the staged evaluation (the incremental law, in one or two dimensions, temperature-dependent, without slip
     # memory): per strip the results (R_) and the law's values (L_) of the current evaluation
-    staged = s.temp_dep and s.dc <= 0.0 and s.branch == INCREMENTAL
+    staged = s_temp_dep and s_dc <= 0.0 and s_branch == INCREMENTAL
     inv = law_inverses(coef)
     qf = np.zeros(ny)
     for j in range(ny):
         if dx[j] > 0.0:
-            qf[j] = s.kq * s.V / dx[j]
-    nl = np.zeros(ny, dtype=np.int64)
-    nl2 = np.zeros(ny, dtype=np.int64)
-    R_Tl = np.zeros(ny)
+            qf[j] = s_kq * s_V / dx[j]
+    nl = np.zeros(ny, dtype=np.uint64)
+    nl2 = np.zeros(ny, dtype=np.uint64)
     R_el = np.zeros(ny, dtype=np.bool_)
-    R_x = np.zeros(ny)
-    R_e = np.zeros(ny)
-    R_tk = np.zeros(ny)
-    R_dx = np.zeros(ny)
-    R_tyk = np.zeros(ny)
-    R_upx = np.zeros(ny)
-    R_upy = np.zeros(ny)
-    R_dw = np.zeros(ny)
-    L_u = np.zeros(ny)
-    L_n = np.zeros((ny, 5))
-    L_icl = np.zeros(ny)
-    L_dt = np.zeros(ny)
-    L_ia = np.zeros(ny)
-    L_t2 = np.zeros(ny)
-    L_lp = np.zeros(ny)
-    L_d = np.zeros((ny, 5))
     for k in range(nx):
         nlive = 0
         for j in range(ny):
             h = dx[j]
             if h <= 0.0:
                 continue
-            bj = s.T_entry + s.K * sq[j] * _dot(qr[j, nx - k :], w, k)
-            energy[j, k] = E[j]
+            bj = s_T_entry + s_K * sq[j] * _dot(qr[j, nx - k :], w, k)
+            energy[j, k] = S[j, _E]
             if p[j, k] <= 0.0:
                 T[j, k] = bj
                 T_max = max(T_max, bj)
-                T3[j] = al[j] * T3[j] + (1.0 - al[j]) * bj
-                up[j, k] = up_prev[j]
+                S[j, _T3] = al[j] * S[j, _T3] + (1.0 - al[j]) * bj
+                up[j, k] = S[j, _UP_PREV]
                 continue
-            base[j] = bj
-            Tt[j] = bj
+            S[j, _BASE] = bj
+            S[j, _TT] = bj
             phase[j] = 0
             nev[j] = 0
             side[j] = 0
-            ta[j] = bj
-            ra[j] = 0.0
-            Tb[j] = bj
-            rb[j] = 0.0
+            S[j, _TA] = bj
+            S[j, _RA] = 0.0
+            S[j, _TB] = bj
+            S[j, _RB] = 0.0
             # Newton's start for u_p: the previous cell's increment, then this cell's last solution moved along
             # its temperature derivative
-            xg[j] = up_prev[j] + dup_prev[j]
-            Tg[j] = bj
-            sg[j] = 0.0
+            S[j, _XG] = S[j, _UP_PREV] + S[j, _DUP_PREV]
+            S[j, _TG] = bj
+            S[j, _SG] = 0.0
             live[nlive] = j
             nlive += 1
         while nlive > 0:
@@ -572,50 +560,50 @@ def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, ener
                 nn = 0
                 for n in range(nlive):
                     j = live[n]
-                    Tl = al[j] * T3[j] + (1.0 - al[j]) * Tt[j]
-                    t1, t2, le, lp, d1, d2, dle, dlp = _law_d(s.law, coef, inv, p[j, k], Tl, E[j], s.V)
-                    R_Tl[j] = Tl
-                    R_upx[j] = upx_prev[j]
-                    R_upy[j] = upy_prev[j]
-                    R_dx[j] = 0.0
-                    R_dw[j] = 0.0
-                    if s.two_d:
-                        cx, cy, tx, ty, mm, nx_, ny_, cn = _trial_2d(u[j, k], uy[j, k], upx_prev[j], upy_prev[j], s.L,
-                                                                     s.L2, le)  # fmt: skip
-                        R_tk[j] = tx
-                        R_tyk[j] = ty
+                    Tl = al[j] * S[j, _T3] + (1.0 - al[j]) * S[j, _TT]
+                    t1, t2, le, lp, d1, d2, dle, dlp = _law_d(s_law, coef, inv, p[j, k], Tl, S[j, _E], s_V)
+                    S[j, _R_TL] = Tl
+                    S[j, _R_UPX] = S[j, _UPX_PREV]
+                    S[j, _R_UPY] = S[j, _UPY_PREV]
+                    S[j, _R_DX] = 0.0
+                    S[j, _R_DW] = 0.0
+                    if s_two_d:
+                        cx, cy, tx, ty, mm, nx_, ny_, cn = _trial_2d(u[j, k], uy[j, k], S[j, _UPX_PREV],
+                                                                     S[j, _UPY_PREV], s_L, s_L2, le)  # fmt: skip
+                        S[j, _R_TK] = tx
+                        S[j, _R_TYK] = ty
                         el = True
                         if mm > 0.0:
-                            uu = up_prev[j] + cn * mm
-                            icl, dt, ia, _, el = _inc_setup(uu, up_prev[j], cn, t1, t2, 0.0, lp)
-                            L_u[j] = uu
-                            L_n[j, 0] = nx_
-                            L_n[j, 1] = ny_
-                            L_n[j, 2] = mm
-                            L_n[j, 3] = cx
-                            L_n[j, 4] = cy
+                            uu = S[j, _UP_PREV] + cn * mm
+                            icl, dt, ia, _, el = _inc_setup(uu, S[j, _UP_PREV], cn, t1, t2, 0.0, lp)
+                            S[j, _L_U] = uu
+                            S[j, _L_N + 0] = nx_
+                            S[j, _L_N + 1] = ny_
+                            S[j, _L_N + 2] = mm
+                            S[j, _L_N + 3] = cx
+                            S[j, _L_N + 4] = cy
                             dle_ = 0.0
                     else:
                         uu = u[j, k]
-                        icl, dt, ia, ttr, el = _inc_setup(uu, up_prev[j], s.L, t1, t2, le, lp)
-                        L_u[j] = uu
-                        R_tk[j] = ttr
-                        R_tyk[j] = 0.0
+                        icl, dt, ia, ttr, el = _inc_setup(uu, S[j, _UP_PREV], s_L, t1, t2, le, lp)
+                        S[j, _L_U] = uu
+                        S[j, _R_TK] = ttr
+                        S[j, _R_TYK] = 0.0
                         dle_ = dle
-                    g = xg[j] + sg[j] * (Tt[j] - Tg[j])
+                    g = S[j, _XG] + S[j, _SG] * (S[j, _TT] - S[j, _TG])
                     R_el[j] = el
-                    R_x[j] = up_prev[j] if el or g <= up_prev[j] else g
+                    S[j, _R_X] = S[j, _UP_PREV] if el or g <= S[j, _UP_PREV] else g
                     if not el:
-                        L_icl[j] = icl
-                        L_dt[j] = dt
-                        L_ia[j] = ia
-                        L_t2[j] = t2
-                        L_lp[j] = lp
-                        L_d[j, 0] = d1
-                        L_d[j, 1] = d2
-                        L_d[j, 2] = dle_
-                        L_d[j, 3] = dlp
-                        L_d[j, 4] = dle
+                        S[j, _L_ICL] = icl
+                        S[j, _L_DT] = dt
+                        S[j, _L_IA] = ia
+                        S[j, _L_T2] = t2
+                        S[j, _L_LP] = lp
+                        S[j, _L_D + 0] = d1
+                        S[j, _L_D + 1] = d2
+                        S[j, _L_D + 2] = dle_
+                        S[j, _L_D + 3] = dlp
+                        S[j, _L_D + 4] = dle
                         nl[nn] = j
                         nn += 1
                 nplastic = nn
@@ -626,9 +614,11 @@ def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, ener
                     m2 = 0
                     for n in range(nn):
                         j = nl2[n]
-                        x, e, small = _inc_newton(R_x[j], L_u[j], L_icl[j], L_t2[j], L_dt[j], L_ia[j])
-                        R_x[j] = x
-                        R_e[j] = e
+                        x, e, small = _inc_newton(
+                            S[j, _R_X], S[j, _L_U], S[j, _L_ICL], S[j, _L_T2], S[j, _L_DT], S[j, _L_IA]
+                        )
+                        S[j, _R_X] = x
+                        S[j, _R_E] = e
                         if not small:
                             nl2[m2] = j
                             m2 += 1
@@ -636,147 +626,149 @@ def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, ener
                     it += 1
                 for n in range(nplastic):
                     j = nl[n]
-                    x = R_x[j]
-                    tk, dx_, dtau = _inc_finish(x, R_e[j], L_u[j], L_icl[j], L_dt[j], L_ia[j], L_lp[j], L_d[j, 0],
-                                                L_d[j, 1], L_d[j, 2], L_d[j, 3])  # fmt: skip
-                    R_dx[j] = dx_
-                    if s.two_d:
-                        R_tk[j], R_tyk[j], R_upx[j], R_upy[j], R_dw[j] = _plastic_2d(
-                            tk, dtau, L_n[j, 2], L_n[j, 0], L_n[j, 1], L_n[j, 3], L_n[j, 4], upx_prev[j], upy_prev[j],
-                            L_d[j, 4]
+                    x = S[j, _R_X]
+                    tk, dx_, dtau = _inc_finish(x, S[j, _R_E], S[j, _L_U], S[j, _L_ICL], S[j, _L_DT], S[j, _L_IA],
+                                                S[j, _L_LP], S[j, _L_D + 0], S[j, _L_D + 1], S[j, _L_D + 2],
+                                                S[j, _L_D + 3])  # fmt: skip
+                    S[j, _R_DX] = dx_
+                    if s_two_d:
+                        S[j, _R_TK], S[j, _R_TYK], S[j, _R_UPX], S[j, _R_UPY], S[j, _R_DW] = _plastic_2d(
+                            tk, dtau, S[j, _L_N + 2], S[j, _L_N + 0], S[j, _L_N + 1], S[j, _L_N + 3], S[j, _L_N + 4],
+                            S[j, _UPX_PREV], S[j, _UPY_PREV], S[j, _L_D + 4]
                         )  # fmt: skip
                     else:
-                        R_tk[j] = tk
-                        R_upx[j] = x
-                        R_dw[j] = dtau * (x - up_prev[j]) + tk * dx_
+                        S[j, _R_TK] = tk
+                        S[j, _R_UPX] = x
+                        S[j, _R_DW] = dtau * (x - S[j, _UP_PREV]) + tk * dx_
             m = 0
             for n in range(nlive):
                 j = live[n]
                 h = dx[j]
-                Tv = Tt[j]
+                Tv = S[j, _TT]
                 if staged:
-                    tk = R_tk[j]
-                    tyk = R_tyk[j]
+                    tk = S[j, _R_TK]
+                    tyk = S[j, _R_TYK]
                     el = R_el[j]
-                    upk = R_x[j]
-                    upx = R_upx[j] if s.two_d else upk
-                    upy = R_upy[j]
-                    Tl = R_Tl[j]
-                    if s.two_d:
-                        work = tk * (upx - upx_prev[j]) + tyk * (upy - upy_prev[j])
+                    upk = S[j, _R_X]
+                    upx = S[j, _R_UPX] if s_two_d else upk
+                    upy = S[j, _R_UPY]
+                    Tl = S[j, _R_TL]
+                    if s_two_d:
+                        work = tk * (upx - S[j, _UPX_PREV]) + tyk * (upy - S[j, _UPY_PREV])
                     else:
-                        work = tk * (upk - up_prev[j])
+                        work = tk * (upk - S[j, _UP_PREV])
                     qk = qf[j] * work
-                    dq = (1.0 - al[j]) * qf[j] * R_dw[j]
-                    dxv = (1.0 - al[j]) * R_dx[j]
+                    dq = (1.0 - al[j]) * qf[j] * S[j, _R_DW]
+                    dxv = (1.0 - al[j]) * S[j, _R_DX]
                 else:
                     tk, tyk, el, upk, upx, upy, qk, Tl, dq, dxv = _cell(
-                        Tv, T3[j], al[j], u[j, k], uy[j, k] if s.two_d else 0.0, p[j, k], up_prev[j], upx_prev[j],
-                        upy_prev[j], xg[j] + sg[j] * (Tv - Tg[j]), qf[j], coef, inv, s, E[j], th[j]
+                        Tv, S[j, _T3], al[j], u[j, k], uy[j, k] if s_two_d else 0.0, p[j, k], S[j, _UP_PREV],
+                        S[j, _UPX_PREV], S[j, _UPY_PREV], S[j, _XG] + S[j, _SG] * (Tv - S[j, _TG]), qf[j], coef, inv,
+                        s, S[j, _E], S[j, _TH]
                     )  # fmt: skip
-                xg[j] = upk
-                Tg[j] = Tv
-                sg[j] = dxv
+                S[j, _XG] = upk
+                S[j, _TG] = Tv
+                S[j, _SG] = dxv
                 nev[j] += 1
-                r = base[j] + c_own[j] * qk - Tv
+                r = S[j, _BASE] + c_own[j] * qk - Tv
                 dr = c_own[j] * dq - 1.0  # dr/dT where known (NaN otherwise)
                 newton = dr < 0.0
                 done = False
                 converged = False
-                if nev[j] == 2 and d0[j] != 0.0:
+                if nev[j] == 2 and S[j, _D0] != 0.0:
                     # the curvature of r between the first two evaluations, for the next cell's first step
-                    kap[j] = 2.0 * (r - r0[j] - d0[j] * del0[j]) / (del0[j] * del0[j])
+                    S[j, _KAP] = 2.0 * (r - S[j, _R0] - S[j, _D0] * S[j, _DEL0]) / (S[j, _DEL0] * S[j, _DEL0])
                 if phase[j] == 0:
-                    ra[j] = r
-                    rb[j] = r
-                    if r < s.tol or not s.temp_dep:
+                    S[j, _RA] = r
+                    S[j, _RB] = r
+                    if r < s_tol or not s_temp_dep:
                         done = True
                         converged = True
                     else:
                         phase[j] = 1
                         step = r
-                        d0[j] = 0.0
+                        S[j, _D0] = 0.0
                         if newton:
                             # Newton, shortened by the curvature the strip's previous cell showed where r bends
                             # down (then the root lies short of the tangent's): r + r' δ + κ δ²/2 = 0, at least
                             # half the Newton step
                             step = -r / dr
-                            if kap[j] < 0.0:
-                                step = max(2.0 * r / (-dr + math.sqrt(dr * dr - 2.0 * kap[j] * r)), 0.5 * step)
+                            if S[j, _KAP] < 0.0:
+                                step = max(2.0 * r / (-dr + math.sqrt(dr * dr - 2.0 * S[j, _KAP] * r)), 0.5 * step)
                             step = min(step, 10.0 * r)
-                            r0[j] = r
-                            d0[j] = dr
-                            del0[j] = step
-                        Tt[j] = base[j] + step
-                elif phase[j] == 1 and r >= s.tol:
+                            S[j, _R0] = r
+                            S[j, _D0] = dr
+                            S[j, _DEL0] = step
+                        S[j, _TT] = S[j, _BASE] + step
+                elif phase[j] == 1 and r >= s_tol:
                     # still below the root: Newton, or a secant-accelerated fixed-point step
                     if newton:
                         step = min(-r / dr, 10.0 * r)
                     else:
-                        slope = (r - ra[j]) / (Tv - ta[j]) if Tv != ta[j] else 0.0
+                        slope = (r - S[j, _RA]) / (Tv - S[j, _TA]) if Tv != S[j, _TA] else 0.0
                         step = r
                         if slope < 0.0:
                             step = min(max(-r / slope, r), 10.0 * r)
-                    ta[j] = Tv
-                    ra[j] = r
-                    Tb[j] = Tv
-                    rb[j] = r
-                    done = nev[j] >= s.maxit
-                    Tt[j] = Tv + step
+                    S[j, _TA] = Tv
+                    S[j, _RA] = r
+                    S[j, _TB] = Tv
+                    S[j, _RB] = r
+                    done = nev[j] >= s_maxit
+                    S[j, _TT] = Tv + step
                 else:
                     if phase[j] == 1:
                         phase[j] = 2
-                    elif r * rb[j] < 0.0:
-                        ta[j] = Tb[j]
-                        ra[j] = rb[j]
+                    elif r * S[j, _RB] < 0.0:
+                        S[j, _TA] = S[j, _TB]
+                        S[j, _RA] = S[j, _RB]
                         side[j] = 0
                     else:
                         side[j] += 1
                         if side[j] > 1:
-                            ra[j] *= 0.5
-                    Tb[j] = Tv
-                    rb[j] = r
-                    if abs(r) < s.tol:
+                            S[j, _RA] *= 0.5
+                    S[j, _TB] = Tv
+                    S[j, _RB] = r
+                    if abs(r) < s_tol:
                         done = True
                         converged = True
-                    elif nev[j] >= s.maxit:
+                    elif nev[j] >= s_maxit:
                         done = True
                     else:
                         # bracketed between ta and Tb: Newton where it stays inside, else Illinois false position
-                        a = ta[j]
+                        a = S[j, _TA]
                         Tn = Tv - r / dr if newton else a
                         if (a < Tn < Tv) or (Tv < Tn < a):
-                            Tt[j] = Tn
+                            S[j, _TT] = Tn
                         else:
-                            Tt[j] = Tv - r * (Tv - a) / (r - ra[j])
+                            S[j, _TT] = Tv - r * (Tv - a) / (r - S[j, _RA])
                 if not done:
                     live[m] = j
                     m += 1
                     continue
                 if not converged:
                     nonconv += 1
-                Tk = Tb[j] + rb[j]
+                Tk = S[j, _TB] + S[j, _RB]
                 tau[j, k] = tk
                 tauy[j, k] = tyk
                 T[j, k] = Tk
-                T3[j] = al[j] * T3[j] + (1.0 - al[j]) * Tk
+                S[j, _T3] = al[j] * S[j, _T3] + (1.0 - al[j]) * Tk
                 up[j, k] = upk
                 q[j, k] = qk
                 qr[j, nx - 1 - k] = qk
                 elastic[j, k] = el
                 iters[j, k] = nev[j]
-                dup_prev[j] = upk - up_prev[j]
-                up_prev[j] = upk
-                upx_prev[j] = upx
-                upy_prev[j] = upy
-                th[j] = Tl
-                E[j] += qk * h / s.V
-                area = h * s.dy
+                S[j, _DUP_PREV] = upk - S[j, _UP_PREV]
+                S[j, _UP_PREV] = upk
+                S[j, _UPX_PREV] = upx
+                S[j, _UPY_PREV] = upy
+                S[j, _TH] = Tl
+                S[j, _E] += qk * h / s_V
+                area = h * s_dy
                 sums[j, 0] += tk * area
                 sums[j, 1] += tyk * area
                 sums[j, 2] += qk * area
                 T_max = max(T_max, Tk)
-                tau_max = max(tau_max, math.sqrt(tk * tk + tyk * tyk) if s.two_d else abs(tk))
+                tau_max = max(tau_max, math.sqrt(tk * tk + tyk * tyk) if s_two_d else abs(tk))
                 if not el:
                     sums[j, 3] += area
                 max_evals = max(max_evals, nev[j])
