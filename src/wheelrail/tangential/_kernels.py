@@ -468,17 +468,38 @@ _L_D = _L_N + 5
 LANES = _L_D + 5
 
 
+#: the march's variants, told apart by the type of their last argument (its length is a constant to the compiler,
+#: which then leaves out the code of the other variants): the staged evaluation in one or two dimensions, the general
+#: cell
+_GENERAL = ()
+_STAGED_1D = (1,)
+_STAGED_2D = (2, 2)
+
+
 @njit(cache=True, fastmath=_FM, error_model="numpy")
 def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats, sums):
     """The march of :func:`ecf_kernel` over the strips of the given arrays (outputs, ``stats`` and the strips'
-    ``sums`` (Σ τ ΔA, Σ τ_y ΔA, Σ q ΔA, slip area per strip) filled in place). Returns the unconverged cells."""
+    ``sums`` (Σ τ ΔA, Σ τ_y ΔA, Σ q ΔA, slip area per strip) filled in place), compiled for its case: the staged
+    evaluation (the incremental law, temperature-dependent, without slip memory) in one or two dimensions, or the
+    general cell (≈ 5 % faster than one march for all). Returns the unconverged cells."""
+    if s.temp_dep and s.dc <= 0.0 and s.branch == INCREMENTAL:
+        if s.two_d:
+            return _march(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats, sums, _STAGED_2D)
+        return _march(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats, sums, _STAGED_1D)
+    return _march(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats, sums, _GENERAL)
+
+
+@njit(cache=True, fastmath=_FM, error_model="numpy")
+def _march(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, energy, stats, sums, mode):
+    """:func:`_ecf_strips` for one variant (``mode``: ``_STAGED_1D``, ``_STAGED_2D`` or ``_GENERAL``)."""
     ny, nx = u.shape
     # the scalars as locals: the compiler keeps them out of the loops (a record field it would reload after every
     # store to an array, which might alias it)
     s_two_d, s_law, s_V, s_L, s_L2, s_tol, s_temp_dep, s_maxit = (s.two_d, s.law, s.V, s.L, s.L2, s.tol, s.temp_dep,
                                                                    s.maxit)  # fmt: skip
-    s_dy, s_T_entry, s_K, s_dc, s_branch, s_lag, s_kq, s_own_weight = (s.dy, s.T_entry, s.K, s.dc, s.branch, s.lag,
-                                                                       s.kq, s.own_weight)  # fmt: skip
+    if len(mode) > 0:  # a constant in the staged variants
+        s_two_d = len(mode) == 2
+    s_dy, s_T_entry, s_K, s_lag, s_kq, s_own_weight = s.dy, s.T_entry, s.K, s.lag, s.kq, s.own_weight
     nonconv = 0
     T_max = s_T_entry
     tau_max = 0.0
@@ -513,7 +534,7 @@ def _ecf_strips(u, uy, p, dx, coef, s, tau, tauy, T, up, q, elastic, iters, ener
     live = np.zeros(ny, dtype=np.uint64)
     # the staged evaluation (the incremental law, in one or two dimensions, temperature-dependent, without slip
     # memory): per strip the results (R_) and the law's values (L_) of the current evaluation
-    staged = s_temp_dep and s_dc <= 0.0 and s_branch == INCREMENTAL
+    staged = len(mode) > 0  # the incremental law, temperature-dependent, without slip memory
     inv = law_inverses(coef)
     qf = np.zeros(ny)
     for j in range(ny):
