@@ -22,3 +22,14 @@ def test_entry_temperature_mixes_with_the_partition():
     a = float(heat_partition(0.7 * 80.0, 80.0))
     assert a < 0.5
     assert entry_temperature(45.0, 25.0, a) == pytest.approx(25.0 + 20.0 * a)
+
+
+def test_entry_temperature_scalars_and_arrays_agree():
+    # a time step's plain floats take a shortcut past numpy: the same numbers as the array path, element by element
+    import numpy as np
+
+    tw, tr, a = np.array([45.0, 130.5, 25.0]), np.array([25.0, 31.25, 80.0]), np.array([0.5, 0.4137, 0.9])
+    arrays = entry_temperature(tw, tr, a)
+    scalars = [entry_temperature(float(x), float(y), float(z)) for x, y, z in zip(tw, tr, a)]
+    assert all(type(s) is float for s in scalars)
+    assert np.array_equal(arrays, scalars)

@@ -71,6 +71,12 @@ class ContactGrid:
         return self.x_lead[:, None] - self.x
 
     @cached_property
+    def max_distance(self) -> float:
+        """The longest distance of a cell centre from its strip's leading edge (a bristle's longest stay times the
+        rolling speed). [m]"""
+        return float(np.max(self.distance_from_leading_edge))
+
+    @cached_property
     def dx_contiguous(self) -> np.ndarray:
         """``dx`` as a contiguous float array (kernel layout). [m]"""
         return np.ascontiguousarray(self.dx, float)

@@ -92,9 +92,8 @@ class SlidingHistory:
     def displacement(self, grid: ContactGrid, rolling_speed: float, upto: int | None = None):
         """Bristle displacements on ``grid`` (grid order) at step ``upto`` (default the last), or ``None`` for a
         steady passage (the models compute u = w s/V themselves). [m]"""
-        dist = grid.distance_from_leading_edge
-        transit = float(np.max(dist)) / rolling_speed if rolling_speed > 0 else math.inf
+        transit = grid.max_distance / rolling_speed if rolling_speed > 0 else math.inf
         if self.is_steady(transit, upto):
             return None
         n = len(self._t) if upto is None else upto + 1
-        return transient_displacement(dist, rolling_speed, self._t[:n], self._w[:n])
+        return transient_displacement(grid.distance_from_leading_edge, rolling_speed, self._t[:n], self._w[:n])

@@ -129,6 +129,8 @@ def entry_temperature(wheel_temperature: ArrayLike, rail_temperature: ArrayLike,
     >>> entry_temperature(45.0, 25.0, 0.5)
     35.0
     """
+    if all(type(v) is float for v in (wheel_temperature, rail_temperature, partition)):  # a time step's scalars
+        return partition * wheel_temperature + (1.0 - partition) * rail_temperature
     a = np.asarray(partition, float)
     out = a * np.asarray(wheel_temperature, float) + (1.0 - a) * np.asarray(rail_temperature, float)
     return float(out) if out.ndim == 0 else out
