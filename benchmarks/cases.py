@@ -265,6 +265,41 @@ def _timed_sweeps(spec, d, workers, repeat=1):
     return t_serial, t_par, t_start, stores
 
 
+def idle_cluster_cpu(config: dict, workers: int = 2, seconds: float = 4.0) -> float:
+    """CPU share of a core [%] that an idle local cluster of ``workers`` (client, scheduler, nannies, workers)
+    uses under the Dask ``config`` given, measured over ``seconds`` after it settled."""
+    import time
+
+    import dask
+    import psutil
+    from distributed import Client, LocalCluster
+
+    with dask.config.set(config):
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0", host="127.0.0.1"
+        )
+    client = Client(cluster)
+    me = psutil.Process()
+
+    def cpu():
+        total = sum(me.cpu_times()[:2])
+        for child in me.children(recursive=True):
+            try:
+                total += sum(child.cpu_times()[:2])
+            except psutil.Error:
+                pass
+        return total
+
+    try:
+        time.sleep(1.0)
+        c0 = cpu()
+        time.sleep(seconds)
+        return 100.0 * (cpu() - c0) / seconds
+    finally:
+        client.close()
+        cluster.close()
+
+
 #: the memory a braking run may hold at its peak (Python and numpy heap, tracemalloc): 1 MB plus 300 bytes per grid
 #: cell plus 400 bytes per time step (stated in the README; measured below)
 MEMORY_BOUND = {"base_B": 1.0e6, "per_cell_B": 300.0, "per_step_B": 400.0}
@@ -418,4 +453,9 @@ def sweep_benchmark(n_cases: int = 200, workers: int = 2, long_cases: int = 40, 
             f"({t_serial / (workers * (t_par + t_start)) * 100:.0f} % with the start-up); "
             f"store {1e3 * sum(stores) / len(stores):.1f} ms per case"
         )
+    from wheelrail.studies.runner import WORKER_CONFIG
+
+    default, ours = idle_cluster_cpu({}, workers), idle_cluster_cpu(WORKER_CONFIG, workers)
+    lines.append(f"idle local cluster of {workers} workers: {default:.1f} % of a core with Dask's defaults, "
+                 f"{ours:.1f} % with wheelrail's WORKER_CONFIG")  # fmt: skip
     return lines

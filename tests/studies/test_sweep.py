@@ -290,3 +290,18 @@ def test_worker_tasks_run_the_kernel_on_one_thread_and_leave_the_environment_alo
     assert kernel_threads() == numba.get_num_threads()  # this thread's count is untouched
     assert os.environ.get("NUMBA_NUM_THREADS") == before
     assert not any("NUMBA" in k for k in WORKER_CONFIG)
+
+
+def test_worker_settings_are_settings_dask_knows():
+    # a misspelt key would be accepted by dask.config.set and silently do nothing: each must be one of Dask's own
+    # (its defaults, loaded with distributed, hold every key), and the intervals must parse as times
+    import dask
+    import distributed  # noqa: F401 (loads distributed's defaults into dask.config)
+    from dask.utils import parse_timedelta
+
+    from wheelrail.studies.runner import WORKER_CONFIG
+
+    for key, value in WORKER_CONFIG.items():
+        assert dask.config.get(key, default=KeyError) is not KeyError, key
+        if key.endswith("interval"):
+            assert 0 < parse_timedelta(value) <= 5

@@ -368,6 +368,10 @@ WORKER_CONFIG = {
     # are batched and handed out as workers free up, so there is nothing to steal)
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.scheduler.work-stealing": False,
+    # every event loop (scheduler, nannies, workers) times itself every 20 ms and every worker checks its memory
+    # every 100 ms by default: an idle two-worker cluster used 11 % of a core, 2 % with these (measured, 2 cores)
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.memory.monitor-interval": "500ms",
 }
 
 
