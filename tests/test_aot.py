@@ -167,3 +167,25 @@ def test_a_long_run_loads_numba_for_its_threads():
         assert out[:2] == ["False", "False"]
         multi = (os.cpu_count() or 1) > 1
         assert out[2:] == [str(multi), str(multi)]
+
+
+@built
+def test_a_sweep_task_runs_one_thread_without_loading_numba(tmp_path):
+    """A sweep worker's task (runner.run_cases) asks for one thread: a short case runs on the compiled-ahead kernel
+    and a long job does not load numba for threads (the workers share the cores); another thread keeps its
+    default."""
+    probe = (
+        "import sys, threading; from wheelrail.studies.runner import run_cases; "
+        "from wheelrail.tangential.ecf import THREADS_MIN_WORK as W, prefer_threads, kernel_threads; "
+        "f = {'duration_s': 0.2, 'time_step_s': 0.1, 'nx': 20, 'ny': 5, 'speed_kmh': 100.0}; "
+        f"r = run_cases([(f, 'probe')], {str(tmp_path)!r}); "
+        "print(r[0]['status'], 'numba' in sys.modules, prefer_threads(10 * W), kernel_threads(), "
+        "'numba' in sys.modules); "
+        "t = threading.Thread(target=lambda: print(prefer_threads(10 * W))); t.start(); t.join()"
+    )
+    (tmp_path / "cases").mkdir()
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
+    assert out[:5] == ["done", "False", "False", "1", "False"]
+    import os
+
+    assert out[5] == str((os.cpu_count() or 1) > 1)  # the other thread: a long job loads numba for its threads

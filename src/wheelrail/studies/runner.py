@@ -224,12 +224,14 @@ def run_cases(batch: list, out: str, kind: str = "braking") -> list:
     """Run a batch of cases one after the other on a worker, each stored as it finishes (:func:`run_case`);
     ``batch`` is a list of (fields, case id). Returns their records.
 
-    The workers share the machine's cores already, so the ECF kernel runs on one thread here (numba's thread count
-    of the calling thread; not through NUMBA_NUM_THREADS, which numba refuses to see change once its threads run).
+    The workers share the machine's cores already, so the ECF kernel runs on one thread here
+    (:func:`wheelrail.tangential.ecf.one_thread`, for the calling thread: the compiled-ahead kernel, and a worker
+    never loads numba for threads; not through NUMBA_NUM_THREADS, which numba refuses to see change once its
+    threads run).
     """
-    import numba
+    from wheelrail.tangential.ecf import one_thread
 
-    numba.set_num_threads(1)
+    one_thread()
     return [run_case(f, out, kind, cid) for f, cid in batch]
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
@@ -323,10 +324,24 @@ def ecf(
 THREADS_MIN_WORK = 10_000_000
 
 
+#: the calling thread's choice of :func:`one_thread`
+_THREAD = threading.local()
+
+
+def one_thread(on: bool = True) -> None:
+    """Make ``threads=None`` mean one thread for the ECF evaluations of the calling thread, and keep its long jobs
+    from loading numba for threads (:func:`prefer_threads`): what a sweep worker's tasks set, since the workers share
+    the cores already. Other threads keep their default."""
+    _THREAD.one = bool(on)
+
+
 def prefer_threads(work_cells: float) -> bool:
     """Before a long job: load numba (so that ``threads=None`` shares the strips among its threads) when the job
-    marches at least :data:`THREADS_MIN_WORK` cells on a machine of more than one core. Returns whether the
-    default threads are numba's now. A short job keeps the compiled-ahead kernel and never loads numba."""
+    marches at least :data:`THREADS_MIN_WORK` cells on a machine of more than one core, unless the calling thread
+    asked for :func:`one_thread`. Returns whether the default threads are numba's now. A short job keeps the
+    compiled-ahead kernel and never loads numba."""
+    if getattr(_THREAD, "one", False):
+        return False
     if "numba" not in sys.modules and work_cells >= THREADS_MIN_WORK and (os.cpu_count() or 1) > 1:
         import numba  # noqa: F401
 
@@ -340,11 +355,12 @@ def _numba_threads_by_default() -> bool:
 
 
 def kernel_threads(threads: int | None = None) -> int:
-    """Threads the compiled ECF kernel may use: ``threads``; when None numba's thread count once numba is loaded
-    (or when there is no compiled-ahead kernel), else 1 (the compiled-ahead kernel, without loading numba)."""
+    """Threads the compiled ECF kernel may use: ``threads``; when None 1 in a thread that asked for
+    :func:`one_thread`, else numba's thread count once numba is loaded (or when there is no compiled-ahead kernel),
+    else 1 (the compiled-ahead kernel, without loading numba)."""
     if threads is not None:
         return int(threads)
-    if not _numba_threads_by_default():
+    if getattr(_THREAD, "one", False) or not _numba_threads_by_default():
         return 1
     import numba
 
