@@ -371,7 +371,7 @@ WORKER_CONFIG = {
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.scheduler.work-stealing": False,
     # every event loop (scheduler, nannies, workers) times itself every 20 ms and every worker checks its memory
-    # every 100 ms by default: an idle two-worker cluster used 11 % of a core, 2 % with these (measured, 2 cores)
+    # every 100 ms by default: most of an idle cluster's CPU (make bench measures it with and without these)
     "distributed.admin.tick.interval": "1s",
     "distributed.worker.memory.monitor-interval": "500ms",
 }
