@@ -179,3 +179,24 @@ def test_a_time_step_that_does_not_divide_the_duration_is_refused(dt):
 def test_time_steps_that_divide_the_duration_end_with_the_programme(dt):
     sc = BrakingScenario(time_step=dt)
     assert sc.times[-1] == pytest.approx(sc.duration, abs=1e-9)
+
+
+def test_contact_on_builtin_profiles_is_solved_once_and_files_each_time(tmp_path):
+    # a sweep's cases often share their contact: an equal set-up on built-in profiles gets the same (immutable)
+    # solution, equal to a fresh solve; a profile from a file is read again, so an edit of the file is seen
+    import shutil
+    from importlib import resources
+
+    from wheelrail.simulation import ContactSetup
+
+    a, b = ContactSetup(dy=1e-3), ContactSetup(dy=1e-3)
+    assert a.solve() is b.solve()
+    fresh = a._solve()
+    assert fresh is not a.solve() and fresh.load == a.solve().load and fresh.approach == a.solve().approach
+    assert ContactSetup(dy=2e-3).solve().main.width != a.solve().main.width
+    src = resources.files("wheelrail.profiles") / "data" / "MBench_S1002_v3.prw"
+    wheel = tmp_path / "wheel.prw"
+    shutil.copyfile(str(src), wheel)
+    f1 = ContactSetup(wheel=str(wheel)).solve()
+    assert ContactSetup(wheel=str(wheel)).solve() is not f1
+    assert f1.approach == ContactSetup().solve().approach  # the same profile as the built-in S1002

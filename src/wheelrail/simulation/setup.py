@@ -8,6 +8,7 @@ parameter set, option overrides, the grid and the wheel's thermal memory and res
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -18,6 +19,7 @@ from wheelrail.errors import InputError
 from wheelrail.geometry import TrackGeometry
 from wheelrail.normal import NORMAL_METHODS, NormalContact, ellipse_contact, solve_contact
 from wheelrail.normal.kik_piotrowski import EPSILON_KP
+from wheelrail.profiles.io import BUILTIN_PROFILES
 from wheelrail.tangential.models import TANGENTIAL_MODELS, Model, resolve
 
 __all__ = ["ContactSetup", "ModelSetup"]
@@ -97,9 +99,17 @@ class ContactSetup:
             )
 
     def solve(self) -> NormalContact:
-        """The normal contact of this set-up."""
+        """The normal contact of this set-up. On built-in profiles the solution is kept for the next run of an equal
+        set-up (:data:`CONTACT_CACHE_SIZE` of them, most recent first): a sweep's cases often share their contact,
+        and the set-up, the built-in profiles and the solution are all immutable. Profiles from files are read
+        and solved each time (their content may change between runs)."""
         if self.semi_axes is not None:
             return ellipse_contact(*self.semi_axes, self.normal_load)
+        if _builtin(self.wheel) and _builtin(self.rail):
+            return _solve_cached(self)
+        return self._solve()
+
+    def _solve(self) -> NormalContact:
         return solve_contact(
             self.normal_load,
             self.wheel,
@@ -137,6 +147,21 @@ class ContactSetup:
             track={k: getattr(self.track, k) for k in self.track.__dataclass_fields__},
         )
         return out
+
+
+#: normal contacts kept by :meth:`ContactSetup.solve` (set-ups on built-in profiles)
+CONTACT_CACHE_SIZE = 32
+_BUILTIN_NAMES = frozenset(k.lower() for k in BUILTIN_PROFILES)
+
+
+def _builtin(spec) -> bool:
+    """A built-in profile's name (as :func:`wheelrail.profiles.load_profile` reads it: names before files)."""
+    return isinstance(spec, str) and spec.lower() in _BUILTIN_NAMES
+
+
+@functools.lru_cache(maxsize=CONTACT_CACHE_SIZE)
+def _solve_cached(setup: ContactSetup) -> NormalContact:
+    return setup._solve()
 
 
 def _name(profile) -> str:
