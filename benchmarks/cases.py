@@ -348,6 +348,7 @@ def aims(quick=False):
     from wheelrail.normal import solve_contact
     from wheelrail.parameters import ParameterSet
     from wheelrail.simulation import BrakingScenario, BrakingSimulation, ModelSetup, SineProgramme
+    from wheelrail.simulation.setup import _solve_cached
     from wheelrail.tangential import RollingState
     from wheelrail.tangential.ecf import ECFOptions, ecf, kernel_threads
 
@@ -419,6 +420,7 @@ def aims(quick=False):
     for nx, ny in ((100, 25), (200, 50)):
         sim = BrakingSimulation(sc, model=ModelSetup(nx=nx, ny=ny))
         sim.run()
+        _solve_cached.cache_clear()  # the measured run solves its normal contact too, as a first run does
         tracemalloc.start()
         sim.run()
         peak = tracemalloc.get_traced_memory()[1]
