@@ -200,3 +200,8 @@ def test_contact_on_builtin_profiles_is_solved_once_and_files_each_time(tmp_path
     f1 = ContactSetup(wheel=str(wheel)).solve()
     assert ContactSetup(wheel=str(wheel)).solve() is not f1
     assert f1.approach == ContactSetup().solve().approach  # the same profile as the built-in S1002
+    # the exact method's solutions are large: not kept
+    assert (
+        ContactSetup(method="exact", element_size=1e-3).solve()
+        is not ContactSetup(method="exact", element_size=1e-3).solve()
+    )

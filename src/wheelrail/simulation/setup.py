@@ -100,12 +100,13 @@ class ContactSetup:
 
     def solve(self) -> NormalContact:
         """The normal contact of this set-up. On built-in profiles the solution is kept for the next run of an equal
-        set-up (:data:`CONTACT_CACHE_SIZE` of them, most recent first): a sweep's cases often share their contact,
-        and the set-up, the built-in profiles and the solution are all immutable. Profiles from files are read
-        and solved each time (their content may change between runs)."""
+        set-up (:data:`CONTACT_CACHE_SIZE` of them, most recent first; a few hundred kB each): a sweep's cases often
+        share their contact, and the set-up, the built-in profiles and the solution are all immutable. Profiles
+        from files are read and solved each time (their content may change between runs), and so is the exact
+        method (its solution holds its influence-coefficient grids, tens of times larger)."""
         if self.semi_axes is not None:
             return ellipse_contact(*self.semi_axes, self.normal_load)
-        if _builtin(self.wheel) and _builtin(self.rail):
+        if self.method != "exact" and _builtin(self.wheel) and _builtin(self.rail):
             return _solve_cached(self)
         return self._solve()
 
