@@ -201,7 +201,11 @@ def write_record(out: Path, cid: str, record: dict) -> dict:
 def stored_stats(out: Path, cid: str, record: dict):
     """The stats (modification time, size, inode) of a stored case's record and files as this process sees them
     (what :func:`adopt_record` compares), or None."""
-    st = _case_stats(out / "cases", cid, record)
+    return _as_seen(_case_stats(out / "cases", cid, record))
+
+
+def _as_seen(st):
+    """:func:`_case_stats` without the paths, as lists (what travels from a worker in a record)."""
     return None if st is None else [list(x[1:]) for x in st]
 
 
@@ -210,7 +214,7 @@ def adopt_record(out: Path, cid: str, record: dict, seen) -> bool:
     stats here are those the writer saw right after writing (``seen``, from :func:`stored_stats`): then they are
     the files it wrote, and reading them back would only repeat its checks. Returns whether it was adopted."""
     st = _case_stats(out / "cases", cid, record)
-    if not seen or st is None or [list(x[1:]) for x in st] != [list(x) for x in seen]:
+    if not seen or st is None or _as_seen(st) != [list(x) for x in seen]:
         return False
     _remember(record, st)
     return True

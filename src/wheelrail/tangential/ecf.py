@@ -340,7 +340,7 @@ def prefer_threads(work_cells: float) -> bool:
     marches at least :data:`THREADS_MIN_WORK` cells on a machine of more than one core, unless the calling thread
     asked for :func:`one_thread`. Returns whether the default threads are numba's now. A short job keeps the
     compiled-ahead kernel and never loads numba."""
-    if getattr(_THREAD, "one", False):
+    if _one_thread_here():
         return False
     if "numba" not in sys.modules and work_cells >= THREADS_MIN_WORK and (os.cpu_count() or 1) > 1:
         import numba  # noqa: F401
@@ -348,10 +348,15 @@ def prefer_threads(work_cells: float) -> bool:
     return _numba_threads_by_default()
 
 
+def _one_thread_here() -> bool:
+    return getattr(_THREAD, "one", False)
+
+
 def _numba_threads_by_default() -> bool:
-    """Whether ``threads=None`` means numba's threads: once numba is loaded, or when there is no compiled-ahead
-    kernel (else it means that kernel, on one thread, without loading numba)."""
-    return "numba" in sys.modules or _aot.load() is None
+    """Whether ``threads=None`` means numba's threads: not in a thread that asked for :func:`one_thread`; else once
+    numba is loaded, or when there is no compiled-ahead kernel (else it means that kernel, on one thread, without
+    loading numba)."""
+    return not _one_thread_here() and ("numba" in sys.modules or _aot.load() is None)
 
 
 def kernel_threads(threads: int | None = None) -> int:
@@ -360,7 +365,7 @@ def kernel_threads(threads: int | None = None) -> int:
     else 1 (the compiled-ahead kernel, without loading numba)."""
     if threads is not None:
         return int(threads)
-    if getattr(_THREAD, "one", False) or not _numba_threads_by_default():
+    if not _numba_threads_by_default():
         return 1
     import numba
 
