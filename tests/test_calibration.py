@@ -174,13 +174,20 @@ def test_the_docs_wet_robustness_table_is_the_run():
     assert block == robustness_markdown(rows)
     # the claims made beside the table
     by = {(r["speed_kmh"], r["temperature_C"]): r for r in rows}
-    assert all(by[(300.0, T)]["B"] is not None for T in (20.0, 25.0))
-    assert all(by[(300.0, T)]["B"] is None and by[(300.0, T)]["C"] is None for T in (30.0, 35.0))
+    # softening from the water's temperature: every rail temperature gives the 25 °C curve
+    assert all(_same_features(by[(300.0, T)], by[(300.0, 25.0)]) for T in (20.0, 30.0, 35.0))
     peaks = [by[(v, 25.0)]["C"][1] for v in (200.0, 300.0, 400.0)]
     assert max(peaks) / min(peaks) - 1 < 0.05
     from wheelrail.calibration import planning_adhesion
 
     assert 1 - planning_adhesion(400.0) / planning_adhesion(200.0) == pytest.approx(0.41, abs=0.005)
+
+
+def _same_features(a, b):
+    """The Fig. 8 features of two rows alike (the same points, μ within 1e-9: the temperature shift rounds)."""
+    return all(
+        (a[k] is None and b[k] is None) or (a[k][0] == b[k][0] and abs(a[k][1] - b[k][1]) < 1e-9) for k in "ABCD"
+    )
 
 
 def _same_table(doc, fresh):
@@ -217,16 +224,28 @@ def test_the_docs_film_robustness_table_is_the_run():
     rows = wet_robustness("wet-film")
     assert _doc_block("film-robustness") == robustness_markdown(rows)
     by = {(r["speed_kmh"], r["temperature_C"]): r for r in rows}
-    # the claims made beside the table: two peaks from 25 to 35 °C, one at 20 °C
-    assert all(None not in (by[(300.0, T)]["B"], by[(300.0, T)]["C"]) for T in (25.0, 30.0, 35.0))
-    assert by[(300.0, 20.0)]["B"] is None
+    # the claims made beside the table: every rail temperature gives the 25 °C curve (softening from the water's
+    # temperature) ...
+    assert all(_same_features(by[(300.0, T)], by[(300.0, 25.0)]) for T in (20.0, 30.0, 35.0))
     a = {v: by[(v, 25.0)]["A"][1] for v in (200.0, 300.0, 400.0)}
     d = {v: by[(v, 25.0)]["D"][1] for v in (200.0, 400.0)}
     assert 1 - a[400.0] / a[200.0] == pytest.approx(1 / 3, abs=0.03)  # "falls by a third"
     assert 1 - d[400.0] / d[200.0] == pytest.approx(0.2, abs=0.03)  # "by a fifth"
     assert abs(a[400.0] - planning_adhesion(400.0)) < 0.005
     assert abs(a[200.0] - 0.05) < 0.002 and abs(planning_adhesion(200.0) - 0.05) < 0.003
-    assert 1 - by[(300.0, 35.0)]["A"][1] / by[(300.0, 25.0)]["A"][1] == pytest.approx(0.5, abs=0.05)  # "by half"
+    # ... and counted from a fixed 25 °C the first peak fell by half to 35 °C, the whole curve below 0.014 at 60 °C
+    from wheelrail.calibration.features import WET_XI, wet_features
+    from wheelrail.simulation import creep_curve
+    from wheelrail.simulation.setup import ModelSetup
+
+    def fixed_reference(T):
+        ds = creep_curve(ModelSetup("ecf", "wet-film", options={"softening_reference": "law"}), WET_XI, 300 / 3.6,
+                         entry_temperature=T)  # fmt: skip
+        return ds.creepage.values, ds.mu.values
+
+    first = wet_features(*fixed_reference(35.0))["A"][1]
+    assert 1 - first / by[(300.0, 25.0)]["A"][1] == pytest.approx(0.5, abs=0.05)  # "by half"
+    assert fixed_reference(60.0)[1].max() < 0.014
 
 
 def test_the_docs_regularisation_tables_are_the_run():
@@ -286,3 +305,27 @@ def test_the_docs_exact_contact_table_is_the_run():
         assert None not in (ex["A"], ex["B"], ex["C"])  # both keep the two peaks
         assert all(abs(kp[k][1] - ex[k][1]) < 0.005 for k in "ABCD")
         assert 10.0 <= ex["T_max_C"] - kp["T_max_C"] <= 40.0
+
+
+def test_the_docs_mixed_robustness_table_is_the_run():
+    from wheelrail.calibration import planning_adhesion, robustness_markdown, wet_robustness
+
+    rows = wet_robustness(
+        "wet-mixed", temperatures=(5.0, 15.0, 25.0, 40.0), speeds_kmh=(50.0, 100.0, 200.0, 250.0, 350.0)
+    )
+    assert _doc_block("mixed-robustness") == robustness_markdown(rows)
+    by = {(r["speed_kmh"], r["temperature_C"]): r for r in rows}
+
+    def peak(r):
+        return max(p[1] for p in (r["A"], r["B"], r["C"], r["D"]) if p is not None)
+
+    # the claims made beside the table: the peak falls by about two thirds from 50 to 350 km/h, as the planning
+    # curve does, at about twice its level; one peak at 200 km/h and below, two from 250 km/h; rises with water T
+    fall = 1 - peak(by[(350.0, 25.0)]) / peak(by[(50.0, 25.0)])
+    assert fall == pytest.approx(1 - planning_adhesion(350.0) / planning_adhesion(50.0), abs=0.05)
+    for v in (50.0, 100.0, 200.0, 300.0, 350.0):
+        assert 1.6 < peak(by[(v, 25.0)]) / planning_adhesion(v) < 2.4
+    assert all(by[(v, 25.0)]["B"] is None for v in (50.0, 100.0, 200.0))
+    assert all(by[(v, 25.0)]["B"] is not None for v in (250.0, 300.0, 350.0))
+    peaks_T = [peak(by[(300.0, T)]) for T in (5.0, 15.0, 25.0, 40.0)]
+    assert all(b > a for a, b in zip(peaks_T, peaks_T[1:]))

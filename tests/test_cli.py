@@ -269,3 +269,26 @@ def test_a_full_disk_on_stdout_is_one_line_not_a_traceback():
         r = subprocess.run([sys.executable, "-c", code], stdout=full, stderr=subprocess.PIPE, text=True, timeout=120)
     assert r.returncode == 2
     assert r.stderr.strip().splitlines() == ["wheelrail: error: cannot read or write: No space left on device"]
+
+
+def test_curve_over_several_speeds_shows_the_falling_wet_peak(capsys, tmp_path):
+    # the mixed-lubrication wet contact: one line per speed, the wet peak falling (docs/model.md §5.5)
+    out = tmp_path / "peaks.csv"
+    code = main(["curve", "--model", "mixed", "--speed", "50,100,200,300", "--creepage", "0:10:0.5", "--nx", "50",
+                 "--ny", "13", "--out", str(out)])  # fmt: skip
+    assert code == 0
+    lines = [ln for ln in capsys.readouterr().out.splitlines() if "creep curve" in ln]
+    assert [ln.split(" km/h")[0].split(", ")[-1] for ln in lines] == ["50", "100", "200", "300"]
+    peaks = [float(ln.split("max mu ")[1].split()[0]) for ln in lines]
+    assert all(b < a for a, b in zip(peaks, peaks[1:]))
+    rows = out.read_text().splitlines()
+    assert rows[0].startswith("vehicle_speed [km/h],entry_temperature [degC],creepage [%]")
+    assert len(rows) == 1 + 4 * 21
+
+
+def test_curve_speed_lists_are_checked(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["curve", "--speed", "50,fast"])
+    assert e.value.code == 2 and "not a number or a comma list" in capsys.readouterr().err
+    assert main(["curve", "--speed", "50,100", "--yaw", "4"]) == 2
+    assert "give one --speed" in capsys.readouterr().err

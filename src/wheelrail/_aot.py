@@ -31,6 +31,7 @@ SOURCES = tuple(
         "tangential/_scalars.py",
         "tangential/_codes.py",
         "parameters/layout.py",
+        "lubrication.py",
         "normal/_elliptic_kernel.py",
     )
 )

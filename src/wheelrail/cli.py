@@ -35,6 +35,21 @@ def _num(name):
     return conv
 
 
+def _nums(name):
+    """argparse type of a comma list of finite numbers."""
+
+    def conv(text):
+        try:
+            vals = [float(t) for t in str(text).split(",") if t.strip()]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} {text!r} is not a number or a comma list of numbers") from None
+        if not vals or not all(math.isfinite(v) for v in vals):
+            raise argparse.ArgumentTypeError(f"{name} {text!r} must be finite numbers")
+        return vals
+
+    return conv
+
+
 def _int(name):
     def conv(text):
         try:
@@ -426,15 +441,19 @@ def _warn_unconverged(n_bad, n, where):
 
 def _entry_temperature_needs_ecf(args, model: str) -> None:
     """Only the ECF has an entry temperature: ``--temperature`` for another model would be ignored."""
-    if args.temperature is not None and model != "ecf":
-        raise WheelRailError(f"--temperature sets the ECF's entry temperature; the {model} model has none")
+    from wheelrail.tangential.models import TANGENTIAL_MODELS
+
+    if args.temperature is not None and not TANGENTIAL_MODELS[model].info["temperature"]:
+        raise WheelRailError(
+            f"--temperature sets the entry temperature of a model with one; the {model} model has none"
+        )
 
 
 def _cmd_curve(args):
     import numpy as np
 
     from wheelrail.inputs import check_fields, contact_from_fields, model_from_fields
-    from wheelrail.simulation.curves import creep_table, curve_to_csv, curve_to_json
+    from wheelrail.simulation.curves import creep_table, curve_to_csv, curve_to_json, curves_to_csv
     from wheelrail.units import parse_range
 
     if args.out:
@@ -452,41 +471,71 @@ def _cmd_curve(args):
     model = model_from_fields(_fields(args, "model"), params=params, options=options)
     _entry_temperature_needs_ecf(args, model.model)
     contact = contact_from_fields(_fields(args, "contact"))
-    temperature = 25.0 if args.temperature is None else args.temperature
-    check_fields({"speed_kmh": args.speed, "ambient_C": temperature}, ("scenario",))
+    temperatures = [25.0] if args.temperature is None else args.temperature
+    speeds = args.speed
+    for v in speeds:
+        for t in temperatures:
+            check_fields({"speed_kmh": v, "ambient_C": t}, ("scenario",))
     lateral = [x / 100 for x in parse_range(args.lateral, "--lateral")]
     spin = parse_range(args.spin, "--spin")
     if getattr(contact, "yaw", 0.0):
+        if len(speeds) > 1:
+            raise WheelRailError("--yaw sets the creepages from one wheelset speed: give one --speed")
         setup, contact = contact, contact.solve()  # solved once: its geometry gives the creepages, the curve too
         lateral, spin = _yaw_creepages(args, setup, contact)
+    elif len(speeds) * len(temperatures) > 1:
+        contact = contact.solve()  # one normal contact for every curve
     default = "0" if max(len(lateral), len(spin)) > 1 else "0:30:0.1"
     creepages = [x / 100 for x in parse_range(args.creepage or default, "creepage")]
-    ds = creep_table(
-        model,
-        creepages,
-        args.speed / 3.6,
-        contact,
-        entry_temperature=temperature,
-        progress=_progress("curve"),
-        lateral_creepage=lateral,
-        spin=spin,
-    )
+    tables = [
+        creep_table(
+            model,
+            creepages,
+            v / 3.6,
+            contact,
+            entry_temperature=t,
+            progress=_progress("curve"),
+            lateral_creepage=lateral,
+            spin=spin,
+        )
+        for v in speeds
+        for t in temperatures
+    ]
+    many = len(tables) > 1
     if args.out:
-        curve_to_csv(ds, args.out)
-    combined = bool(np.any(ds.lateral_creepage != 0) or np.any(ds.spin != 0))
+        (curves_to_csv if many else curve_to_csv)(tables if many else tables[0], args.out)
+    combined = bool(np.any(tables[0].lateral_creepage != 0) or np.any(tables[0].spin != 0))
     if args.plot:
         from wheelrail.plotting.curves import plot_creep_curve, plot_force_curve
 
-        (plot_force_curve if combined else plot_creep_curve)(ds.to_dataset(), args.plot)
-    conv = ds.converged.astype(bool)
+        (plot_force_curve if combined else plot_creep_curve)([ds.to_dataset() for ds in tables], args.plot)
+    conv = np.concatenate([ds.converged.astype(bool) for ds in tables])
     _warn_unconverged(int((~conv).sum()), conv.size, "points")
     import json
 
-    for note in json.loads(ds.attrs.get("validity_notes", "[]")):
+    notes = dict.fromkeys(n for ds in tables for n in json.loads(ds.attrs.get("validity_notes", "[]")))
+    for note in notes:
         print(f"wheelrail: warning: {note}", file=sys.stderr)
     if args.json:
-        print(to_json(curve_to_json(ds)))
-    elif combined:
+        print(to_json({"curves": [curve_to_json(ds) for ds in tables]} if many else curve_to_json(tables[0])))
+        return 0
+    for ds in tables:
+        print(_curve_line(ds, combined))
+    return 0
+
+
+def _curve_line(ds, combined: bool) -> str:
+    """One line saying what a creep or force curve reached."""
+    import numpy as np
+
+    from wheelrail.analysis.extrema import loading_points
+
+    speed = ds.attrs["vehicle_speed"] * 3.6
+    from wheelrail.tangential.models import TANGENTIAL_MODELS
+
+    hot = TANGENTIAL_MODELS[ds.attrs["model"]].info["temperature"]
+    temp = f", entry {ds.attrs['entry_temperature']:g} °C" if hot else ""
+    if combined:
         run = ds.attrs["running"]
         unit = {"creepage": "%", "lateral_creepage": "%", "spin": "1/m"}[run]
         scale = 1.0 if run == "spin" else 100.0
@@ -495,19 +544,21 @@ def _cmd_curve(args):
         mz = float(ds.Mz[-1])
         mz_text = f"Mz {mz:.4g} N m" if np.isfinite(mz) else f"no Mz ({ds.attrs['model']} gives none)"
         span = f"{x[0]:g}…{x[-1]:g}" if x.size > 1 else f"{x[0]:g}"
-        print(
+        return (
             f"{ds.attrs['model']} force curve, {x.size} point{'s' * (x.size > 1)} along {run} {span} {unit}, "
-            f"{args.speed:g} km/h, load {ds.attrs['normal_load'] / 1e3:.2f} kN: at the last point "
+            f"{speed:g} km/h, load {ds.attrs['normal_load'] / 1e3:.2f} kN: at the last point "
             f"Fx/N {float(ds.Fx[-1]) / load:.4f}, Fy/N {float(ds.Fy[-1]) / load:.4f}, {mz_text}"
         )
-    else:
-        i = int(np.argmax(ds.mu))
-        print(
-            f"{ds.attrs['model']} creep curve, {ds.size} points, {args.speed:g} km/h, "
-            f"load {ds.attrs['normal_load'] / 1e3:.2f} kN: max mu {float(ds.mu[i]):.4f} at "
-            f"{float(ds.creepage[i]) * 100:.2f} %"
-        )
-    return 0
+    i = int(np.argmax(ds.mu))
+    line = (
+        f"{ds.attrs['model']} creep curve, {ds.size} points, {speed:g} km/h{temp}, "
+        f"load {ds.attrs['normal_load'] / 1e3:.2f} kN: max mu {float(ds.mu[i]):.4f} at "
+        f"{float(ds.creepage[i]) * 100:.2f} %"
+    )
+    a = loading_points(ds.creepage, ds.mu)["A"]
+    if a is not None and a != i:
+        line += f"; first peak {float(ds.mu[a]):.4f} at {float(ds.creepage[a]) * 100:.2f} %"
+    return line
 
 
 def _yaw_creepages(args, setup, nc):
@@ -522,7 +573,7 @@ def _yaw_creepages(args, setup, nc):
     geo = getattr(nc, "geometry", None)
     if geo is None:
         raise WheelRailError("--yaw needs a contact from profiles (the contact angle and radius come from them)")
-    motion = WheelsetMotion(args.speed / 3.6, yaw=setup.yaw, nominal_radius=setup.track.nominal_radius)
+    motion = WheelsetMotion(args.speed[0] / 3.6, yaw=setup.yaw, nominal_radius=setup.track.nominal_radius)
     _, eta, phi = contact_creepages(motion, geo.rolling_radius, geo.contact_angle, abs(geo.y_contact), "right")
     return [eta], [phi]
 
@@ -555,7 +606,8 @@ def _cmd_braking(args):
         if not args.out:
             raise WheelRailError("--figures needs --out DIR")
     sc, ct, md = setup_from_fields(_fields(args, "scenario", "contact", "model"))
-    sc = replace(sc, name=f"{sc.initial_speed * 3.6:g} km/h, {sc.programme.describe()}, {md.params or 'wet'}")
+    label = md.params if isinstance(md.params, str) else md.resolve().parameter_set or md.model
+    sc = replace(sc, name=f"{sc.initial_speed * 3.6:g} km/h, {sc.programme.describe()}, {label}")
     if args.out:
         from wheelrail._io import ensure_directory
 
@@ -1057,7 +1109,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_calibrate)
 
     p = sub.add_parser("curve", help="steady creep curve of any tangential model")
-    p.add_argument("--speed", type=_num("speed"), default=300.0, help="vehicle speed [km/h] (default 300)")
+    p.add_argument(
+        "--speed", type=_nums("speed"), default=[300.0], help="vehicle speed [km/h], one or a comma list (default 300)"
+    )
     p.add_argument(
         "--creepage",
         default=None,
@@ -1068,9 +1122,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--spin", default="0", help="spin creepage phi [1/m]: one value or a range (default 0)")
     p.add_argument(
         "--temperature",
-        type=_num("temperature"),
+        type=_nums("temperature"),
         default=None,
-        help="temperature of the surfaces entering the contact [°C] (default 25; ecf only)",
+        help="temperature of the surfaces (and of the water) entering the contact [°C], one or a comma list "
+        "(default 25; models with a temperature only)",
     )
     p.add_argument("--mu", type=_num("mu"), default=None, help="FASTSIM friction coefficient mu0 [-] (default 0.3)")
     p.add_argument("--falling", default=None, help="FASTSIM falling friction A,B (B in s/m), Polach's form")

@@ -32,9 +32,48 @@ def test_the_shape_holds_at_the_corners_of_the_stated_range(name):
 
 
 def test_and_not_beyond_it():
-    # wet: the first peak vanishes on a warmer rail; wet-film: the dip vanishes at lower speed
-    assert not _fig8_shape("wet", 300.0, 28.0)
+    # wet-film: the dip vanishes at lower speed
     assert not _fig8_shape("wet-film", 200.0, 25.0)
+
+
+def _features(name, speed_kmh, entry_C, **options):
+    from wheelrail.calibration.features import WET_XI, wet_features
+    from wheelrail.simulation.setup import ModelSetup
+
+    ds = creep_table(ModelSetup("ecf", name, options=options or None), WET_XI, speed_kmh / 3.6,
+                     entry_temperature=entry_C)  # fmt: skip
+    return wet_features(np.asarray(ds.creepage), np.asarray(ds.mu))
+
+
+@pytest.mark.parametrize("name", ["wet", "wet-film"])
+def test_no_wet_set_loses_its_adhesion_on_a_warm_rail(name):
+    """Softening counted from the water's temperature (the default): on a 60 °C rail the curve is the 25 °C one;
+    counted from the law's fixed 25 °C (the old behaviour) wet loses its first peak and dip, wet-film its
+    adhesion."""
+    warm, cold = _features(name, 300.0, 60.0), _features(name, 300.0, 25.0)
+    for k in ("A", "B", "C", "D"):
+        assert warm[k][1] == pytest.approx(cold[k][1], abs=1e-9)
+    old = _features(name, 300.0, 60.0, softening_reference="law")
+    if name == "wet":
+        assert old["B"] is None and old["C"] is None
+    else:
+        assert max(p[1] for p in old.values() if p is not None) < 0.5 * cold["C"][1]
+
+
+@pytest.mark.parametrize("name", ["wet", "wet-film"])
+def test_the_temperature_band_is_where_the_water_physics_stays_within_the_calibration(name):
+    """wet and wet-film know nothing of the water's temperature; their band is where the mixed-lubrication set's
+    Fig. 8 features (the same target, with water's viscosity) move by less than the calibration's ±0.005 from
+    their 25 °C values, and beyond it by more."""
+    lo, hi = ParameterSet(name).validity["entry_temperature_C"]
+    ref = _features("wet-mixed", 300.0, 25.0)
+
+    def worst(T):
+        f = _features("wet-mixed", 300.0, T)
+        return max(abs(f[k][1] - ref[k][1]) if f[k] is not None else 1.0 for k in ("A", "B", "C", "D"))
+
+    assert worst(lo) < 0.005 and worst(hi) < 0.005
+    assert worst(lo - 5.0) > 0.005 and worst(hi + 5.0) > 0.005
 
 
 def test_every_wet_set_states_a_temperature_band_or_why_not():

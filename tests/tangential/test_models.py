@@ -11,7 +11,8 @@ from wheelrail.normal import ellipse_contact
 from wheelrail.tangential import TANGENTIAL_MODELS, RollingState, TangentialResult, resolve
 from wheelrail.tangential.ecf import ECFOptions
 
-COMMON = ["grid", "flexibilities", "state", "parameters", "options", "entry_temperature", "displacement"]
+COMMON = ["grid", "flexibilities", "state", "parameters", "options", "entry_temperature", "displacement",
+          "water_temperature"]  # fmt: skip
 
 
 @pytest.mark.parametrize("name", TANGENTIAL_MODELS.names())
@@ -38,9 +39,9 @@ def test_small_creepage_slope_is_kalkers_for_every_model(name):
     state = RollingState.from_creepage(30.0, xi)
     kalker = 82.03e9 * 6e-3 * 6e-3 * patch.kalker.c11 / g.load * state.kalker_creepage
     m = resolve(name)
-    if name == "ecf":
+    if name in ("ecf", "mixed"):
         L = patch.flexibilities.L1
-        le = float(m.parameters(1e8, 25.0)[2])
+        le = m.parameters.value("Le") * 1e-12
         factor = L / (L + le)
     elif name == "polach":
         factor = 0.5 * (m.parameters.kA + m.parameters.kS) * state.creepage / state.kalker_creepage
@@ -50,7 +51,7 @@ def test_small_creepage_slope_is_kalkers_for_every_model(name):
 
 
 def test_unknown_names_list_the_valid_ones():
-    with pytest.raises(InputError, match="valid: ecf, fastsim, polach"):
+    with pytest.raises(InputError, match="valid: ecf, mixed, fastsim, polach"):
         resolve("fastism")
 
 

@@ -243,3 +243,39 @@ def calibrate_low(peak: float, tol: float = 2e-4):
         lo, hi = (mid, hi) if got < peak else (lo, mid)
     c = ParameterSet("dry").coefficients
     return {k: round(c[k] * mid, 5) for k in LOW_SCALED}, got
+
+
+# ------------------------------------------------------------------ the mixed-lubrication set (docs/model.md §5.5)
+#: the mixed law's fitted variables (log-transformed): boundary friction and its softening temperature, the
+#: film's limiting-shear coefficient and its viscosity exponent, the composite roughness σ [µm] (shared equally
+#: by wheel and rail, Rq = σ/√2), τc1/τc2 and the layer's compliances
+MIXED_FIT_KEYS = ("mu_boundary", "theta_boundary", "gamma_limit", "shear_exponent", "sigma", "r1", "Le", "Lp",
+                  "asperity_heating")  # fmt: skip
+#: what the mixed fit holds: clean water (viscosity factor 1) fully supplied, the braking case's wheel radius,
+#: softening from the entry temperature of the target (25 °C), the Gaussian load share, the isoviscous film
+MIXED_FIXED = {"viscosity_factor": 1.0, "supply": 1.0, "R_x": 0.46, "T_ref": 25.0, "load_share": "gaussian",
+               "film_formula": "isoviscous-elastic"}  # fmt: skip
+MIXED_START = dict(zip(MIXED_FIT_KEYS, (0.4, 100.0, 0.03, 2.0, 0.2, 0.9, 0.8, 3.0, 4.0)))
+
+
+def mixed_coefficients(fit: dict) -> dict:
+    """Mixed-law coefficients from the fitted variables and :data:`MIXED_FIXED`."""
+    c = {k: float(v) for k, v in fit.items() if k != "sigma"}
+    c["Rq_wheel"] = c["Rq_rail"] = float(fit["sigma"]) / math.sqrt(2.0)
+    c["r1"] = min(c["r1"], 0.99)
+    c["gamma_limit"] = min(c["gamma_limit"], c["mu_boundary"])
+    c["asperity_heating"] = max(c["asperity_heating"], 1.0)
+    return {**c, **MIXED_FIXED}
+
+
+def mixed_objective(x, contact, speed):
+    law = ThirdBodyLaw("mixed", mixed_coefficients(dict(zip(MIXED_FIT_KEYS, np.exp(x)))))
+    ds = creep_curve(ModelSetup("mixed", params=law, options=_WET_OPTIONS), WET_XI, speed, contact)
+    return feature_error(wet_features(ds.creepage.values, ds.mu.values))
+
+
+def calibrate_mixed(start=None, maxiter=800):
+    """Nelder–Mead fit of the ``mixed`` law to :data:`WET_TARGET` (:data:`MIXED_FIXED` held); returns
+    (coefficients, result)."""
+    res = _fit(mixed_objective, start or MIXED_START, MIXED_FIT_KEYS, 300 / 3.6, maxiter)
+    return mixed_coefficients(dict(zip(MIXED_FIT_KEYS, np.exp(res.x)))), res

@@ -3,18 +3,14 @@ regularisations change μ and T against grid size."""
 
 from __future__ import annotations
 
-import numpy as np
-
 from wheelrail.calibration.features import WET_XI, wet_features
+from wheelrail.lubrication import planning_curve
 from wheelrail.simulation.curves import creep_curve
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
 
-
-#: planning adhesion of wet rail used for Shinkansen design, μ = 13.6/(v + 85) with v in km/h (as quoted in
-#: docs/calibration.md; a design curve for braking, not a measurement of one wheel)
-def planning_adhesion(speed_kmh):
-    """Planning wet adhesion 13.6/(v + 85) (v in km/h). [-]"""
-    return 13.6 / (np.asarray(speed_kmh, float) + 85.0)
+#: planning adhesion of wet rail used for Shinkansen design, μ = 13.6/(v + 85) with v in km/h (a design curve for
+#: braking, not a measurement of one wheel): :func:`wheelrail.lubrication.planning_curve`
+planning_adhesion = planning_curve
 
 
 def wet_robustness(params="wet", temperatures=(20.0, 25.0, 30.0, 35.0), speeds_kmh=(200.0, 300.0, 400.0)):
@@ -72,6 +68,25 @@ def wet_set_curves(sets=("wet", "wet-film"), temperatures=(20.0, 25.0, 30.0, 35.
             ds = creep_curve(ModelSetup("ecf", name), WET_XI, v / 3.6, contact, entry_temperature=T)
             out.append({"set": name, "speed_kmh": v, "temperature_C": T, "creepage": ds.creepage.values,
                         "mu": ds.mu.values})  # fmt: skip
+    return out
+
+
+#: speeds [km/h] and water temperatures [°C] of :func:`wet_peaks`
+PEAK_SPEEDS = (30.0, 50.0, 75.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0)
+PEAK_TEMPERATURES = (5.0, 15.0, 25.0, 40.0)
+
+
+def wet_peaks(sets=("wet-mixed", "wet", "wet-film"), speeds_kmh=PEAK_SPEEDS, temperatures=PEAK_TEMPERATURES):
+    """The wet peak (largest μ of the steady curve up to 30 % creepage) of each set on the paper's contact over the
+    speed, for each water (= entry) temperature of the first set and at 25 °C for the others: a list of
+    ``{"set", "speed_kmh", "temperature_C", "peak"}``."""
+    contact = ContactSetup().solve()
+    out = []
+    for i, name in enumerate(sets):
+        for T in temperatures if i == 0 else (25.0,):
+            for v in speeds_kmh:
+                ds = creep_curve(ModelSetup("ecf", name), WET_XI, v / 3.6, contact, entry_temperature=T)
+                out.append({"set": name, "speed_kmh": v, "temperature_C": T, "peak": float(ds.mu.max())})
     return out
 
 

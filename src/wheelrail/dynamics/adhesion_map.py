@@ -135,9 +135,12 @@ class DirectModel:
     """The model itself on the map's contact: μ and T_max at any (ξ, v, T_entry), as the map tabulates them (μ odd
     in ξ; a locked wheel slides at ξ = 0.99)."""
 
-    def __init__(self, model: ModelSetup, contact: ContactSetup):
+    def __init__(self, model: ModelSetup, contact: ContactSetup, water_temperature: float | None = 25.0):
         self.setup = model
         self.model = model.resolve()
+        #: the temperature of the water on the rail, where the softening starts (None: at each entry temperature);
+        #: :func:`build_map` gives its ``ambient``
+        self.water_temperature = water_temperature
         nc = contact.solve()
         self.grids = [p.grid(model.nx, model.ny) for p in nc.patches]
         self.flex = [p.flexibilities for p in nc.patches]
@@ -155,7 +158,9 @@ class DirectModel:
             return 0.0, T
         xi = min(xi, LOCKED_CREEPAGE)
         state = RollingState.from_creepage(v, xi)
-        res = [self.model.evaluate(g, f, state, entry_temperature=T) for g, f in zip(self.grids, self.flex)]
+        Tw = self.water_temperature
+        res = [self.model.evaluate(g, f, state, entry_temperature=T, water_temperature=Tw)
+               for g, f in zip(self.grids, self.flex)]  # fmt: skip
         self.evaluations += 1
         load = sum(r.normal_load for r in res)
         tmax = max(r.temperature_max for r in res)
@@ -321,7 +326,7 @@ def tables_of(maps):
                      cat(mu), cat(tm), off("m"))  # fmt: skip
 
 
-def _key(model: ModelSetup, contact: ContactSetup, axes: MapAxes) -> str:
+def _key(model: ModelSetup, contact: ContactSetup, axes: MapAxes, ambient: float = 25.0) -> str:
     m = model.resolve()
     what = {
         "version": __version__,
@@ -330,6 +335,7 @@ def _key(model: ModelSetup, contact: ContactSetup, axes: MapAxes) -> str:
         "options": m.options_dict(),
         "contact": contact.describe(),
         "axes": [list(axes.creepage), list(axes.speed), list(axes.temperature), axes.tolerance, axes.refine],
+        "water_temperature": ambient,
     }
     text = json.dumps(what, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
@@ -415,7 +421,8 @@ def build_map(
         node.
     axes : MapAxes
         Nodes to start from and the tolerance (default :class:`MapAxes`); unset speed and temperature nodes are
-        placed from ``bottom_speed`` and ``top_speed`` [m/s] and ``ambient`` [°C].
+        placed from ``bottom_speed`` and ``top_speed`` [m/s] and ``ambient`` [°C]; ``ambient`` is also the
+        temperature of the water on the rail, where the softening starts (``ECFOptions.softening_reference``).
     cache : bool
         Read and write the cache (:func:`cache_directory`); a damaged cache file is rebuilt.
     per_stratum : int
@@ -435,7 +442,7 @@ def build_map(
     m = model.resolve()
     if not m.has_temperature:
         axes = replace(axes, temperature=(axes.temperature[0],))
-    key = _key(model, contact, axes)
+    key = _key(model, contact, axes, ambient)
     path = cache_directory() / f"{key}.npz"
     notice = None
     if cache and path.exists():
@@ -450,7 +457,7 @@ def build_map(
     t0 = time.perf_counter()
     if progress is not None:
         progress(0, None)  # a build starts (not a read from the cache)
-    direct = DirectModel(model, contact)
+    direct = DirectModel(model, contact, ambient)
     table = _Table(direct, (axes.creepage, axes.speed, axes.temperature), progress)
     if axes.refine:
         order = (2, 1, 0) if len(axes.temperature) > 1 else (1, 0)

@@ -413,7 +413,8 @@ class StopSimulation:
         radar_noise = np.zeros(big)
         advance = K.advance
         if self.direct:
-            directs = [DirectModel(replace(self.model, params=p), self.contact) for p in self.parameter_sets]
+            directs = [DirectModel(replace(self.model, params=p), self.contact, self.scenario.ambient_temperature)
+                       for p in self.parameter_sets]  # fmt: skip
 
             def lookup(tab_, mi, xi, v, T):
                 return directs[mi].lookup(xi, v, T)
@@ -619,7 +620,8 @@ class StopSimulation:
                 sel = mi == m_
                 a, b, c = pts.get(int(m_), (np.zeros(0), np.zeros(0), np.zeros(0)))
                 pts[int(m_)] = (np.concatenate([a, xi[sel]]), np.concatenate([b, v[sel]]), np.concatenate([c, T[sel]]))
-        directs = [DirectModel(replace(self.model, params=p), self.contact) for p in self.parameter_sets]
+        directs = [DirectModel(replace(self.model, params=p), self.contact, self.scenario.ambient_temperature)
+                       for p in self.parameter_sets]  # fmt: skip
         return error_along(pts, maps, directs, per_stratum=self.check_points)
 
     def _map_index(self, lead_positions):

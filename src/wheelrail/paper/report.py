@@ -156,6 +156,50 @@ def explanations(r: Any) -> dict:
     return out
 
 
+#: the wet sets that reach the Fig. 8 features, with the model that runs each and the figures it makes here
+WET_SETS = (
+    ("wet", "ecf", "Figs. 8-10, 12-15 and Table 1"),
+    ("wet-isothermal", "ecf", "Fig. 11"),
+    ("wet-film", "ecf", "none (`--params wet-film`)"),
+    ("wet-mixed", "mixed", "none (`--model mixed`)"),
+)
+
+
+def _sets_section() -> list[str]:
+    """Which set makes which figure, and the steady Fig. 8 features each wet set reaches on the paper's case."""
+    from wheelrail.calibration.features import WET_XI, wet_features
+    from wheelrail.simulation.curves import creep_curve
+    from wheelrail.simulation.setup import ContactSetup, ModelSetup
+
+    def cell(pt):
+        return "–" if pt is None else f"{pt[1]:.4f} at {pt[0] * 100:.1f} %"
+
+    contact = ContactSetup().solve()
+    L = [
+        "## Which set makes which figure",
+        "",
+        "The paper's Fig. 8 features (A 0.04 at 0.6 %, B 0.035 near 2 %, C 0.07 near 4 %, 0.03 at 30 %) on the "
+        "steady curve at 300 km/h and 25 °C, as each wet set reaches them, and the figures of this report each makes:",
+        "",
+        "| set | model | first peak A | dip B | second peak C | μ at 30 % | figures here |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, model, figs in WET_SETS:
+        ds = creep_curve(ModelSetup(model, name), WET_XI, 300 / 3.6, contact)
+        f = wet_features(ds.creepage.values, ds.mu.values)
+        L.append(
+            f"| `{name}` | {model} | {cell(f['A'])} | {cell(f['B'])} | {cell(f['C'])} | {f['D'][1]:.4f} | {figs} |"
+        )
+    L += [
+        "",
+        "`wet` is the paper's stated mechanism (a strength that changes with temperature); `wet-film` removes its "
+        "film by frictional work, `wet-mixed` is mixed lubrication by water (docs/model.md §5.4-5.5). "
+        "`wet-isothermal` has no temperature dependence by design (Fig. 11) and does not reach the features.",
+        "",
+    ]
+    return L
+
+
 def report_markdown(results: Any, runtime: float) -> str:
     """The report (Markdown) of the runs ``results`` (case id → BrakingResult)."""
     L = ["# wheelrail: reproduction of the reference paper", ""]
@@ -167,6 +211,7 @@ def report_markdown(results: Any, runtime: float) -> str:
         f"All {len(results)} runs took {runtime:.1f} s."
     )
     L.append("")
+    L += _sets_section()
     if "fig8" in results:
         L += _fig8_section(results["fig8"], wet)
     if "fig11" in results:

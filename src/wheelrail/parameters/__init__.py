@@ -153,11 +153,12 @@ class ParameterSet:
         schema = self._schema()
         if key not in schema:
             raise InputError(f"parameter set {self.name!r} has no coefficient {key!r}; valid: {', '.join(schema)}")
-        unit, lo, hi = schema[key]
+        entry = schema[key]
+        unit, rng = (entry[0], tuple(entry[1])) if entry[0] == "choice" else (entry[0], (entry[1], entry[2]))
         return {
             "value": self.data["coefficients"].get(key),
             "unit": unit,
-            "range": (lo, hi),
+            "range": rng,
             "source": self.data.get("provenance", {}).get(key, self.data.get("source", "")),
         }
 

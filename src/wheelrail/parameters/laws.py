@@ -26,11 +26,21 @@ Laws
     strengths scale with the rolling speed v as (v_ref + v_c)/(v + v_c) (km/h), the shape of wet-rail planning
     curves (the film thickens with speed). The evaluation then needs ``energy`` and ``speed``.
 
+``mixed`` (mixed lubrication by water, docs/model.md §5.5)
+    τc2 = p [f_a μ_b e^{−(T−T_ref)⁺/θ_b} + (1 − f_a) γ_L min(1, (η(T)/η(T_ref))^m)], τc1 = r1 τc2, where the
+    asperities carry the share f_a(Λ) of the load and the water film the rest at its limiting shear, which falls
+    with the water's viscosity (exponent m); Λ = h/σ with the
+    elastohydrodynamic film thickness h = C (φ η_w(T_f) V)^n at the film temperature T_f = T + (k − 1)(T − T_ref)⁺
+    (the layer's flash heating, raised by the asperity heating factor k ≥ 1: thermal thinning) and
+    the rolling speed V, σ from the wheel's and the rail's roughness (:mod:`wheelrail.lubrication`). The film
+    constant C depends on the contact (load, ellipticity, R_x, E'): :meth:`ThirdBodyLaw.for_contact` binds it.
+
 Every law enforces τc1 ≥ 1 kPa, τc2 ≥ 1.001 τc1, Le ≥ 0 and Lp ≥ 1e-16 m/Pa.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -77,7 +87,36 @@ LAW_SCHEMAS["film"] = {
     "v_c": ("km/h", 0.0, 2000.0),
     "v_ref": ("km/h", 1.0, 1000.0),
 }  # fmt: skip
+#: the mixed-lubrication law (its choice entries hold a tuple of the allowed names)
+LAW_SCHEMAS["mixed"] = {
+    "mu_boundary": ("-", 0.01, 1.5),
+    "theta_boundary": ("degC", 0.1, 5000.0),
+    "gamma_limit": ("-", 0.0, 0.5),
+    "shear_exponent": ("-", 0.0, 20.0),
+    "asperity_heating": ("-", 1.0, 100.0),
+    "r1": ("-", 0.05, 0.99),
+    "Rq_wheel": ("um", 0.005, 20.0),
+    "Rq_rail": ("um", 0.005, 20.0),
+    "viscosity_factor": ("-", 1e-3, 1e6),
+    "supply": ("-", 1e-3, 1.0),
+    "R_x": ("m", 0.05, 20.0),
+    "alpha": ("1/GPa", 0.0, 100.0),
+    "film_formula": ("choice", ("isoviscous-elastic", "piezoviscous-elastic")),
+    "load_share": ("choice", ("gaussian", "greenwood-tripp")),
+    "gt_constant": ("-", 1e-9, 1.0),
+    "T_ref": ("degC", -50.0, 500.0),
+    "Le": ("um/MPa", 0.0, 1000.0),
+    "Lp": ("um/MPa", 1e-6, 1e5),
+    "Le_p": ("um/MPa/MPa", -10.0, 10.0),
+    "Lp_p": ("um/MPa/MPa", -100.0, 100.0),
+}
+#: the mixed law's defaults of its optional entries: the braking case's wheel radius on a straight rail [m], water's
+#: pressure-viscosity coefficient (unused by the isoviscous formula) [1/GPa], the formula, the load-share model
+MIXED_DEFAULTS = {"R_x": 0.46, "alpha": 0.0, "film_formula": "isoviscous-elastic", "load_share": "gaussian",
+                  "supply": 1.0, "viscosity_factor": 1.0, "T_ref": 25.0, "shear_exponent": 0.0,
+                  "asperity_heating": 1.0}  # fmt: skip
 _OPTIONAL = {
+    "mixed": {"Le_p", "Lp_p", "gt_constant", *MIXED_DEFAULTS},
     "transition": {"Le_p", "Lp_p"},
     "film": {"Le_p", "Lp_p", "v_c", "v_ref"},
     "quadratic": set(),
@@ -95,6 +134,7 @@ def law_kinds() -> dict[str, str]:
         "exponential": "X = (c0 + c1 p + c2 p^2) exp(-(c3 + c4 p + c5 p^2)(T - T_ref)) per quantity",
         "transition": "water film giving way to a dry layer above T_transition; tau_c proportional to p",
         "film": "water film giving way to a dry layer once the frictional work exceeds E_transition",
+        "mixed": "mixed lubrication: asperities (boundary friction) and an EHL water film share the load by film ratio",
     }
 
 
@@ -110,6 +150,10 @@ def check_coefficients(kind: str, coefficients: dict, where: str = "third-body l
     if missing:
         raise InputError(f"{where}: the {kind} law is missing {', '.join(missing)}")
     for key, value in coefficients.items():
+        if schema[key][0] == "choice":
+            if value not in schema[key][1]:
+                raise InputError(f"{where}: {key} = {value!r}; valid: {', '.join(schema[key][1])}")
+            continue
         unit, lo, hi = schema[key]
         if kind in _LENGTHS:
             ok = (
@@ -121,6 +165,13 @@ def check_coefficients(kind: str, coefficients: dict, where: str = "third-body l
                 raise InputError(f"{where}: {key} must be a {unit} finite numbers, got {value!r}")
         elif isinstance(value, bool) or not (check.is_real(value) and lo <= value <= hi):
             raise InputError(f"{where}: {key} = {value!r} {unit} outside its range [{lo}, {hi}]")
+    if kind == "mixed":
+        if coefficients.get("gamma_limit", 0.0) > coefficients.get("mu_boundary", 1.0):
+            raise InputError(f"{where}: gamma_limit (the film's shear) must not exceed mu_boundary (the asperities')")
+        if coefficients.get("load_share") == "greenwood-tripp" and "gt_constant" not in coefficients:
+            raise InputError(f"{where}: the greenwood-tripp load share needs gt_constant (K of Greenwood & Tripp)")
+        if coefficients.get("film_formula") == "piezoviscous-elastic" and not coefficients.get("alpha", 0.0) > 0:
+            raise InputError(f"{where}: the piezoviscous-elastic film formula needs alpha > 0 [1/GPa]")
 
 
 def _floor(tc1, tc2, le, lp):
@@ -135,17 +186,23 @@ class ThirdBodyLaw:
 
     Parameters
     ----------
-    kind : {"quadratic", "exponential", "transition", "film"}
+    kind : {"quadratic", "exponential", "transition", "film", "mixed"}
     coefficients : dict
         ``quadratic``/``exponential``: one list of six constants per quantity ``tau_c1``, ``tau_c2``, ``Le``,
         ``Lp`` (``exponential`` may add a seventh, T_ref [°C], default 25). ``transition``: a1_wet, a2_wet,
         a1_dry, a2_dry [-], theta_wet, theta_dry, T_transition, dT_transition, T_ref [°C], Le, Lp [µm/MPa] and
         optional Le_p, Lp_p [µm/MPa per MPa]. ``film``: as ``transition`` with E_transition, dE_transition
         [kJ/m²] in place of T_transition, dT_transition, and optional v_c, v_ref [km/h] (speed factor).
+        ``mixed``: mu_boundary, gamma_limit, r1 [-], theta_boundary [°C], Rq_wheel, Rq_rail [µm], Le, Lp
+        [µm/MPa] and optional viscosity_factor, supply [-], R_x [m], alpha [1/GPa], film_formula, load_share,
+        gt_constant, T_ref (:data:`LAW_SCHEMAS`, :data:`MIXED_DEFAULTS`).
     p_range : (float, float)
         Pressure range of the calibration; inputs are clamped to it. [MPa]
     T_range : (float, float)
         Temperature range of the calibration; inputs are clamped to it. [°C]
+    contact : tuple or None
+        The per-contact constants of a ``mixed`` law, (film constant C, exponent n, E' [Pa]), set by
+        :meth:`for_contact`; a mixed law is evaluated only once bound.
 
     Examples
     --------
@@ -161,14 +218,62 @@ class ThirdBodyLaw:
     coefficients: dict
     p_range: tuple = DEFAULT_P_RANGE
     T_range: tuple = DEFAULT_T_RANGE
+    contact: tuple | None = None
 
     def __post_init__(self):
         check_coefficients(self.kind, self.coefficients)
 
     @property
     def needs_history(self) -> bool:
-        """True when the law also reads the frictional energy and the rolling speed (the ``film`` law)."""
-        return self.kind == "film"
+        """True when the law also reads the frictional energy and the rolling speed (``film``, ``mixed``)."""
+        return self.kind in ("film", "mixed")
+
+    def value(self, key: str):
+        """A coefficient with the law's default where it is optional (the mixed law's :data:`MIXED_DEFAULTS`)."""
+        if key in self.coefficients:
+            return self.coefficients[key]
+        if self.kind == "mixed" and key in MIXED_DEFAULTS:
+            return MIXED_DEFAULTS[key]
+        raise KeyError(key)
+
+    def for_contact(
+        self, water_temperature: float, reference: str = "water", *, load=None, semi_axes=None, modulus=None
+    ) -> ThirdBodyLaw:
+        """The law as it applies to one contact on a rail whose water (or contaminant) is at ``water_temperature``.
+
+        ``reference="water"`` counts the thermal softening from the water's temperature: T_ref becomes it and a
+        transition temperature moves with it (docs/model.md §5.4), so the layer on a warm rail has the calibrated
+        strength and loses it to heating only (the contact's flash heating, a wheel's stored heat, the axles
+        ahead). ``"law"`` keeps the law's own T_ref (the strength falls with the rail temperature). The quadratic
+        and exponential laws carry their temperatures in their polynomials and are returned unchanged.
+
+        A ``mixed`` law is also bound to the contact's load [N], semi-axes (a along, b across the rolling
+        direction) [m] and reduced modulus E' [Pa] (the film constant of
+        :func:`wheelrail.lubrication.film_constant`).
+        """
+        if reference not in ("water", "law"):
+            raise InputError(f"softening reference {reference!r}; valid: water, law")
+        c = self.coefficients
+        new = dict(c)
+        if self.kind in ("transition", "film", "mixed") and reference == "water":
+            shift = float(water_temperature) - self.value("T_ref")
+            if shift != 0.0:
+                new["T_ref"] = float(water_temperature)
+                if self.kind == "transition":
+                    new["T_transition"] = c["T_transition"] + shift
+        contact = self.contact
+        if self.kind == "mixed":
+            from wheelrail import lubrication as lub
+
+            if load is None or semi_axes is None or modulus is None:
+                raise InputError("a mixed-lubrication law needs the contact's load, semi-axes and modulus")
+            a, b = semi_axes
+            C, n = lub.film_constant(load, self.value("R_x"), b / a, modulus, self.value("film_formula"),
+                                     self.value("alpha") * 1e-9)  # fmt: skip
+            contact = (C * self.value("supply"), n, float(modulus))
+        if new == c and contact == self.contact:
+            return self
+        return ThirdBodyLaw(self.kind, new, self.p_range, self.T_range, contact)
 
     def evaluate(self, pressure, temperature, energy=0.0, speed=None):
         """τc1, τc2 [Pa], Le, Lp [m/Pa] at pressure [Pa] and temperature [°C] (vectorised).
@@ -203,6 +308,8 @@ class ThirdBodyLaw:
                 v = (a[0] + a[1] * p + a[2] * p * p) * np.exp(-rate * (T - tref))
                 vals.append(v)
                 ders.append(-rate * v)
+        elif self.kind == "mixed":
+            vals, ders = self._mixed(p, T, speed)
         else:
             if self.kind == "film":
                 e = np.asarray(energy, float) * 1e-3
@@ -242,6 +349,55 @@ class ThirdBodyLaw:
         dlp = np.where(lpv > lay.LP_FLOOR, ders[3] * UM_PER_MPA, 0.0)
         return tc1, tc2, le, lp, d1, d2, dle, dlp
 
+    def _mixed(self, p, T, speed):
+        """Values and temperature derivatives of the mixed law at p [MPa], T [°C] (docs/model.md §5.5)."""
+        from scipy.special import erfc
+
+        from wheelrail import lubrication as lub
+
+        if self.contact is None:
+            raise InputError("a mixed-lubrication law must be bound to a contact first (ThirdBodyLaw.for_contact)")
+        if speed is None:
+            raise InputError("a mixed-lubrication law needs the rolling speed")
+        C, n, modulus = self.contact
+        v = self.value
+        k = v("asperity_heating")
+        hot = T > v("T_ref")
+        Tf = np.where(hot, T + (k - 1.0) * (T - v("T_ref")), T)
+        Tv = np.clip(Tf, *lub.VISCOSITY_T_RANGE)
+        in_v = (Tf > lub.VISCOSITY_T_RANGE[0]) & (Tf < lub.VISCOSITY_T_RANGE[1])
+        eta = v("viscosity_factor") * lub.water_viscosity(Tv)
+        dln_eta = np.where(in_v, -math.log(10.0) * lub.VOGEL_B / (Tv + 273.15 - lub.VOGEL_C) ** 2, 0.0)
+        dln_eta = dln_eta * np.where(hot, k, 1.0)  # d ln η / dT through T_f
+        sigma = lub.composite_roughness(v("Rq_wheel"), v("Rq_rail")) * 1e-6
+        lam = C * (eta * np.asarray(speed, float)) ** n / sigma
+        dlam = n * lam * dln_eta
+        if v("load_share") == "gaussian":
+            f = erfc(lam / math.sqrt(2.0))
+            df = -math.sqrt(2.0 / math.pi) * np.exp(-0.5 * lam * lam)
+        else:
+            ke = v("gt_constant") * modulus / MPA
+            F, dF = lub.greenwood_tripp_f52(lam)
+            raw = ke * F / np.maximum(p, 1e-6)
+            f = np.minimum(raw, 1.0)
+            df = np.where(raw < 1.0, ke * dF / np.maximum(p, 1e-6), 0.0)
+        df = df * dlam
+        mu_b, gam, r1 = v("mu_boundary"), v("gamma_limit"), v("r1")
+        i_tb = 1.0 / v("theta_boundary")
+        dT = np.maximum(T - v("T_ref"), 0.0)
+        sb = np.exp(-dT * i_tb)
+        dsb = np.where(dT > 0.0, -sb * i_tb, 0.0)
+        m = v("shear_exponent")
+        eta_ref = v("viscosity_factor") * lub.water_viscosity(v("T_ref"))
+        raw_sf = (eta / eta_ref) ** m
+        sf = np.minimum(raw_sf, 1.0)
+        dsf = np.where(raw_sf < 1.0, m * sf * dln_eta, 0.0)
+        mu = f * mu_b * sb + (1.0 - f) * gam * sf
+        dmu = df * (mu_b * sb - gam * sf) + f * mu_b * dsb + (1.0 - f) * gam * dsf
+        le = v("Le") + self.coefficients.get("Le_p", 0.0) * p
+        lp = v("Lp") + self.coefficients.get("Lp_p", 0.0) * p
+        return [r1 * p * mu, p * mu, le, lp], [r1 * p * dmu, p * dmu, 0.0, 0.0]
+
     def __call__(self, pressure, temperature, energy=0.0, speed=None):
         return self.evaluate(pressure, temperature, energy, speed)
 
@@ -263,6 +419,27 @@ class ThirdBodyLaw:
                 a = list(c[q]) + ([] if self.kind == "quadratic" or len(c[q]) == 7 else [25.0])
                 v[slot : slot + len(a)] = a
             code = lay.LawKind.QUADRATIC if self.kind == "quadratic" else lay.LawKind.EXPONENTIAL
+        elif self.kind == "mixed":
+            from wheelrail import lubrication as lub
+
+            if self.contact is None:
+                raise InputError("a mixed-lubrication law must be bound to a contact first (ThirdBodyLaw.for_contact)")
+            C, n, modulus = self.contact
+            val = self.value
+            v[lay.DT_TRANSITION] = v[lay.THETA_WET] = v[lay.THETA_DRY] = v[lay.DE_TRANSITION] = 1.0
+            v[lay.T_REF], v[lay.LE0], v[lay.LP0] = val("T_ref"), val("Le"), val("Lp")
+            v[lay.LE_P], v[lay.LP_P] = c.get("Le_p", 0.0), c.get("Lp_p", 0.0)
+            v[lay.MU_B], v[lay.THETA_B], v[lay.GAMMA_L], v[lay.R1] = (
+                val("mu_boundary"), val("theta_boundary"), val("gamma_limit"), val("r1"))  # fmt: skip
+            v[lay.FILM_C], v[lay.FILM_N] = C, n
+            v[lay.SIGMA] = lub.composite_roughness(val("Rq_wheel"), val("Rq_rail")) * 1e-6
+            v[lay.VISC_FACTOR] = val("viscosity_factor")
+            v[lay.SHEAR_M] = val("shear_exponent")
+            v[lay.ASP_HEAT] = val("asperity_heating")
+            gt = val("load_share") == "greenwood-tripp"
+            v[lay.SHARE] = lay.SHARE_GREENWOOD_TRIPP if gt else lay.SHARE_GAUSSIAN
+            v[lay.GT_KE] = c["gt_constant"] * modulus / MPA if gt else 0.0
+            code = lay.LawKind.MIXED
         else:
             for i, k in enumerate(lay.TRANSITION_KEYS):
                 v[lay.FIRST + i] = c.get(k, 0.0)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from enum import IntEnum
 
-__all__ = ["LawKind", "QUANTITIES", "TRANSITION_KEYS", "N_COEF"]
+__all__ = ["LawKind", "QUANTITIES", "TRANSITION_KEYS", "MIXED_KEYS", "N_COEF"]
 
 
 class LawKind(IntEnum):
@@ -19,6 +19,7 @@ class LawKind(IntEnum):
     EXPONENTIAL = 1
     TRANSITION = 2
     FILM = 3
+    MIXED = 4
 
 
 QUANTITIES = ("tau_c1", "tau_c2", "Le", "Lp")
@@ -74,7 +75,22 @@ TRANSITION_KEYS = (
 #: the film law's value of v_c when it has no speed factor
 NO_SPEED_FACTOR = -1.0
 
-N_COEF = max(FIRST + STRIDE * 4, FIRST + len(TRANSITION_KEYS))
+#: the mixed-lubrication law's slots after the transition keys (it shares T_REF, LE0, LP0, LE_P, LP_P with them and
+#: sets the transition's widths to 1): boundary friction μ_b [-], its softening temperature θ_b [°C], the film's
+#: limiting-shear coefficient γ_L [-], τc1/τc2 [-], and the per-contact constants the law is bound to
+#: (:meth:`ThirdBodyLaw.for_contact`): film constant C and exponent n of h = C (η V)^n [m, η in Pa s, V in m/s],
+#: composite roughness σ [m], the fluid's viscosity factor over water [-], the load-share model (0 Gaussian bearing
+#: area, 1 Greenwood–Tripp), Greenwood–Tripp's K E' [MPa] the exponent m of the film's shear (η(T)/η(T_ref))^m
+#: and the asperity heating factor k of the film temperature T_f = T + (k − 1)(T − T_ref)⁺
+MIXED_KEYS = ("mu_b", "theta_b", "gamma_l", "r1", "film_c", "film_n", "sigma", "visc_factor", "share", "gt_ke",
+              "shear_m", "asp_heat")  # fmt: skip
+MU_B, THETA_B, GAMMA_L, R1, FILM_C, FILM_N, SIGMA, VISC_FACTOR, SHARE, GT_KE, SHEAR_M, ASP_HEAT = range(
+    FIRST + len(TRANSITION_KEYS), FIRST + len(TRANSITION_KEYS) + len(MIXED_KEYS)
+)
+#: codes of the mixed law's load-share models
+SHARE_GAUSSIAN, SHARE_GREENWOOD_TRIPP = 0, 1
+
+N_COEF = max(FIRST + STRIDE * 4, FIRST + len(TRANSITION_KEYS) + len(MIXED_KEYS))
 
 # the floors every law enforces (Pa and m/Pa)
 TAU_FLOOR = 1e3

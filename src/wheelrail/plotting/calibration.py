@@ -86,3 +86,51 @@ def plot_wet_sets(curves, path: str | Path = None):
     if path is not None:
         fig.savefig(path, dpi=130)
     return fig
+
+
+def plot_wet_peaks(peaks, path: str | Path = None):
+    """The wet peak over the speed (left: each set, the first at each water temperature, beside the wet-rail
+    planning curve 13.6/(v + 85)) and over the water temperature (right: the first set at each speed).
+
+    Parameters
+    ----------
+    peaks : list of dict
+        ``{"set", "speed_kmh", "temperature_C", "peak"}`` (:func:`wheelrail.calibration.studies.wet_peaks`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from wheelrail.lubrication import planning_curve
+
+    fig, (a, b) = new_figure(1, 2, figsize=(11.0, 4.2))
+    first = peaks[0]["set"]
+    series: dict = {}
+    for p in peaks:
+        series.setdefault((p["set"], p["temperature_C"]), []).append((p["speed_kmh"], p["peak"]))
+    for (name, T), pts in series.items():
+        v, mu = np.array(pts).T
+        main = name == first
+        a.plot(v, mu, "o-" if main else "s--", ms=3.5, lw=1.4 if main else 1.0,
+               label=f"{name}, water {T:.0f} °C" if main else f"{name} (25 °C)")  # fmt: skip
+    vv = np.linspace(min(p["speed_kmh"] for p in peaks), max(p["speed_kmh"] for p in peaks), 100)
+    a.plot(vv, planning_curve(vv), "k:", lw=1.6, label="planning curve 13.6/(v + 85)")
+    a.set_xlabel("speed v [km/h]")
+    a.set_title("wet peak over speed")
+    by_speed: dict = {}
+    for p in peaks:
+        if p["set"] == first:
+            by_speed.setdefault(p["speed_kmh"], []).append((p["temperature_C"], p["peak"]))
+    for v in sorted(by_speed)[:: max(1, len(by_speed) // 4)]:
+        T, mu = np.array(sorted(by_speed[v])).T
+        b.plot(T, mu, "o-", ms=3.5, lw=1.4, label=f"{first}, {v:.0f} km/h")
+    b.set_xlabel("water (rail entry) temperature [°C]")
+    b.set_title("wet peak over water temperature")
+    for ax in (a, b):
+        ax.set_ylabel("peak adhesion coefficient μ [-]")
+        ax.set_ylim(bottom=0)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig

@@ -330,6 +330,7 @@ class BrakingSimulation:
                     state,
                     entry_temperature=T_entry,
                     displacement=history.displacement(g, state.rolling_speed) if model.is_transient else None,
+                    water_temperature=sc.ambient_temperature,
                 )
                 for g, fl in zip(grids, flex)
             ]
@@ -343,7 +344,7 @@ class BrakingSimulation:
         points = find_points(rec.series["creepage"], rec.series["mu"])
         warn_if_molten(rec.series["T_max"], "braking run")
         segments = classify_segments(points, times, rec.series["mu"])
-        maps = self._maps(model, grids[0], flex[0], points, states, entries, history)
+        maps = self._maps(model, grids[0], flex[0], points, states, entries, history, sc.ambient_temperature)
         runtime = _time.perf_counter() - t_wall
         meta = {
             "setup": {"scenario": sc.describe(), "contact": self.contact.describe(), "model": ms.describe()},
@@ -356,7 +357,7 @@ class BrakingSimulation:
         return BrakingResult(sc, self.contact, ms, times, rec.series, points, segments, runtime, maps, meta)
 
     @staticmethod
-    def _maps(model, g, fl, points, states, entries, history) -> dict:
+    def _maps(model, g, fl, points, states, entries, history, water_temperature) -> dict:
         """Maps of the main patch at the points (re-evaluated: the run is deterministic given the inputs)."""
         names = [k for k in POINT_NAMES if points.get(k) is not None]
         out = {"grid": {"x": g.x, "y": g.y, "pressure": g.pressure}, "points": names}
@@ -365,7 +366,8 @@ class BrakingSimulation:
             i = points[k]
             st = states[i]
             u = history.displacement(g, st.rolling_speed, upto=i) if model.is_transient else None
-            r = model.evaluate(g, fl, st, entry_temperature=entries[i], displacement=u)
+            r = model.evaluate(g, fl, st, entry_temperature=entries[i], displacement=u,
+                               water_temperature=water_temperature)  # fmt: skip
             taus.append(r.tau_x if r.tau_x is not None else np.full(g.shape, np.nan))
             temps.append(r.temperature if r.temperature is not None else np.full(g.shape, np.nan))
             els.append((r.elastic if r.elastic is not None else np.zeros(g.shape, bool)).astype(np.int8))

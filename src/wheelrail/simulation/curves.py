@@ -298,20 +298,39 @@ def curve_to_csv(ds: Any, path: str | Path) -> None:
     """Write a creep-curve Dataset as CSV (``name [unit]`` headers; creepage in %, τ in MPa)."""
     from wheelrail._io import write_csv
 
-    write_csv(
-        path,
-        [
-            ("creepage", "%", _col(ds, "creepage") * 100),
-            ("mu", "1", _col(ds, "mu")),
-            ("Fx", "N", _col(ds, "Fx")),
-            ("Fy", "N", _col(ds, "Fy")),
-            ("Mz", "N m", _col(ds, "Mz")),
-            ("lateral_creepage", "%", _col(ds, "lateral_creepage") * 100),
-            ("spin", "1/m", _col(ds, "spin")),
-            ("T_max", "degC", _col(ds, "T_max")),
-            ("tau_max", "MPa", _col(ds, "tau_max") / 1e6),
-            ("slip_fraction", "1", _col(ds, "slip_fraction")),
-            ("converged", "1", _col(ds, "converged").astype(bool)),
-        ],
-        fmt=".6g",
-    )
+    write_csv(path, _csv_columns(ds), fmt=".6g")
+
+
+def curves_to_csv(tables: list, path: str | Path) -> None:
+    """Write several creep curves (e.g. one per speed) as one CSV, each row led by its curve's vehicle speed
+    [km/h] and entry temperature [°C]."""
+    from wheelrail._io import write_csv
+
+    cols = [_csv_columns(ds) for ds in tables]
+    n = [len(c[0][2]) for c in cols]
+
+    def per_row(attr, scale=1.0):
+        return np.concatenate([np.full(k, ds.attrs[attr] * scale) for k, ds in zip(n, tables)])
+
+    lead = [
+        ("vehicle_speed", "km/h", per_row("vehicle_speed", 3.6)),
+        ("entry_temperature", "degC", per_row("entry_temperature")),
+    ]
+    body = [(name, unit, np.concatenate([c[i][2] for c in cols])) for i, (name, unit, _) in enumerate(cols[0])]
+    write_csv(path, lead + body, fmt=".6g")
+
+
+def _csv_columns(ds: Any) -> list:
+    return [
+        ("creepage", "%", _col(ds, "creepage") * 100),
+        ("mu", "1", _col(ds, "mu")),
+        ("Fx", "N", _col(ds, "Fx")),
+        ("Fy", "N", _col(ds, "Fy")),
+        ("Mz", "N m", _col(ds, "Mz")),
+        ("lateral_creepage", "%", _col(ds, "lateral_creepage") * 100),
+        ("spin", "1/m", _col(ds, "spin")),
+        ("T_max", "degC", _col(ds, "T_max")),
+        ("tau_max", "MPa", _col(ds, "tau_max") / 1e6),
+        ("slip_fraction", "1", _col(ds, "slip_fraction")),
+        ("converged", "1", _col(ds, "converged").astype(bool)),
+    ]

@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+import wheelrail.lubrication as _lub
 import wheelrail.parameters.layout as lay
 import wheelrail.tangential._codes as _codes
 from wheelrail.tangential._scalars import (  # noqa: F401 (re-exported: the kernels' records)
@@ -40,6 +41,24 @@ _FM_ARITH = True
 QUADRATIC = int(lay.LawKind.QUADRATIC)
 EXPONENTIAL = int(lay.LawKind.EXPONENTIAL)
 FILM = int(lay.LawKind.FILM)
+MIXED = int(lay.LawKind.MIXED)
+MU_B, THETA_B, GAMMA_L, R1, FILM_C, FILM_N = lay.MU_B, lay.THETA_B, lay.GAMMA_L, lay.R1, lay.FILM_C, lay.FILM_N
+SIGMA, VISC_FACTOR, SHARE, GT_KE, SHEAR_M, ASP_HEAT = (
+    lay.SIGMA,
+    lay.VISC_FACTOR,
+    lay.SHARE,
+    lay.GT_KE,
+    lay.SHEAR_M,
+    lay.ASP_HEAT,
+)
+SHARE_GAUSSIAN = lay.SHARE_GAUSSIAN
+#: water's Vogel constants and the temperatures the form is used between (wheelrail.lubrication)
+VOGEL_A, VOGEL_B, VOGEL_C = 2.414e-5, 247.8, 140.0
+VISC_T_LOW, VISC_T_HIGH = 0.0, 370.0
+#: Greenwood & Tripp's ln F_{5/2} table (a constant of the compiled code)
+GT_LOG_F52 = np.array(_lub.GT_LOG_F52)
+GT_STEP = _lub.GT_STEP
+GT_LAST = len(_lub.GT_LOG_F52) - 2
 SERIES = int(_codes.PlasticBranch.SERIES)
 PAPER = int(_codes.PlasticBranch.PAPER)
 INCREMENTAL = int(_codes.PlasticBranch.INCREMENTAL)
@@ -86,6 +105,54 @@ def _expo_rate(c, o, p):
 
 
 @njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
+def _mixed(c, p, T, V):
+    """τc1, τc2 [MPa] of the mixed-lubrication law at p [MPa], T [°C], V [m/s] and their temperature derivatives
+    (wheelrail.parameters.laws, docs/model.md §5.5)."""
+    Tf = T
+    kf = 1.0
+    if T > c[T_REF]:
+        kf = c[ASP_HEAT]
+        Tf = T + (kf - 1.0) * (T - c[T_REF])
+    Tv = min(max(Tf, VISC_T_LOW), VISC_T_HIGH)
+    tk = Tv + 273.15 - VOGEL_C
+    eta = c[VISC_FACTOR] * VOGEL_A * 10.0 ** (VOGEL_B / tk)
+    dln_eta = -2.302585092994046 * VOGEL_B / (tk * tk) * kf if VISC_T_LOW < Tf < VISC_T_HIGH else 0.0
+    lam = c[FILM_C] * (eta * V) ** c[FILM_N] / c[SIGMA]
+    dlam = c[FILM_N] * lam * dln_eta
+    if c[SHARE] == SHARE_GAUSSIAN:
+        f = math.erfc(lam * 0.7071067811865476)
+        df = -0.7978845608028654 * math.exp(-0.5 * lam * lam)
+    else:
+        pp = max(p, 1e-6)
+        lam = max(lam, 0.0)
+        i = min(int(lam / GT_STEP), GT_LAST)
+        slope = (GT_LOG_F52[i + 1] - GT_LOG_F52[i]) / GT_STEP
+        F = math.exp(GT_LOG_F52[i] + slope * (lam - i * GT_STEP))
+        raw = c[GT_KE] * F / pp
+        f = min(raw, 1.0)
+        df = c[GT_KE] * slope * F / pp if raw < 1.0 else 0.0
+    df *= dlam
+    dT = T - c[T_REF]
+    sb = 1.0
+    dsb = 0.0
+    if dT > 0.0:
+        sb = math.exp(-dT / c[THETA_B])
+        dsb = -sb / c[THETA_B]
+    sf = 1.0
+    dsf = 0.0
+    if c[SHEAR_M] > 0.0:
+        Tr = min(max(c[T_REF], VISC_T_LOW), VISC_T_HIGH) + 273.15 - VOGEL_C
+        raw = (10.0 ** (VOGEL_B / tk - VOGEL_B / Tr)) ** c[SHEAR_M]
+        if raw < 1.0:
+            sf = raw
+            dsf = c[SHEAR_M] * sf * dln_eta
+    gs = c[GAMMA_L] * sf
+    mu = f * c[MU_B] * sb + (1.0 - f) * gs
+    dmu = df * (c[MU_B] * sb - gs) + f * c[MU_B] * dsb + (1.0 - f) * c[GAMMA_L] * dsf
+    return c[R1] * p * mu, p * mu, c[R1] * p * dmu, p * dmu
+
+
+@njit(cache=True, fastmath=_FM_ARITH, error_model="numpy", inline="always")
 def law_inverses(c):
     """Reciprocals of the transition and film laws' widths and softening temperatures (computed once per call of
     a kernel): 1/ΔT_tr, 1/θ_wet, 1/θ_dry, 1/ΔE_tr."""
@@ -124,6 +191,12 @@ def _law_d(law, c, inv, p_pa, T, E, V):
         d2 = -_expo_rate(c, TAU_C2, p) * t2
         dle = -_expo_rate(c, LE, p) * le
         dlp = -_expo_rate(c, LP, p) * lp
+    elif law == MIXED:
+        t1, t2, d1, d2 = _mixed(c, p, T, V)
+        le = c[LE0] + c[LE_P] * p
+        lp = c[LP0] + c[LP_P] * p
+        dle = 0.0
+        dlp = 0.0
     else:
         g = 1.0
         if law == FILM:

@@ -110,8 +110,15 @@ class ECFOptions:
         a short command then never pays numba's half-second load; a long braking run loads numba first, see
         :func:`prefer_threads` and ``docs/tangential.md``). 1: one thread.
         The sweep workers wheelrail starts run with one thread each (they share the cores already).
+    softening_reference : {"water", "law"}
+        Where the thermal softening of a transition, film or mixed law starts: ``"water"`` (default) at the
+        temperature of the water on the rail (the law's T_ref, and a transition temperature with it, move there:
+        a warm rail keeps the calibrated strength and loses it to heating only — the contact's flash heating, a
+        wheel's stored heat, the axles ahead); ``"law"`` at the law's own T_ref (the strength falls with the rail
+        temperature, so a wet set calibrated at 25 °C loses its adhesion on a rail at 60 °C).
+        :meth:`ThirdBodyLaw.for_contact`; the water's temperature is the ``water_temperature`` of :func:`ecf`.
     wheel_material, rail_material : Material
-        Thermal properties of the two bodies.
+        Thermal properties of the two bodies (and their elastic moduli, for the film thickness of a mixed law).
     """
 
     plastic_branch: str = "incremental"
@@ -125,6 +132,7 @@ class ECFOptions:
     slip_memory_length: float = 0.0
     engine: str = "numba"
     threads: int | None = None
+    softening_reference: str = "water"
     wheel_material: Material = STEEL
     rail_material: Material = STEEL
 
@@ -132,6 +140,7 @@ class ECFOptions:
         check.choice("plastic_branch", self.plastic_branch, PLASTIC_BRANCHES)
         check.choice("engine", self.engine, ("numba", "numpy"))
         check.choice("heat_partition", self.heat_partition, HEAT_PARTITIONS)
+        check.choice("softening_reference", self.softening_reference, ("water", "law"))
         if not isinstance(self.temperature_dependence, (bool, np.bool_)):
             raise InputError(f"temperature_dependence={self.temperature_dependence!r} must be true or false")
         check.in_range("dissipation", self.dissipation, 0.0, 1.0, "-")
@@ -190,6 +199,7 @@ def ecf(
     *,
     entry_temperature: float = 25.0,
     displacement: np.ndarray | None = None,
+    water_temperature: float | None = None,
 ) -> TangentialResult:
     """Evaluate the ECF model with flash temperature on one contact patch.
 
@@ -208,6 +218,10 @@ def ecf(
         Temperature of both surfaces entering the contact. [°C]
     displacement : ndarray, optional
         Bristle displacements (grid order) for transient kinematics; default the steady passage. [m]
+    water_temperature : float, optional
+        Temperature of the water (the rail's surface film) where the law's softening starts
+        (``softening_reference="water"``); default the entry temperature. Above it, the entry temperature is
+        heat the contact brought (a wheel's stored heat, the axles ahead). [°C]
 
     Returns
     -------
@@ -255,6 +269,9 @@ def ecf(
     uyf = np.ascontiguousarray(uy[:, ::-1]) if two_d else uf
     pf = grid.pressure_from_leading_edge
     law = parameters
+    if hasattr(law, "for_contact"):
+        T_water = T_entry if water_temperature is None else check.temperature("water_temperature", water_temperature)
+        law = _bind(law, grid, opts, T_water)
     if opts.engine == "numba" and hasattr(law, "kernel_spec"):
         from wheelrail.tangential._scalars import EcfScalars
 
@@ -317,6 +334,20 @@ def ecf(
         grid=grid,
         summary=summary,
     )
+
+
+def _bind(law, grid: ContactGrid, opts: ECFOptions, T_water: float):
+    """The law as it applies to this contact (:meth:`ThirdBodyLaw.for_contact`): softening from the chosen
+    reference; a mixed law bound to the grid's load and extent (a = the longest half-length, b = half the width)."""
+    if law.kind != "mixed":
+        return law.for_contact(T_water, opts.softening_reference)
+    from wheelrail.lubrication import reduced_modulus
+
+    a = float(np.max(grid.half_length))
+    b = 0.5 * (float(grid.y[-1] - grid.y[0]) + grid.dy)
+    wm, rm = opts.wheel_material, opts.rail_material
+    modulus = reduced_modulus(wm.youngs_modulus, wm.poisson_ratio, rm.youngs_modulus, rm.poisson_ratio)
+    return law.for_contact(T_water, opts.softening_reference, load=grid.load, semi_axes=(a, b), modulus=modulus)
 
 
 #: cells a job must march (time steps × loaded cells) before its default threads load numba: about 2 s of the

@@ -115,6 +115,7 @@ def fastsim(
     *,
     entry_temperature: float | None = None,
     displacement: np.ndarray | None = None,
+    water_temperature: float | None = None,
 ) -> TangentialResult:
     """Run FASTSIM on a strip grid.
 
@@ -129,7 +130,7 @@ def fastsim(
     parameters : FrictionLaw, optional
         Friction coefficient μ0, constant (default 0.3) or falling with the local slip speed.
     options : FastsimOptions, optional
-    entry_temperature : float, optional
+    entry_temperature, water_temperature : float, optional
         Not used (FASTSIM has no temperature); accepted for the common signature. [°C]
     displacement : None
         FASTSIM is steady; a transient displacement is refused.

@@ -1,9 +1,9 @@
 """The registry of tangential models and the resolution of a model's parameters and options.
 
 Every model has the one signature ``model(grid, flexibilities, state, parameters, options, *,
-entry_temperature, displacement) -> TangentialResult``. :func:`resolve` turns a name, a parameter choice (a set
-name, a mapping of values or a ready parameter object) and option overrides into a :class:`Model` that
-evaluates it; creep curves, the braking loop and the CLI all go through it.
+entry_temperature, displacement, water_temperature) -> TangentialResult``. :func:`resolve` turns a name, a
+parameter choice (a set name, a mapping of values or a ready parameter object) and option overrides into a
+:class:`Model` that evaluates it; creep curves, the braking loop and the CLI all go through it.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from wheelrail.registry import Registry
 from wheelrail.tangential.ecf import ECFOptions, ecf
 from wheelrail.tangential.fastsim import FastsimOptions, fastsim
 from wheelrail.tangential.friction import FrictionLaw
+from wheelrail.tangential.mixed import mixed_lubrication
 from wheelrail.tangential.polach import PolachParameters, polach
 from wheelrail.tangential.result import TangentialResult
 from wheelrail.tangential.state import RollingState
@@ -40,6 +41,16 @@ TANGENTIAL_MODELS.register(
     ("Meierhofer2015", "ReferencePaper", "ErtzKnothe2002"),
     options=ECFOptions,
     default_params="wet",
+    temperature=True,
+    transient=True,
+)
+TANGENTIAL_MODELS.register(
+    "mixed",
+    mixed_lubrication,
+    "mixed-lubrication wet contact: EHL water film and asperities sharing the load by film ratio, on the ECF layer",
+    ("HamrockDowson1978", "GreenwoodTripp1970", "Chen2005", "Meierhofer2015"),
+    options=ECFOptions,
+    default_params="wet-mixed",
     temperature=True,
     transient=True,
 )
@@ -109,8 +120,10 @@ class Model:
         *,
         entry_temperature: float = 25.0,
         displacement: np.ndarray | None = None,
+        water_temperature: float | None = None,
     ) -> TangentialResult:
-        """One evaluation on one patch."""
+        """One evaluation on one patch (``water_temperature``: where a temperature model's softening starts,
+        default the entry temperature; models without temperature ignore it). [°C]"""
         fn = TANGENTIAL_MODELS[self.name].function
         return fn(
             grid,
@@ -120,6 +133,7 @@ class Model:
             self.options,
             entry_temperature=entry_temperature,
             displacement=displacement,
+            water_temperature=water_temperature,
         )
 
     def validity_notes(self, speed_kmh=None, entry_temperature_C=None, warn: bool = False) -> list[str]:
@@ -149,13 +163,19 @@ class Model:
 
 def _parameters(name: str, params):
     """(parameters, options stored with the set, set name, provenance)."""
-    if name == "ecf":
+    if name in ("ecf", "mixed"):
+        default = TANGENTIAL_MODELS[name].info["default_params"]
         if params is None or isinstance(params, (str, ParameterSet)):
-            ps = params if isinstance(params, ParameterSet) else ParameterSet(params or "wet", "ecf")
-            return ps.law(), ps.options, ps.name, ps.provenance
-        if isinstance(params, ThirdBodyLaw) or callable(params):
-            return params, {}, None, {}
-        raise InputError("ECF parameters: a set name, a ParameterSet, a ThirdBodyLaw or a callable (p, T)")
+            ps = params if isinstance(params, ParameterSet) else ParameterSet(params or default, "ecf")
+            out = ps.law(), ps.options, ps.name, ps.provenance
+        elif isinstance(params, ThirdBodyLaw) or (callable(params) and name == "ecf"):
+            out = params, {}, None, {}
+        else:
+            raise InputError(f"{name} parameters: a set name, a ParameterSet, a ThirdBodyLaw or a callable (p, T)")
+        kind = getattr(out[0], "kind", None)
+        if name == "mixed" and kind != "mixed":
+            raise InputError(f'the mixed model takes a set with law = "mixed" (e.g. wet-mixed), not a {kind} law')
+        return out
     if name == "polach":
         if params is None or isinstance(params, (str, ParameterSet)):
             ps = params if isinstance(params, ParameterSet) else ParameterSet(params or "wet", "polach")

@@ -213,6 +213,7 @@ def polach(
     *,
     entry_temperature: float | None = None,
     displacement: np.ndarray | None = None,
+    water_temperature: float | None = None,
 ) -> TangentialResult:
     """Polach's method on one patch, in the common signature of the tangential models.
 
@@ -230,7 +231,7 @@ def polach(
     parameters : PolachParameters
     options : None
         Polach's method has no options.
-    entry_temperature : float, optional
+    entry_temperature, water_temperature : float, optional
         Not used (no temperature). [°C]
     displacement : None
         Polach's method is steady; a transient displacement is refused.
