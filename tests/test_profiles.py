@@ -89,3 +89,36 @@ def test_unknown_builtin_lists_names():
 def test_wrong_kind():
     with pytest.raises(InputError, match="rail profile"):
         load_profile("UIC60", kind="wheel")
+
+
+def test_a_profile_file_is_read_once_per_content(tmp_path):
+    from wheelrail.profiles import load_profile
+
+    src = load_profile("UIC60")
+    f = tmp_path / "rail.txt"
+    f.write_text("\n".join(f"{y * 1e3:.6f} {z * 1e3:.6f}" for y, z in zip(src.y, src.z)))
+    a, b = load_profile(f, kind="rail"), load_profile(f, kind="rail")
+    assert a is b  # the same bytes: the profile parsed before
+    f.write_text("\n".join(f"{y * 1e3:.6f} {z * 1e3 + 0.1:.6f}" for y, z in zip(src.y, src.z)))
+    c = load_profile(f, kind="rail")
+    assert c is not a and c.z[0] == pytest.approx(a.z[0] + 1e-4)  # a changed file is read anew
+
+
+def test_the_profile_curve_is_the_natural_cubic_spline_through_the_points():
+    from scipy.interpolate import CubicSpline
+
+    from wheelrail.profiles import load_profile
+    from wheelrail.profiles.io import natural_cubic_spline
+
+    t = np.sort(np.random.default_rng(1).uniform(0, 10, 30))
+    v = np.column_stack([np.sin(t), np.cos(t)])
+    ts = np.linspace(t[0], t[-1], 500)
+    np.testing.assert_allclose(natural_cubic_spline(t, v, ts), CubicSpline(t, v, bc_type="natural")(ts), atol=1e-12)
+    # the curve passes through every point of a profile and has no kinks between them
+    p = load_profile("S1002")
+    y, z = p.curve()
+    i = np.searchsorted(y, p.y[10:-10])
+    assert np.max(np.abs(np.interp(p.y[10:-10], y, z) - p.z[10:-10])) < 1e-8
+    turn = np.abs(np.diff(np.arctan2(np.diff(z), np.diff(y))))
+    assert turn.max() < 1e-2  # 10 µm steps: direction changes by less than 0.6°
+    assert i.size

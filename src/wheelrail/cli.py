@@ -91,6 +91,7 @@ _FIELD_OF = {
     "method": "method",
     "epsilon": "epsilon",
     "smooth": "smooth_m3",
+    "interpolation": "interpolation",
     "wheel_columns": "wheel_columns",
     "rail_columns": "rail_columns",
     "semi_axes": "semi_axes_mm",
@@ -190,7 +191,14 @@ def _add_profile_options(p):
         "-70 for S1002 and for files)",
     )
     g.add_argument("--nominal-radius", default=None, help="nominal wheel rolling radius [mm] (default 460)")
-    g.add_argument("--smooth", type=_num("smooth"), default=None, help="profile smoothing-spline lambda [m^3]")
+    g.add_argument(
+        "--smooth", type=_num("smooth"), default=None,
+        help="lambda of a smoothing spline along the profiles' arc length [m^3] (default: the interpolating spline)",
+    )  # fmt: skip
+    g.add_argument(
+        "--interpolation", choices=["spline", "linear"], default=None,
+        help="profiles joined by a cubic spline along their arc length (default, CONTACT's) or by straight lines",
+    )  # fmt: skip
 
 
 def _add_model_options(p, models=True):
@@ -347,6 +355,8 @@ def _cmd_contact(args):
     else:
         nc = contact_from_fields(_fields(args, "contact")).solve()
     summary = nc.summary()
+    for note in summary["warnings"]:
+        print(f"wheelrail: warning: {note}", file=sys.stderr)
     if args.plot:
         from wheelrail.plotting.contact import plot_contact
 
@@ -397,7 +407,7 @@ def _hertz_from_radii(args):
 _HERTZ_IGNORES = (
     "wheel", "rail", "wheel_columns", "rail_columns", "dy", "roll", "roll_axis", "yaw", "load_direction", "element",
     "epsilon", "gauge",
-    "gauge_height", "cant", "flange_back", "flange_back_pos", "nominal_radius", "smooth",
+    "gauge_height", "cant", "flange_back", "flange_back_pos", "nominal_radius", "smooth", "interpolation",
 )  # fmt: skip
 
 

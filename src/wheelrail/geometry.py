@@ -113,6 +113,10 @@ class ContactGeometry:
         Undeformed distance f(s) of the surfaces, normal to the contact plane, f(0) = 0. [m]
     rail_height : ndarray
         Rail surface along s, normal coordinate in the contact plane (positive into the rail). [m]
+    vertical_closure : ndarray
+        How fast the separation f(s) closes as the wheel is lowered vertically, −∂f/∂z_wheel: cos γ at the contact
+        point, more where the surfaces are inclined the other way (the lateral part of the vertical motion in the
+        contact plane; CONTACT lowers the wheelset vertically). [-]
     dy : float
         Lateral shift of the wheelset. [m]
     wheel, rail : Profile
@@ -141,6 +145,7 @@ class ContactGeometry:
     track: TrackGeometry
     cant: float = 0.0
     region: str = "tread"
+    vertical_closure: np.ndarray | None = None
 
     @cached_property
     def rail_slope(self) -> np.ndarray:
@@ -159,10 +164,11 @@ def _rotate(y, z, theta):
     return y * c + z * s, -y * s + z * c
 
 
-def place_rail(rail: Profile, track: TrackGeometry, spacing: float):
-    """Rail surface in track coordinates (canted, gauge point at gauge/2, top at z = 0)."""
+def place_rail(rail: Profile, track: TrackGeometry, spacing: float, smooth: float | None = None, curve: bool = True):
+    """Rail surface in track coordinates (canted, gauge point at gauge/2, top at z = 0), from the rail's curve
+    along its arc length (:meth:`Profile.curve`; ``curve=False``: the polyline through its points)."""
     cant = track.cant if track.cant is not None else (0.0 if rail.canted else 1.0 / 40.0)
-    y, z = rail.y, rail.z
+    y, z = rail.curve(smooth=smooth) if curve else (rail.y, rail.z)
     if cant:
         itop = int(np.argmin(z))
         y, z = _rotate(y - y[itop], z - z[itop], math.atan(cant))
@@ -195,6 +201,7 @@ def place_wheel_on_rail(
     window: float = 0.04,
     smooth: float | None = None,
     roll_axis: str = "wheelset",
+    interpolation: str = "spline",
 ) -> ContactGeometry:
     """Place a wheel over its rail and find the contact point and the undeformed separation.
 
@@ -213,10 +220,15 @@ def place_wheel_on_rail(
     window : float
         Half width of the contact-plane window around the contact point. [m]
     smooth : float, optional
-        Smoothing of both surfaces (see :meth:`Profile.surface`). [m³]
+        λ of a smoothing spline along both profiles' arc length (:meth:`Profile.curve`); default: the
+        interpolating spline through every point. [m³]
     roll_axis : {"wheelset", "datum"}
         Roll about the wheelset centre, the nominal radius above the track centre (default, CONTACT's convention),
         or about the wheel's tread datum (which differs by a lateral shift of about R0·θ).
+    interpolation : {"spline", "linear"}
+        How the profiles join their points: a cubic spline along the arc length (default, CONTACT's approach,
+        :meth:`Profile.curve`) or straight lines (the piecewise-linear surface, whose kinks are pressure
+        singularities of the exact solution: its p_max does not converge with the element size).
 
     Returns
     -------
@@ -233,16 +245,22 @@ def place_wheel_on_rail(
     _finite("roll", roll, -0.1, 0.1, "rad")
     wheel = load_profile(wheel, kind="wheel")
     rail = load_profile(rail, kind="rail")
-    yr, zr, cant = place_rail(rail, track, spacing)
+    if interpolation not in ("spline", "linear"):
+        raise InputError(f"unknown profile interpolation {interpolation!r}; valid: spline, linear")
+    spline = interpolation == "spline"
+    if smooth and not spline:
+        raise InputError("smooth is the smoothing of the profile spline: it needs interpolation='spline'")
+    yr, zr, cant = place_rail(rail, track, spacing, smooth, spline)
     fb = (
         track.flange_back
         if track.flange_back is not None
         else (wheel.flange_back if wheel.flange_back is not None else -0.070)
     )
     y_datum = fb + track.datum_offset
-    z_datum = float(np.interp(y_datum, wheel.y, wheel.z))
-    yw = wheel.y - y_datum
-    zw = wheel.z - z_datum
+    wy, wz = wheel.curve(smooth=smooth) if spline else (wheel.y, wheel.z)
+    z_datum = float(np.interp(y_datum, wheel.y, wheel.z))  # (the points are ascending in y; the curve may not be)
+    yw = wy - y_datum
+    zw = wz - z_datum
     if roll_axis not in ("wheelset", "datum"):
         raise InputError(f"unknown roll axis {roll_axis!r}; valid: wheelset, datum")
     y_d = 0.5 * track.flange_back_distance + track.datum_offset + dy  # the tread datum in track y
@@ -261,11 +279,6 @@ def place_wheel_on_rail(
         )
     yg, zrg = envelope(yr, zr, spacing, upper=True, y_range=(lo, hi))
     _, zwg = envelope(yw, zw, spacing, upper=False, y_range=(lo, hi))
-    if smooth:
-        from scipy.interpolate import make_smoothing_spline
-
-        zrg = make_smoothing_spline(yg, zrg, lam=smooth)(yg)
-        zwg = make_smoothing_spline(yg, zwg, lam=smooth)(yg)
     gap = zrg - zwg
     ic = int(np.argmin(gap))
     min_gap = float(gap[ic])
@@ -296,6 +309,12 @@ def place_wheel_on_rail(
     _, fr = envelope(sr, nr, spacing, upper=True, y_range=(s[0], s[-1]))
     _, fw = envelope(sw, nw, spacing, upper=False, y_range=(s[0], s[-1]))
     f = fr - fw
+    # the separation's closure when the wheel is lowered vertically by a small dz (its lateral part in the plane
+    # slides the wheel over the rail): linear over the approaches of a contact (tens of µm)
+    dz = 50e-6
+    sw2, nw2 = _rotate(yg[sel] - yc, zwg[sel] + dz - zc, -gamma)
+    _, fw2 = envelope(sw2, nw2, spacing, upper=False, y_range=(s[0], s[-1]))
+    closure = (fw2 - fw) / dz
     j = int(np.argmin(f))
     s = s - s[j]
     f = f - f[j]
@@ -310,6 +329,7 @@ def place_wheel_on_rail(
         s=s,
         separation=f,
         rail_height=fr,
+        vertical_closure=closure,
         dy=float(dy),
         roll=float(roll),
         wheel=wheel,

@@ -74,7 +74,8 @@ FIELDS = {
     "element_mm": Field("contact", float, "mm", "element size of the exact normal contact"),
     "method": Field("contact", str, "", "normal-contact method"),
     "epsilon": Field("contact", float, "1", "KP virtual-penetration factor"),
-    "smooth_m3": Field("contact", float, "m^3", "profile smoothing-spline parameter lambda"),
+    "smooth_m3": Field("contact", float, "m^3", "lambda of the smoothing spline along the profiles' arc length"),
+    "interpolation": Field("contact", str, "", "profiles joined by an arc-length spline (spline, default) or lines"),
     "semi_axes_mm": Field("contact", str, "mm", "explicit Hertz ellipse a,b instead of profiles"),
     "gauge_mm": Field("contact", str, "mm", "track gauge"),
     "gauge_height_mm": Field("contact", str, "mm", "gauge measuring depth below the top of rail"),
@@ -256,6 +257,7 @@ def contact_from_fields(fields: dict) -> ContactSetup:
                 "roll_axis": ("roll_axis", None),
                 "load_direction": ("load_direction", None),
                 "smooth_m3": ("smooth", None),
+                "interpolation": ("interpolation", None),
             },
         )
     )
@@ -289,7 +291,7 @@ def _profile_with_columns(spec, side, text):
 #: contact fields a given Hertz ellipse (``semi_axes_mm``) makes meaningless
 _PROFILE_FIELDS = (
     "wheel", "rail", "wheel_columns", "rail_columns", "method", "epsilon", "dy_mm", "roll_mrad", "yaw_mrad",
-    "element_mm", "roll_axis", "smooth_m3", "gauge_mm", "gauge_height_mm", "cant", "flange_back_mm",
+    "element_mm", "roll_axis", "smooth_m3", "interpolation", "gauge_mm", "gauge_height_mm", "cant", "flange_back_mm",
     "flange_back_pos_mm", "nominal_radius_mm",
 )  # fmt: skip
 
@@ -509,6 +511,7 @@ def field_defaults() -> dict:
         "method": ct.method,
         "epsilon": ct.epsilon,
         "smooth_m3": None,
+        "interpolation": "spline",
         "semi_axes_mm": None,
         "gauge_mm": f"{tr.gauge * 1e3:g}",
         "gauge_height_mm": f"{tr.gauge_height * 1e3:g}",

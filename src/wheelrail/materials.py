@@ -32,6 +32,9 @@ class Material:
         Density ρ. [kg/m³]
     heat_capacity : float
         Specific heat capacity c. [J/(kg K)]
+    shear_yield : float
+        Yield stress in shear k, for the elastic-limit check of a normal contact (a wheel or rail steel of
+        σ_y ≈ 600 MPa, k = σ_y/√3 ≈ 350 MPa; a typical value, not a measured grade). [Pa]
     """
 
     youngs_modulus: float = 210e9
@@ -39,6 +42,7 @@ class Material:
     conductivity: float = 50.0
     density: float = 7850.0
     heat_capacity: float = 450.0
+    shear_yield: float = 350e6
 
     def __post_init__(self):
         checks = {
@@ -47,12 +51,19 @@ class Material:
             "conductivity": self.conductivity > 0,
             "density": self.density > 0,
             "heat_capacity": self.heat_capacity > 0,
+            "shear_yield": self.shear_yield > 0,
         }
         for name, ok in checks.items():
             value = getattr(self, name)
             if not (check.is_real(value) and math.isfinite(value) and ok):
                 allowed = "0 <= nu < 0.5" if name == "poisson_ratio" else "a finite positive number"
                 raise InputError(f"material {name}={value!r} is not allowed: must be {allowed}")
+
+    @property
+    def shakedown_pressure(self) -> float:
+        """4 k, the shakedown limit of the peak pressure of a free-rolling contact (Johnson 1985, §9.3: line contact,
+        kinematic hardening); above it repeated passes deform the surface plastically. [Pa]"""
+        return 4.0 * self.shear_yield
 
     @property
     def shear_modulus(self) -> float:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from wheelrail.normal.contact import solve_contact
 
-__all__ = ["compare_methods", "methods_table"]
+__all__ = ["compare_methods", "methods_table", "benchmark_rows", "benchmark_table"]
 
 
 def compare_methods(
@@ -43,5 +43,46 @@ def methods_table(rows) -> str:
             f"| {r['vertical_load_N'] / 1e3:.2f} | {r['dy_m'] * 1e3:g} | {r['method']} | {r['area_m2'] * 1e6:.1f} | "
             f"{r['p_max_Pa'] / 1e6:.0f} | {r['approach_m'] * 1e6:.2f} | {r['length_m'] * 1e3:.2f} × "
             f"{r['width_m'] * 1e3:.2f} | {r['n_patches']} |"
+        )
+    return "\n".join(out) + "\n"
+
+
+def benchmark_rows(reference: list[dict], element_size: float = 2e-4) -> list[dict]:
+    """wheelrail's exact solution beside a reference solver's, position by position (the Manchester benchmark
+    A-2.2 as CONTACT solves it; the test suite passes CONTACT's rows, ``tests/data/contact/mbench_a22_right_ref.csv``).
+
+    Each reference row gives ``y_mm``, ``roll_rad``, ``yaw_rad``, ``fn_N``, ``approach_mm``, ``area_mm2``,
+    ``pmax_MPa``. wheelrail solves the built-in S1002/UIC60 (the benchmark's files) at the same lateral shift and
+    roll, for the reference's normal force (its friction changes the vertical balance, which a normal problem without
+    tangential forces does not have), and neglects the yaw (it says so). Returns one dict per row with both
+    solutions (SI) and wheelrail's region."""
+    import warnings
+
+    rows = []
+    for r in reference:
+        with warnings.catch_warnings(record=True):
+            warnings.simplefilter("always")
+            nc = solve_contact(float(r["fn_N"]), dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]), method="exact",
+                               load_direction="normal", element_size=element_size)  # fmt: skip
+        rows.append({
+            "y_mm": float(r["y_mm"]), "yaw_mrad": float(r["yaw_rad"]) * 1e3, "fn_N": float(r["fn_N"]),
+            "ref": (float(r["approach_mm"]) * 1e-3, float(r["area_mm2"]) * 1e-6, float(r["pmax_MPa"]) * 1e6),
+            "wheelrail": (nc.approach, nc.area, nc.p_max), "patches": len(nc.patches), "region": nc.geometry.region,
+        })  # fmt: skip
+    return rows
+
+
+def benchmark_table(rows) -> str:
+    """:func:`benchmark_rows` as a Markdown table: CONTACT's values and wheelrail's differences in %."""
+    out = [
+        "| Δy [mm] | yaw [mrad] | Fn [kN] | approach [µm] | Δ | area [mm²] | Δ | p_max [MPa] | Δ | patches | region |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        (ra, rA, rp), (wa, wA, wp) = r["ref"], r["wheelrail"]
+        out.append(
+            f"| {r['y_mm']:g} | {r['yaw_mrad']:.1f} | {r['fn_N'] / 1e3:.2f} | {ra * 1e6:.2f} | {wa / ra - 1:+.1%} | "
+            f"{rA * 1e6:.2f} | {wA / rA - 1:+.1%} | {rp / 1e6:.0f} | {wp / rp - 1:+.1%} | {r['patches']} | "
+            f"{r['region']} |"
         )
     return "\n".join(out) + "\n"

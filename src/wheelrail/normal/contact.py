@@ -4,7 +4,7 @@ load), :func:`solve_contact` (profiles in, one call), :func:`hertz_from_radii` a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -87,7 +87,41 @@ class NormalContact:
     elastic : CombinedElastic
     hertz : HertzSolution or None
         The Hertz solution for the same curvatures (reference).
+    requested_load : float or None
+        The normal force asked for, where the patches carry another (a KP/KPEC load that falls in a jump of
+        N(δ), met within :data:`~wheelrail.normal.kik_piotrowski.JUMP_TOLERANCE` at its closer side). [N]
+    vertical_load : float or None
+        The vertical force the pressure carries, Σ p ΔA cos γ with each element's own inclination, where the
+        solution balanced it (the exact method lowering the wheel vertically); else load · cos γ of the first
+        contact. [N]
+    elastic_limit : float
+        The peak pressure above which the elastic solution is beyond the steel's elastic limit: the shakedown
+        pressure 4k of the weaker body (:attr:`wheelrail.materials.Material.shakedown_pressure`). [Pa]
+    neglected_yaw : float
+        A wheelset yaw the set-up carries (for the creepages) that the 2-D normal contact does not see. [rad]
     """
+
+    @property
+    def warnings(self) -> list[str]:
+        """What the result's reader must know: a peak pressure beyond the elastic limit, a load met in a jump."""
+        out = []
+        if self.p_max > self.elastic_limit:
+            out.append(
+                f"p_max {self.p_max / 1e6:.0f} MPa exceeds the shakedown limit 4k = {self.elastic_limit / 1e6:.0f} MPa "
+                "of the steel: an elastic solution beyond the elastic limit (plastic flow would lower the peak and "
+                "widen the patch)"
+            )
+        if self.neglected_yaw:
+            out.append(
+                f"the wheelset's yaw of {self.neglected_yaw * 1e3:g} mrad is neglected by the normal contact (the "
+                "2-D profile section; it gives the creepages only): in CONTACT 12 mrad moves the area by about 20 %"
+            )
+        if self.requested_load is not None:
+            out.append(
+                f"the load falls in a jump of N(δ) (a region appears or merges): the patches carry "
+                f"{self.load / 1e3:.4g} kN of the {self.requested_load / 1e3:.4g} kN asked"
+            )
+        return out
 
     method: str
     load: float
@@ -98,6 +132,10 @@ class NormalContact:
     elastic: CombinedElastic
     hertz: HertzSolution | None = None
     geometry: object = field(default=None, compare=False, repr=False)
+    requested_load: float | None = None
+    vertical_load: float | None = None
+    elastic_limit: float = math.inf
+    neglected_yaw: float = 0.0
 
     @property
     def main(self) -> Patch:
@@ -127,7 +165,9 @@ class NormalContact:
         out = {
             "method": self.method,
             "normal_load_N": self.load,
-            "vertical_load_N": self.load * math.cos(self.contact_angle),
+            "vertical_load_N": self.load * math.cos(self.contact_angle)
+            if self.vertical_load is None
+            else self.vertical_load,
             "approach_m": self.approach,
             "area_m2": self.area,
             "length_m": m.length,
@@ -143,6 +183,9 @@ class NormalContact:
             "L2_m_per_Pa": fl.L2,
             "L3_m_per_Pa": fl.L3,
             "n_patches": len(self.patches),
+            **({"requested_normal_load_N": self.requested_load} if self.requested_load is not None else {}),
+            "elastic_limit_Pa": self.elastic_limit,
+            "warnings": self.warnings,
             "n_regions": sum(p.extra.get("regions", 1) for p in self.patches),
             "contact_angle_rad": self.contact_angle,
             "rolling_radius_m": self.rolling_radius,
@@ -244,6 +287,7 @@ def hertz_from_radii(
         rolling_radius=wheel_radius,
         elastic=el,
         hertz=h,
+        elastic_limit=min(wheel.shakedown_pressure, rail.shakedown_pressure),
     )
 
 
@@ -280,6 +324,8 @@ def solve_normal(
     separate_angle: float = SEPARATE_ANGLE,
     coupled: bool = True,
     element_size: float = 2e-4,
+    approach_direction: str = "vertical",
+    vertical_load: float | None = None,
 ) -> NormalContact:
     """Solve the normal contact of a placed wheel/rail pair for a given load.
 
@@ -301,17 +347,37 @@ def solve_normal(
         :func:`wheelrail.normal.kik_piotrowski.kp_for_approach`. [m], [rad], [-]
     element_size : float
         Side of the square elements of the exact solution (method "exact"). [m]
+    approach_direction : {"vertical", "normal"}
+        How the exact solution closes the gap: the wheel lowered vertically (default, CONTACT's: regions at other
+        angles than the first contact's close at their own rate) or moved along the first contact's normal.
+    vertical_load : float, optional
+        The vertical load the exact solution's pressure must carry, Σ p ΔA cos γ(y) with each element's own
+        inclination (``load`` is then only the start); ``None``: ``load`` is the normal force. [N]
 
     Returns
     -------
     NormalContact
+        With ``elastic_limit`` the shakedown pressure of the weaker material (its ``warnings`` say when p_max
+        exceeds it).
     """
+    check.choice("approach direction", approach_direction, ("vertical", "normal"))
+    if vertical_load is not None:
+        check.positive("vertical load", vertical_load, "N")
+    nc = _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance,
+                       separate_angle, coupled, element_size, approach_direction, vertical_load)  # fmt: skip
+    return replace(nc, elastic_limit=min(wheel.shakedown_pressure, rail.shakedown_pressure))
+
+
+def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance, separate_angle,
+                  coupled, element_size, approach_direction="vertical",
+                  vertical_load=None) -> NormalContact:  # fmt: skip
     load = _check_load(load)
     key = NORMAL_METHODS[method].name
     check.in_range("epsilon", epsilon, 0.0, 1.0, "-", low_open=True)
     el = combined_elastic(wheel, rail)
     s, f, R = geometry.s, geometry.separation, geometry.rolling_radius
-    A = 0.5 / R
+    Rx = _normal_section_radius(geometry)
+    A = 0.5 / Rx
     # the Hertz reference needs a convex separation at the contact point; where it is not (flange root, a
     # concave worn tread) there is no Hertz reference (``hertz is None``), and method "hertz" is refused
     B = _curvature_or_none(s, f, curvature_window)
@@ -333,12 +399,12 @@ def solve_normal(
         )
     if key == "exact":
         check.in_range("element_size", element_size, 1e-5, 2e-3, "m")
-        return _solve_exact(geometry, float(load), el, hz, element_size, kw)
-    eps_fn = kpec_epsilon(s, f, R, el.contact_modulus) if key == "kpec" else None
+        return _solve_exact(geometry, float(load), el, hz, element_size, kw, approach_direction, vertical_load)
+    eps_fn = kpec_epsilon(s, f, Rx, el.contact_modulus) if key == "kpec" else None
     delta, patches = kp_for_load(
         s,
         f,
-        R,
+        Rx,
         float(load),
         el.contact_modulus,
         epsilon=epsilon,
@@ -352,9 +418,12 @@ def solve_normal(
         **kw,
     )
     _check_window(patches, s, geometry)
+    patches = [replace(p, rolling_radius=R) for p in patches]  # (KP was given R/cos γ for the gap)
+    carried = float(sum(p.load for p in patches))
     return NormalContact(
         method=key,
-        load=float(sum(p.load for p in patches)),
+        load=carried,
+        requested_load=float(load) if abs(carried / load - 1) > 1e-3 else None,
         approach=delta,
         patches=patches,
         contact_angle=geometry.contact_angle,
@@ -365,12 +434,53 @@ def solve_normal(
     )
 
 
-def _solve_exact(geometry, load, el, hz, element, kw) -> NormalContact:
+def _normal_section_radius(geometry) -> float:
+    """The wheel's radius of curvature along the rolling direction in the contact plane, R/cos γ (Meusnier: the
+    rolling circle seen in a plane inclined by the contact angle γ). [m]"""
+    return geometry.rolling_radius / math.cos(geometry.contact_angle)
+
+
+#: the vertical approach's fixed point (the gap's closure and the vertical balance follow the approach) stops when
+#: the approach and the vertical force change by less than this; it gives up after APPROACH_MAXIT rounds
+APPROACH_RTOL = 1e-5
+APPROACH_MAXIT = 12
+
+
+def _vertical_fixed_point(solve, gap, y, geometry, delta0, load, vertical_load, area):
+    """The exact solution with the wheel lowered vertically (CONTACT's approach): the gap closes by δ c(y)/c0 with
+    the geometry's vertical closure c (the lateral part of the motion slides the wheel over the rail), and with a
+    vertical load the normal load is adjusted until Σ p ΔA cos γ(y) carries it (γ(y) = γ0 − atan(rail slope), each
+    element's own inclination). Returns (solution, normal load, vertical force)."""
+    s = geometry.s
+    c = np.interp(y, s, geometry.vertical_closure)
+    c0 = float(np.interp(0.0, s, geometry.vertical_closure))
+    rate = c / c0 - 1.0
+    cos_local = np.cos(geometry.contact_angle - np.arctan(np.interp(y, s, geometry.rail_slope)))
+    delta, target, sol = delta0, load, None
+    for _ in range(APPROACH_MAXIT):
+        sol = solve(gap - delta * rate[None, :], target, None if sol is None else sol.pressure)
+        vertical = float(np.sum(sol.pressure * cos_local[None, :]) * area)
+        step = abs(sol.approach / delta - 1)
+        delta = sol.approach
+        if vertical_load is not None:
+            target *= vertical_load / vertical
+        if step < APPROACH_RTOL and (vertical_load is None or abs(vertical / vertical_load - 1) < APPROACH_RTOL):
+            return sol, target, vertical
+    raise ConvergenceError(
+        f"the vertical approach of the exact contact did not settle in {APPROACH_MAXIT} rounds (last change of the "
+        f"approach {step:.2e})",
+        [],
+    )
+
+
+def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertical",
+                 vertical_load=None) -> NormalContact:  # fmt: skip
     """The exact solution on a window sized from the KP estimate, widened while the contact touches its border."""
     from wheelrail.normal.exact import exact_patches, solve_exact
 
     s, f, R = geometry.s, geometry.separation, geometry.rolling_radius
-    delta_kp, kp = kp_for_load(s, f, R, load, el.contact_modulus, slope=geometry.rail_slope,
+    Rx = _normal_section_radius(geometry)
+    delta_kp, kp = kp_for_load(s, f, Rx, load, el.contact_modulus, slope=geometry.rail_slope,
                                approach_guess=None if hz is None else 0.97 * hz.approach, **kw)  # fmt: skip
     reach = 1.25 * delta_kp
     for _ in range(4):
@@ -382,13 +492,22 @@ def _solve_exact(geometry, load, el, hz, element, kw) -> NormalContact:
                 "the exact contact reaches the end of the lateral window "
                 f"({s[0] * 1e3:.1f}..{s[-1] * 1e3:.1f} mm around the contact point): reduce the load"
             )
-        x_half = math.sqrt(2 * R * reach) + 2 * element
+        x_half = math.sqrt(2 * Rx * reach) + 2 * element
         ny = int(math.ceil((y_hi - y_lo) / element))
         nx = 2 * int(math.ceil(x_half / element))
         y = y_lo + element * (np.arange(ny) + 0.5)
         x = element * (np.arange(nx) - (nx - 1) / 2)
-        gap = np.interp(y, s, f)[None, :] + x[:, None] ** 2 / (2 * R)
+        gap = np.interp(y, s, f)[None, :] + x[:, None] ** 2 / (2 * Rx)
         sol = solve_exact(gap, x, y, el.contact_modulus, load=load, initial=_kp_pressure(kp, x, y))
+        if approach_direction == "vertical" and geometry.vertical_closure is not None:
+
+            def solve(g, n, p0, x=x, y=y):
+                return solve_exact(g, x, y, el.contact_modulus, load=n, initial=p0)
+
+            sol, _, vertical = _vertical_fixed_point(solve, gap, y, geometry, sol.approach, load, vertical_load,
+                                                     element**2)  # fmt: skip
+        else:
+            vertical = None
         pm = sol.pressure
         if not (pm[0].any() or pm[-1].any() or pm[:, 0].any() or pm[:, -1].any()):
             break
@@ -406,6 +525,7 @@ def _solve_exact(geometry, load, el, hz, element, kw) -> NormalContact:
         elastic=el,
         hertz=hz,
         geometry=geometry,
+        vertical_load=vertical,
     )
 
 
@@ -449,6 +569,7 @@ def solve_contact(
     smooth: float | None = None,
     load_direction: str = "vertical",
     roll_axis: str = "wheelset",
+    interpolation: str = "spline",
     **options,
 ) -> NormalContact:
     """Place a wheel on its rail and solve the normal contact (the common one-call case).
@@ -471,7 +592,9 @@ def solve_contact(
     spacing : float
         Lateral grid spacing of the separation. [m]
     smooth : float, optional
-        Profile smoothing λ. [m³]
+        λ of a smoothing spline along the profiles' arc length (default: the interpolating spline). [m³]
+    interpolation : {"spline", "linear"}
+        How the profiles join their points (:func:`wheelrail.geometry.place_wheel_on_rail`).
     load_direction : {"vertical", "normal"}
         ``load`` is the vertical wheel load (default: what 14 t per axle means; CONTACT's FZ), so the normal force in
         the contact plane is load / cos γ with the contact angle γ; or it is that normal force itself.
@@ -488,12 +611,20 @@ def solve_contact(
     --------
     >>> nc = solve_contact(68670.0)
     >>> len(nc.patches), round(nc.p_max / 1e6)
-    (1, 554)
+    (1, 553)
     """
     load = _check_load(load)
     check.choice("load direction", load_direction, ("vertical", "normal"))
     geo = place_wheel_on_rail(
-        wheel, rail, dy=dy, roll=roll, track=track, spacing=spacing, smooth=smooth, roll_axis=roll_axis
+        wheel,
+        rail,
+        dy=dy,
+        roll=roll,
+        track=track,
+        spacing=spacing,
+        smooth=smooth,
+        roll_axis=roll_axis,
+        interpolation=interpolation,
     )
     if geo.region in ("flange tip", "flange back"):
         import warnings
@@ -507,7 +638,10 @@ def solve_contact(
             WheelRailWarning,
             stacklevel=2,
         )
-    normal = load / math.cos(geo.contact_angle) if load_direction == "vertical" else load
+    vertical = load_direction == "vertical"
+    normal = load / math.cos(geo.contact_angle) if vertical else load
+    if method == "exact" and vertical:
+        options = {"vertical_load": load, **options}
     return solve_normal(geo, normal, method, wheel_material, rail_material, epsilon, **options)
 
 
@@ -549,4 +683,5 @@ def ellipse_contact(a: float, b: float, load: float, wheel: Material = STEEL, ra
         rolling_radius=math.inf,
         elastic=el,
         hertz=h,
+        elastic_limit=min(wheel.shakedown_pressure, rail.shakedown_pressure),
     )

@@ -21,7 +21,11 @@ from wheelrail.errors import ConvergenceError, InputError, NoContactError
 from wheelrail.normal.elliptic import complete_elliptic
 from wheelrail.normal.patch import Patch
 
-__all__ = ["kp_for_approach", "kp_for_load", "strip_kernel_integral", "EPSILON_KP"]
+__all__ = ["kp_for_approach", "kp_for_load", "strip_kernel_integral", "EPSILON_KP", "JUMP_TOLERANCE"]
+
+#: a load that falls in a jump of N(δ) is met at the jump's closer side when that side carries the load within this
+#: fraction; the contact then carries (and reports) that side's load, ``NormalContact.requested_load`` the asked one
+JUMP_TOLERANCE = 1e-2
 
 #: Kik and Piotrowski's reduction factor of the virtual penetration
 EPSILON_KP = 0.55
@@ -365,9 +369,10 @@ def kp_for_load(
         elif hi is None or x < hi:
             hi, n_hi = x, n
         if lo is not None and hi is not None and hi - lo < 1e-9:
-            # N(δ) steps here; a step at the grid's resolution (< 0.1 % of the load) is accepted at its closer side
+            # N(δ) steps here (a region appears or merges; KPEC's ε(δ) jumps with it): a step whose closer side
+            # lies within JUMP_TOLERANCE of the load is accepted there, and the contact reports the load it carries
             best = min((abs(n_lo / load - 1), lo), (abs(n_hi / load - 1), hi))
-            if best[0] < 1e-3:
+            if best[0] < JUMP_TOLERANCE:
                 n, core = n_of(math.exp(best[1]))
                 return math.exp(best[1]), _patches(core, h, rolling_radius, method, patch_kw)
             if n_lo == 0 or n_lo < 1e-3 * n_hi:

@@ -17,6 +17,10 @@ from wheelrail.errors import InputError, ProfileFormatError
 __all__ = ["Profile", "read_profile", "load_profile", "builtin_profiles", "BUILTIN_PROFILES"]
 
 _MM = 1e-3
+#: arc-length spacing of the profile curve the placement samples (a tenth of the surfaces' lateral grid would do;
+#: 10 µm leaves the linear pieces between samples 1e-3 of the finest element's curvature error) [m]
+CURVE_STEP = 1e-5
+
 #: a backward step of the points is accepted only on parts steeper than this (|dz|/|dy|): undercut rail sides
 _STEEP = 0.5
 
@@ -74,8 +78,95 @@ class Profile:
         """
         return _surface_cached(self, spacing, smooth)
 
+    def curve(self, step: float = CURVE_STEP, smooth: float | None = None):
+        """The profile as a smooth curve along its arc length, sampled every ``step``.
+
+        A cubic spline through the points, parametrised by the cumulative chord length (CONTACT's approach:
+        interpolating by default, a smoothing spline with ``smooth``): y(s) and z(s) are twice continuously
+        differentiable, so the surface has no kinks between the measured points (whose curvature jumps would make
+        pressure singularities in an exact solution) and steep parts (a flange face) keep their shape.
+
+        Parameters
+        ----------
+        step : float
+            Arc-length spacing of the samples. [m]
+        smooth : float, optional
+            λ of :func:`scipy.interpolate.make_smoothing_spline` on y(s) and z(s) (it penalises ∫(y''² + z''²) ds;
+            [m³] as ``surface``'s); ``None`` or 0: the interpolating spline through every point.
+
+        Returns
+        -------
+        y, z : ndarray
+            Points along the curve, in the order of the profile's points. [m]
+        """
+        return _curve_cached(self, step, smooth)
+
 
 _SURFACE_CACHE: dict = {}
+_CURVE_CACHE: dict = {}
+
+
+def natural_cubic_spline(t, values, ts):
+    """The natural cubic spline through (t_i, values_i) (zero curvature at both ends), at ``ts``; ``values`` of
+    shape (n, m) for m curves at once. Plain numpy (a tridiagonal solve): a short command need not load scipy.
+
+    Examples
+    --------
+    >>> t = np.array([0.0, 1.0, 2.0, 3.0])
+    >>> [round(float(v), 6) for v in natural_cubic_spline(t, (t**3)[:, None], np.array([1.5]))[:, 0]]
+    [3.15]
+    """
+    t = np.asarray(t, float)
+    v = np.asarray(values, float)
+    n = len(t)
+    h = np.diff(t)
+    slope = np.diff(v, axis=0) / h[:, None]
+    m = np.zeros_like(v)  # second derivatives, zero at both ends
+    if n > 2:
+        diag = 2.0 * (h[:-1] + h[1:])
+        rhs = 6.0 * (slope[1:] - slope[:-1])
+        sub = h[1:-1]  # below and above the diagonal
+        for i in range(1, n - 2):  # Thomas: eliminate the sub-diagonal
+            w = sub[i - 1] / diag[i - 1]
+            diag[i] -= w * sub[i - 1]
+            rhs[i] -= w * rhs[i - 1]
+        inner = np.empty_like(rhs)
+        inner[-1] = rhs[-1] / diag[-1]
+        for i in range(n - 4, -1, -1):
+            inner[i] = (rhs[i] - sub[i] * inner[i + 1]) / diag[i]
+        m[1:-1] = inner
+    ts = np.asarray(ts, float)
+    i = np.clip(np.searchsorted(t, ts, side="right") - 1, 0, n - 2)
+    hi = h[i][:, None]
+    a = ((t[i + 1] - ts)[:, None]) / hi
+    b = 1.0 - a
+    return a * v[i] + b * v[i + 1] + ((a**3 - a) * m[i] + (b**3 - b) * m[i + 1]) * hi * hi / 6.0
+
+
+def _curve_cached(profile: Profile, step: float, smooth):
+    key = (id(profile), step, smooth)
+    hit = _CURVE_CACHE.get(key)
+    if hit is not None and hit[0] is profile:
+        return hit[1], hit[2]
+    y, z = np.asarray(profile.y, float), np.asarray(profile.z, float)
+    seg = np.hypot(np.diff(y), np.diff(z))
+    keep = np.concatenate([[True], seg > 1e-9])  # repeated points have no arc length of their own
+    y, z = y[keep], z[keep]
+    t = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(y), np.diff(z)))])
+    n = max(int(math.ceil(t[-1] / step)), 1) + 1
+    ts = np.linspace(0.0, t[-1], n)
+    if len(t) < 3:
+        ys, zs = np.interp(ts, t, y), np.interp(ts, t, z)
+    elif smooth:
+        from scipy.interpolate import make_smoothing_spline
+
+        ys, zs = make_smoothing_spline(t, y, lam=smooth)(ts), make_smoothing_spline(t, z, lam=smooth)(ts)
+    else:
+        ys, zs = natural_cubic_spline(t, np.column_stack([y, z]), ts).T
+    if len(_CURVE_CACHE) > 64:
+        _CURVE_CACHE.clear()
+    _CURVE_CACHE[key] = (profile, ys, zs)
+    return ys, zs
 
 
 def _surface_cached(profile: Profile, spacing: float, smooth):
@@ -581,6 +672,30 @@ def builtin_profiles(kind: str | None = None) -> dict:
 _BUILTIN_CACHE: dict = {}
 
 
+#: profiles read from files, keyed by the file's content (SHA-256), its path, the kind and the reader's options
+_FILE_CACHE: dict = {}
+FILE_CACHE_SIZE = 32
+
+
+def _read_cached(path: Path, kind, kwargs) -> Profile:
+    """:func:`read_profile` once per file content: a file read again with the same bytes gives the same profile
+    object (hashing costs microseconds, parsing milliseconds); a changed file is read anew."""
+    import hashlib
+
+    try:
+        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError as exc:
+        raise InputError(f"profile {path}: cannot be read ({exc.strerror or exc})") from None
+    key = (digest, str(path), kind, tuple(sorted((k, repr(v)) for k, v in kwargs.items())))
+    prof = _FILE_CACHE.get(key)
+    if prof is None:
+        prof = read_profile(path, kind=kind, **kwargs)
+        if len(_FILE_CACHE) >= FILE_CACHE_SIZE:
+            _FILE_CACHE.pop(next(iter(_FILE_CACHE)))
+        _FILE_CACHE[key] = prof
+    return prof
+
+
 def load_profile(spec, kind: str | None = None, **kwargs) -> Profile:
     """A built-in profile by name (case-insensitive) or a profile file by path.
 
@@ -621,7 +736,7 @@ def load_profile(spec, kind: str | None = None, **kwargs) -> Profile:
             if not path.exists():
                 names = ", ".join(builtin_profiles(kind))
                 raise InputError(f"profile {spec!r} is neither a built-in name ({names}) nor an existing file")
-            prof = read_profile(path, kind=kind, **kwargs)
+            prof = _read_cached(path, kind, kwargs)
     if kind is not None and prof.kind != kind:
         raise InputError(f"profile {prof.name!r} is a {prof.kind} profile, but a {kind} profile is needed here")
     return prof

@@ -46,7 +46,11 @@ class ContactSetup:
     epsilon : float
         KP virtual-penetration factor. [-]
     smooth : float, optional
-        Profile smoothing λ. [m³]
+        λ of a smoothing spline along the profiles' arc length (default: the interpolating spline). [m³]
+    interpolation : {"spline", "linear"}
+        How the profiles join their points: a cubic spline along the arc length (default, CONTACT's approach) or
+        straight lines (whose kinks keep the exact p_max from converging;
+        :func:`wheelrail.geometry.place_wheel_on_rail`).
     semi_axes : (float, float), optional
         An explicit Hertz ellipse (a, b) instead of profiles. [m]
     load_direction : {"vertical", "normal"}
@@ -70,6 +74,7 @@ class ContactSetup:
     track: TrackGeometry = field(default_factory=TrackGeometry)
     epsilon: float = EPSILON_KP
     smooth: float | None = None
+    interpolation: str = "spline"
     semi_axes: tuple[float, float] | None = None
     load_direction: str = "vertical"
     roll_axis: str = "wheelset"
@@ -88,6 +93,9 @@ class ContactSetup:
             self, "load_direction", check.choice("load direction", self.load_direction, ("vertical", "normal"))
         )
         object.__setattr__(self, "roll_axis", check.choice("roll axis", self.roll_axis, ("wheelset", "datum")))
+        check.choice("interpolation", self.interpolation, ("spline", "linear"))
+        if self.smooth and self.interpolation != "spline":
+            raise InputError("smooth is the smoothing of the profile spline: it needs interpolation='spline'")
         object.__setattr__(self, "yaw", check.in_range("yaw", self.yaw, -0.1, 0.1, "rad"))
         check.in_range("element_size", self.element_size, 1e-5, 2e-3, "m")
         if self.smooth is not None:
@@ -107,8 +115,10 @@ class ContactSetup:
         if self.semi_axes is not None:
             return ellipse_contact(*self.semi_axes, self.normal_load)
         if self.method != "exact" and _builtin(self.wheel) and _builtin(self.rail):
-            return _solve_cached(self)
-        return self._solve()
+            nc = _solve_cached(self)
+        else:
+            nc = self._solve()
+        return replace(nc, neglected_yaw=self.yaw) if self.yaw else nc
 
     def _solve(self) -> NormalContact:
         return solve_contact(
@@ -121,6 +131,7 @@ class ContactSetup:
             track=self.track,
             epsilon=self.epsilon,
             smooth=self.smooth,
+            interpolation=self.interpolation,
             load_direction=self.load_direction,
             roll_axis=self.roll_axis,
             **({"element_size": self.element_size} if self.method == "exact" else {}),
@@ -142,6 +153,7 @@ class ContactSetup:
             roll_rad=self.roll,
             epsilon=self.epsilon,
             smooth_m3=self.smooth,
+            interpolation=self.interpolation,
             load_direction=self.load_direction,
             roll_axis=self.roll_axis,
             yaw_rad=self.yaw,
