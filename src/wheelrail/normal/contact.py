@@ -442,8 +442,10 @@ def _normal_section_radius(geometry) -> float:
 
 #: the vertical approach's fixed point (the gap's closure and the vertical balance follow the approach) stops when
 #: the approach and the vertical force change by less than this; it gives up after APPROACH_MAXIT rounds
-APPROACH_RTOL = 1e-5
+APPROACH_RTOL = 1e-4
 APPROACH_MAXIT = 12
+#: the pressure tolerance of the vertical approach's rounds before the last (the last uses the solver's own)
+COARSE_TOLERANCE = 1e-4
 
 
 def _vertical_fixed_point(solve, gap, y, geometry, delta0, load, vertical_load, area):
@@ -456,16 +458,23 @@ def _vertical_fixed_point(solve, gap, y, geometry, delta0, load, vertical_load, 
     c0 = float(np.interp(0.0, s, geometry.vertical_closure))
     rate = c / c0 - 1.0
     cos_local = np.cos(geometry.contact_angle - np.arctan(np.interp(y, s, geometry.rail_slope)))
-    delta, target, sol = delta0, load, None
+    if vertical_load is not None:  # the first guess of the normal load from the first contact's angle
+        load = vertical_load / math.cos(geometry.contact_angle)
+    delta, target, sol, coarse = delta0, load, None, True
     for _ in range(APPROACH_MAXIT):
-        sol = solve(gap - delta * rate[None, :], target, None if sol is None else sol.pressure)
+        # rounds with a coarse pressure tolerance until the approach and the balance settle, then one fine round
+        sol = solve(gap - delta * rate[None, :], target, None if sol is None else sol.pressure,
+                    COARSE_TOLERANCE if coarse else None)  # fmt: skip
         vertical = float(np.sum(sol.pressure * cos_local[None, :]) * area)
         step = abs(sol.approach / delta - 1)
         delta = sol.approach
+        off = 0.0 if vertical_load is None else abs(vertical / vertical_load - 1)
         if vertical_load is not None:
             target *= vertical_load / vertical
-        if step < APPROACH_RTOL and (vertical_load is None or abs(vertical / vertical_load - 1) < APPROACH_RTOL):
-            return sol, target, vertical
+        if step < APPROACH_RTOL and off < APPROACH_RTOL:
+            if not coarse:
+                return sol, target, vertical
+            coarse = False
     raise ConvergenceError(
         f"the vertical approach of the exact contact did not settle in {APPROACH_MAXIT} rounds (last change of the "
         f"approach {step:.2e})",
@@ -498,15 +507,17 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
         y = y_lo + element * (np.arange(ny) + 0.5)
         x = element * (np.arange(nx) - (nx - 1) / 2)
         gap = np.interp(y, s, f)[None, :] + x[:, None] ** 2 / (2 * Rx)
-        sol = solve_exact(gap, x, y, el.contact_modulus, load=load, initial=_kp_pressure(kp, x, y))
+        p_kp = _kp_pressure(kp, x, y)
         if approach_direction == "vertical" and geometry.vertical_closure is not None:
 
-            def solve(g, n, p0, x=x, y=y):
-                return solve_exact(g, x, y, el.contact_modulus, load=n, initial=p0)
+            def solve(g, n, p0, tol, x=x, y=y, p_kp=p_kp):
+                kw_tol = {} if tol is None else {"tolerance": tol}
+                return solve_exact(g, x, y, el.contact_modulus, load=n, initial=p_kp if p0 is None else p0, **kw_tol)
 
-            sol, _, vertical = _vertical_fixed_point(solve, gap, y, geometry, sol.approach, load, vertical_load,
+            sol, _, vertical = _vertical_fixed_point(solve, gap, y, geometry, delta_kp, load, vertical_load,
                                                      element**2)  # fmt: skip
         else:
+            sol = solve_exact(gap, x, y, el.contact_modulus, load=load, initial=p_kp)
             vertical = None
         pm = sol.pressure
         if not (pm[0].any() or pm[-1].any() or pm[:, 0].any() or pm[:, -1].any()):
