@@ -169,7 +169,10 @@ def _add_profile_options(p):
         "--roll-axis", choices=["wheelset", "datum"], default=None, help="roll about the wheelset centre (default)"
     )
     g.add_argument(
-        "--yaw", type=_num("yaw"), default=None, help="wheelset yaw [mrad] (neglected by the normal contact)"
+        "--yaw",
+        type=_num("yaw"),
+        default=None,
+        help="wheelset yaw [mrad] (in the exact method's gap; hertz, kp and kpec neglect it and say so)",
     )
     g.add_argument(
         "--load-direction",

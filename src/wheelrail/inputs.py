@@ -69,7 +69,9 @@ FIELDS = {
     "dy_mm": Field("contact", float, "mm", "lateral wheelset shift", -100, 100),
     "roll_mrad": Field("contact", float, "mrad", "wheelset roll relative to the rail"),
     "roll_axis": Field("contact", str, "", "roll about the wheelset centre (wheelset) or the tread datum (datum)"),
-    "yaw_mrad": Field("contact", float, "mrad", "wheelset yaw angle (carried; the 2-D normal contact neglects it)"),
+    "yaw_mrad": Field(
+        "contact", float, "mrad", "wheelset yaw angle (in the exact method's gap; the other methods neglect it)"
+    ),
     "load_direction": Field("contact", str, "", "the load is vertical (default) or normal to the contact plane"),
     "element_mm": Field("contact", float, "mm", "element size of the exact normal contact"),
     "method": Field("contact", str, "", "normal-contact method"),

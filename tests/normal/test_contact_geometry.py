@@ -5,6 +5,7 @@ import csv
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from wheelrail.normal import solve_contact
@@ -41,24 +42,23 @@ def test_exact_p_max_converges_with_the_element_size_only_on_smooth_profiles(int
 
 
 @pytest.mark.parametrize(
-    "case, area_tol",
-    # the tread positions Δy 0 and 0.5 mm and the flange positions 6, 6.5 and 7 mm, where CONTACT has one region;
-    # wheelrail neglects the benchmark's yaw (1.2 mrad at 0.5 mm, 14-17 mrad on the flange), which CONTACT finds
-    # moves the area by up to 20 %: the flange area gets 8 %
-    [(1, 0.05), (2, 0.05), (13, 0.08), (14, 0.08), (15, 0.08)],
+    "case, approach_tol",
+    # the tread positions Δy 0 and 0.5 mm and the flange positions 6, 6.5 and 7 mm, where CONTACT has one region,
+    # with the benchmark's roll and yaw; the approach at 6.5 mm is off by 3.9 %
+    [(1, 0.03), (2, 0.03), (13, 0.03), (14, 0.04), (15, 0.03)],
 )
-def test_the_exact_solution_meets_contact_on_the_benchmark(case, area_tol):
+def test_the_exact_solution_meets_contact_on_the_benchmark(case, approach_tol):
     """At CONTACT's normal force of the patch (its friction changes the vertical balance, which a normal problem
-    without tangential forces cannot), the exact method's approach within 3 %, p_max within 5 % and the area within
-    the stated tolerance of CONTACT's full solution (0.2 mm elements, tests/data/contact/mbench_a22_right_ref.csv)."""
+    without tangential forces cannot), the exact method's approach within the stated tolerance, p_max and area within
+    5 % of CONTACT's full solution (0.2 mm elements, tests/data/contact/mbench_a22_right_ref.csv)."""
     r = _cases()[case]
     with _tip_warning(case):
         nc = solve_contact(float(r["fn_N"]), dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]), method="exact",
-                           load_direction="normal")  # fmt: skip
-    assert len(nc.patches) == int(r["patches"])
-    assert nc.approach == pytest.approx(float(r["approach_mm"]) * 1e-3, rel=0.03)
+                           load_direction="normal", yaw=float(r["yaw_rad"]))  # fmt: skip
+    assert len(nc.patches) == int(r["patches"]) and not any("yaw" in w for w in nc.warnings)
+    assert nc.approach == pytest.approx(float(r["approach_mm"]) * 1e-3, rel=approach_tol)
     assert nc.p_max == pytest.approx(float(r["pmax_MPa"]) * 1e6, rel=0.05)
-    assert nc.area == pytest.approx(float(r["area_mm2"]) * 1e-6, rel=area_tol)
+    assert nc.area == pytest.approx(float(r["area_mm2"]) * 1e-6, rel=0.05)
     assert abs(nc.contact_angle) == pytest.approx(abs(float(r["deltcp_rad"])), abs=0.12)
 
 
@@ -108,9 +108,11 @@ def test_the_docs_benchmark_table_is_the_run():
         return [w / c - 1 for w, c in zip(r["wheelrail"], r["ref"])]
 
     tread = [r for r in rows if r["y_mm"] <= 4.5 or r["y_mm"] == 5.5]
-    assert all(max(abs(e) for e in err(r)) < 0.015 for r in tread)
+    assert all(max(abs(e) for e in err(r)) < 0.01 for r in tread)
     flange = [r for r in rows if r["y_mm"] >= 6.0]
-    assert all(abs(err(r)[0]) < 0.025 and -0.06 < err(r)[2] < -0.015 and 0.025 < err(r)[1] < 0.11 for r in flange)
+    assert all(abs(err(r)[0]) < 0.04 and abs(err(r)[2]) < 0.025 and 0.0 < err(r)[1] < 0.065 for r in flange)
+    five = next(r for r in rows if r["y_mm"] == 5.0)
+    assert five["patches"] == 2 and err(five)[1] < -0.1  # the open part: one plane per region
 
 
 def test_the_vertical_approach_balances_the_vertical_load_with_each_elements_inclination():
@@ -127,3 +129,16 @@ def test_the_vertical_approach_balances_the_vertical_load_with_each_elements_inc
         return sum(p.load for p in far) / nc.load
 
     assert tread_share(vert) > 1.2 * tread_share(norm) > 0
+
+
+def test_yaw_moves_the_flange_patch_forward_and_kp_says_it_neglects_it():
+    r = _cases()[14]  # Δy 6.5 mm, 15.6 mrad
+    kw = dict(dy=6.5e-3, roll=float(r["roll_rad"]), load_direction="normal")
+    yawed = solve_contact(float(r["fn_N"]), method="exact", yaw=float(r["yaw_rad"]), **kw)
+    straight = solve_contact(float(r["fn_N"]), method="exact", **kw)
+    lead = abs(float(np.average(yawed.main.x_centre, weights=yawed.main.p_strip)))
+    R, g = yawed.rolling_radius, yawed.contact_angle
+    assert lead == pytest.approx(float(r["yaw_rad"]) * R * math.tan(g), rel=0.3)  # the contact point's lead ψ R tan γ
+    assert abs(straight.main.x_centre).max() < 1e-3
+    kp = solve_contact(float(r["fn_N"]), method="kp", yaw=float(r["yaw_rad"]), **kw)
+    assert any("yaw" in w and "neglected by the kp method" in w for w in kp.warnings)

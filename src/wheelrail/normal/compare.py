@@ -52,10 +52,10 @@ def benchmark_rows(reference: list[dict], element_size: float = 2e-4) -> list[di
     A-2.2 as CONTACT solves it; the test suite passes CONTACT's rows, ``tests/data/contact/mbench_a22_right_ref.csv``).
 
     Each reference row gives ``y_mm``, ``roll_rad``, ``yaw_rad``, ``fn_N``, ``approach_mm``, ``area_mm2``,
-    ``pmax_MPa``. wheelrail solves the built-in S1002/UIC60 (the benchmark's files) at the same lateral shift and
-    roll, for the reference's normal force (its friction changes the vertical balance, which a normal problem without
-    tangential forces does not have), and neglects the yaw (it says so). Returns one dict per row with both
-    solutions (SI) and wheelrail's region."""
+    ``pmax_MPa``. wheelrail solves the built-in S1002/UIC60 (the benchmark's files) at the same lateral shift, roll
+    and yaw, for the reference's normal force (its friction changes the vertical balance, which a normal problem
+    without tangential forces does not have). Returns one dict per row with both solutions (SI) and wheelrail's
+    region."""
     import warnings
 
     rows = []
@@ -63,7 +63,8 @@ def benchmark_rows(reference: list[dict], element_size: float = 2e-4) -> list[di
         with warnings.catch_warnings(record=True):
             warnings.simplefilter("always")
             nc = solve_contact(float(r["fn_N"]), dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]), method="exact",
-                               load_direction="normal", element_size=element_size)  # fmt: skip
+                               load_direction="normal", element_size=element_size,
+                               yaw=float(r["yaw_rad"]))  # fmt: skip
         rows.append({
             "y_mm": float(r["y_mm"]), "yaw_mrad": float(r["yaw_rad"]) * 1e3, "fn_N": float(r["fn_N"]),
             "ref": (float(r["approach_mm"]) * 1e-3, float(r["area_mm2"]) * 1e-6, float(r["pmax_MPa"]) * 1e6),

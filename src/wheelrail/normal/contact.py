@@ -98,7 +98,8 @@ class NormalContact:
         The peak pressure above which the elastic solution is beyond the steel's elastic limit: the shakedown
         pressure 4k of the weaker body (:attr:`wheelrail.materials.Material.shakedown_pressure`). [Pa]
     neglected_yaw : float
-        A wheelset yaw the set-up carries (for the creepages) that the 2-D normal contact does not see. [rad]
+        A wheelset yaw that the method does not see (Hertz, KP and KPEC work on the 2-D profile section; the exact
+        method takes it into its gap). [rad]
     """
 
     @property
@@ -113,8 +114,9 @@ class NormalContact:
             )
         if self.neglected_yaw:
             out.append(
-                f"the wheelset's yaw of {self.neglected_yaw * 1e3:g} mrad is neglected by the normal contact (the "
-                "2-D profile section; it gives the creepages only): in CONTACT 12 mrad moves the area by about 20 %"
+                f"the wheelset's yaw of {self.neglected_yaw * 1e3:g} mrad is neglected by the {self.method} method "
+                "(the 2-D profile section; it gives the creepages only): in CONTACT 12 mrad moves the area by about "
+                "20 % in flange-root contact; the exact method takes yaw into its gap"
             )
         if self.requested_load is not None:
             out.append(
@@ -326,6 +328,7 @@ def solve_normal(
     element_size: float = 2e-4,
     approach_direction: str = "vertical",
     vertical_load: float | None = None,
+    yaw: float = 0.0,
 ) -> NormalContact:
     """Solve the normal contact of a placed wheel/rail pair for a given load.
 
@@ -353,6 +356,10 @@ def solve_normal(
     vertical_load : float, optional
         The vertical load the exact solution's pressure must carry, Σ p ΔA cos γ(y) with each element's own
         inclination (``load`` is then only the start); ``None``: ``load`` is the normal force. [N]
+    yaw : float
+        Wheelset yaw ψ, in the gap of the exact method (each strip's gap h = f + x²/(2R_x) + a x with
+        a = ψ cos γ0 tan γ(y): the patch moves along x where the contact angle is large and changes its shape there);
+        the other methods neglect it and say so (``NormalContact.warnings``). [rad]
 
     Returns
     -------
@@ -363,14 +370,16 @@ def solve_normal(
     check.choice("approach direction", approach_direction, ("vertical", "normal"))
     if vertical_load is not None:
         check.positive("vertical load", vertical_load, "N")
+    yaw = check.in_range("yaw", yaw, -0.1, 0.1, "rad")
     nc = _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance,
-                       separate_angle, coupled, element_size, approach_direction, vertical_load)  # fmt: skip
-    return replace(nc, elastic_limit=min(wheel.shakedown_pressure, rail.shakedown_pressure))
+                       separate_angle, coupled, element_size, approach_direction, vertical_load, yaw)  # fmt: skip
+    return replace(nc, elastic_limit=min(wheel.shakedown_pressure, rail.shakedown_pressure),
+                   neglected_yaw=0.0 if nc.method == "exact" else yaw)  # fmt: skip
 
 
 def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance, separate_angle,
-                  coupled, element_size, approach_direction="vertical",
-                  vertical_load=None) -> NormalContact:  # fmt: skip
+                  coupled, element_size, approach_direction="vertical", vertical_load=None,
+                  yaw=0.0) -> NormalContact:  # fmt: skip
     load = _check_load(load)
     key = NORMAL_METHODS[method].name
     check.in_range("epsilon", epsilon, 0.0, 1.0, "-", low_open=True)
@@ -399,7 +408,7 @@ def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window
         )
     if key == "exact":
         check.in_range("element_size", element_size, 1e-5, 2e-3, "m")
-        return _solve_exact(geometry, float(load), el, hz, element_size, kw, approach_direction, vertical_load)
+        return _solve_exact(geometry, float(load), el, hz, element_size, kw, approach_direction, vertical_load, yaw)
     eps_fn = kpec_epsilon(s, f, Rx, el.contact_modulus) if key == "kpec" else None
     delta, patches = kp_for_load(
         s,
@@ -482,8 +491,31 @@ def _vertical_fixed_point(solve, gap, y, geometry, delta0, load, vertical_load, 
     )
 
 
-def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertical",
-                 vertical_load=None) -> NormalContact:  # fmt: skip
+def _yaw_term(geometry, y, yaw):
+    """a(y) of the gap's slope along x at x = 0 of a wheelset yawed by ψ, ψ cos γ0 tan γ(y) with the local contact
+    angle γ(y): each strip's least gap lies near x_c = −a R_x (the contact point's lead; it places the window). [-]"""
+    if not yaw:
+        return np.zeros_like(y)
+    local = geometry.contact_angle - np.arctan(np.interp(y, geometry.s, geometry.rail_slope))
+    return yaw * math.cos(geometry.contact_angle) * np.tan(local)
+
+
+def _yawed_gap(geometry, x, y, yaw):
+    """The separation f(x, s) of a wheelset yawed by ψ: at rolled distance x the wheel's profile section lies shifted
+    laterally by −ψx in track coordinates, i.e. by (−ψx cos γ0, ψx sin γ0) along and normal to the contact plane;
+    the wheel's surface there, n_w(s) = rail height − f, is interpolated at the shifted s (exactly, not to first
+    order: the flange's curvature makes the second order count). [m]"""
+    s, f, nr = geometry.s, geometry.separation, geometry.rail_height
+    nw = nr - f
+    g0 = geometry.contact_angle
+    ds = -yaw * x * math.cos(g0)  # (nx,)
+    dn = yaw * x * math.sin(g0)
+    ys = y[None, :] - ds[:, None]
+    return np.interp(y, s, nr)[None, :] - np.interp(ys, s, nw) - dn[:, None]
+
+
+def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertical", vertical_load=None,
+                 yaw=0.0) -> NormalContact:  # fmt: skip
     """The exact solution on a window sized from the KP estimate, widened while the contact touches its border."""
     from wheelrail.normal.exact import exact_patches, solve_exact
 
@@ -503,11 +535,28 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
             )
         x_half = math.sqrt(2 * Rx * reach) + 2 * element
         ny = int(math.ceil((y_hi - y_lo) / element))
-        nx = 2 * int(math.ceil(x_half / element))
         y = y_lo + element * (np.arange(ny) + 0.5)
-        x = element * (np.arange(nx) - (nx - 1) / 2)
-        gap = np.interp(y, s, f)[None, :] + x[:, None] ** 2 / (2 * Rx)
+        x_lo, x_hi = -x_half, x_half
+        if yaw:  # the patch leads or lags where the contact angle is large: place the window on the yawed gap
+            lead = float(np.max(np.abs(_yaw_term(geometry, y, yaw)))) * Rx
+            xp = np.linspace(-lead - 2 * x_half, lead + 2 * x_half, 801)
+            gp = _yawed_gap(geometry, xp, y, yaw) + xp[:, None] ** 2 / (2 * Rx)
+            near = gp - gp.min() < reach
+            ix, iy = np.flatnonzero(near.any(axis=1)), np.flatnonzero(near.any(axis=0))
+            x_lo, x_hi = xp[ix[0]] - 2 * element, xp[ix[-1]] + 2 * element
+            y = y[max(iy[0] - 2, 0) : iy[-1] + 3]
+            ny = y.size
+        nx = 2 * int(math.ceil(0.5 * (x_hi - x_lo) / element))
+        x = 0.5 * (x_lo + x_hi) + element * (np.arange(nx) - (nx - 1) / 2)
+        section = _yawed_gap(geometry, x, y, yaw) if yaw else np.interp(y, s, f)[None, :]
+        gap = section + x[:, None] ** 2 / (2 * Rx)
+        gap -= gap.min()  # the approach counts from the first contact of the yawed wheel
         p_kp = _kp_pressure(kp, x, y)
+        if yaw:  # the KP start moved to each strip's least gap
+            xc = x[np.argmin(gap, axis=0)]
+            p0 = _kp_pressure(kp, x - 0.5 * (x_lo + x_hi), y)
+            p_kp = np.stack([np.interp(x - xc[j], x - 0.5 * (x_lo + x_hi), p0[:, j], left=0.0, right=0.0)
+                             for j in range(ny)], axis=1)  # fmt: skip
         if approach_direction == "vertical" and geometry.vertical_closure is not None:
 
             def solve(g, n, p0, tol, x=x, y=y, p_kp=p_kp):

@@ -249,15 +249,24 @@ class ExactPatch(Patch):
         return ContactGrid(y=yc, dy=dy, x=x, dx=dxs, x_lead=xc + xl, half_length=xl, pressure=p, patch=self)
 
 
-def exact_patches(sol: ExactSolution, origin_index: int, **kw) -> list[ExactPatch]:
-    """Split the solution into patches: runs of rows with contact (separated by rows without). Largest load first."""
+#: regions of the exact solution closer than this laterally form one patch: CONTACT merges contact patches less than
+#: D_SEP apart (``combine_cpatches`` in its m_wr_locatecp.f90; 8 mm in its Manchester benchmark input) [m]
+EXACT_COMBINE_DISTANCE = 8e-3
+
+
+def exact_patches(sol: ExactSolution, origin_index: int, combine_distance: float = EXACT_COMBINE_DISTANCE,
+                  **kw) -> list[ExactPatch]:  # fmt: skip
+    """Split the solution into patches: runs of rows with contact (regions, separated by rows without), the regions
+    less than ``combine_distance`` apart laterally joined into one patch (CONTACT's rule with its benchmark's
+    D_SEP = 8 mm; ``extra["regions"]`` counts them). Largest load first."""
     p = sol.pressure.T  # rows (y) first
     dxe = float(sol.x[1] - sol.x[0])
+    dye = float(sol.y[1] - sol.y[0]) if len(sol.y) > 1 else dxe
     inside = p > 0
     has = inside.any(axis=1)
-    patches = []
-    j = 0
     n = len(sol.y)
+    runs = []
+    j = 0
     while j < n:
         if not has[j]:
             j += 1
@@ -265,6 +274,13 @@ def exact_patches(sol: ExactSolution, origin_index: int, **kw) -> list[ExactPatc
         k = j
         while k < n and has[k]:
             k += 1
+        if runs and (j - runs[-1][1]) * dye < combine_distance:
+            runs[-1] = (runs[-1][0], k, runs[-1][2] + 1)
+        else:
+            runs.append((j, k, 1))
+        j = k
+    patches = []
+    for j, k, regions in runs:
         rows = slice(max(j - 1, 0), min(k + 1, n))  # one empty row on each side bounds the lateral extent
         pm = p[rows]
         ins = pm > 0
@@ -290,11 +306,10 @@ def exact_patches(sol: ExactSolution, origin_index: int, **kw) -> list[ExactPatc
                 method="exact",
                 pressure_map=pm,
                 x_nodes=sol.x,
-                extra={"regions": 1, "iterations": sol.iterations},
+                extra={"regions": regions, "iterations": sol.iterations},
                 **kw,
             )
         )
-        j = k
     if not patches:
         raise NoContactError("no contact: the exact solution carries no pressure")
     return sorted(patches, key=lambda q: -q.load)

@@ -59,8 +59,9 @@ class ContactSetup:
     roll_axis : {"wheelset", "datum"}
         Roll about the wheelset centre (default, CONTACT's) or about the tread datum.
     yaw : float
-        Wheelset yaw angle. wheelrail's normal contact works on the 2-D profile section and neglects yaw (a
-        second-order effect below about 10 mrad); it is carried for the creepages of a yawed wheelset. [rad]
+        Wheelset yaw angle: in the exact method's gap (the profile section shifted laterally along the rolling
+        direction); Hertz, KP and KPEC neglect it and say so (``NormalContact.warnings``); the creepages of a yawed
+        wheelset use it in every case. [rad]
     element_size : float
         Elements of the exact normal contact. [m]
     """
@@ -118,7 +119,7 @@ class ContactSetup:
             nc = _solve_cached(self)
         else:
             nc = self._solve()
-        return replace(nc, neglected_yaw=self.yaw) if self.yaw else nc
+        return nc
 
     def _solve(self) -> NormalContact:
         return solve_contact(
@@ -134,6 +135,7 @@ class ContactSetup:
             interpolation=self.interpolation,
             load_direction=self.load_direction,
             roll_axis=self.roll_axis,
+            yaw=self.yaw,
             **({"element_size": self.element_size} if self.method == "exact" else {}),
         )
 
