@@ -142,3 +142,32 @@ def test_yaw_moves_the_flange_patch_forward_and_kp_says_it_neglects_it():
     assert abs(straight.main.x_centre).max() < 1e-3
     kp = solve_contact(float(r["fn_N"]), method="kp", yaw=float(r["yaw_rad"]), **kw)
     assert any("yaw" in w and "neglected by the kp method" in w for w in kp.warnings)
+
+
+def test_the_lateral_force_is_the_normal_pressure_seen_in_track_coordinates():
+    """Σ p ΔA sin γ(y) beside Σ p ΔA cos γ(y): on the flange face their ratio is about tan γ of the first contact, on
+    the tread it is small; both components are positive (towards the track centre, and down on the rail)."""
+    flange = solve_contact(1e4, dy=6.5e-3, method="exact").summary()
+    assert flange["vertical_load_N"] == pytest.approx(1e4, rel=1e-4)
+    ratio = flange["lateral_load_N"] / flange["vertical_load_N"]
+    assert ratio == pytest.approx(math.tan(flange["contact_angle_rad"]), rel=0.1)
+    tread = solve_contact(1e4, method="exact").summary()
+    assert 0 < tread["lateral_load_N"] < 0.05 * tread["vertical_load_N"]
+    assert math.hypot(flange["lateral_load_N"], flange["vertical_load_N"]) == pytest.approx(
+        flange["normal_load_N"], rel=0.01
+    )
+
+
+def test_the_docs_kpec_table_is_the_run():
+    from wheelrail.normal.compare import benchmark_rows, benchmark_table
+
+    with (REF.parent / "mbench_a22_kpec_ref.csv").open() as fh:
+        ref = [r for r in csv.DictReader(fh) if r["method"] == "kpec"]
+    rows = benchmark_rows(ref, method="kpec")
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "normal-contact.md").read_text()
+    block = doc.split("<!-- mbench-kpec -->")[1].split("<!-- /mbench-kpec -->")[0].strip()
+    assert block == benchmark_table(rows).strip()
+    # the claims beside it: within 2 % at 0.5 and 5 mm; at 0 mm the same area, a larger approach, a lower peak
+    err = {r["y_mm"]: [w / c - 1 for w, c in zip(r["wheelrail"], r["ref"])] for r in rows}
+    assert all(abs(e) < 0.02 for y in (0.5, 5.0) for e in err[y])
+    assert abs(err[0.0][1]) < 0.03 and err[0.0][0] > 0.1 and err[0.0][2] < -0.25

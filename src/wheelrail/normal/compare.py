@@ -47,7 +47,7 @@ def methods_table(rows) -> str:
     return "\n".join(out) + "\n"
 
 
-def benchmark_rows(reference: list[dict], element_size: float = 2e-4) -> list[dict]:
+def benchmark_rows(reference: list[dict], element_size: float = 2e-4, method: str = "exact") -> list[dict]:
     """wheelrail's exact solution beside a reference solver's, position by position (the Manchester benchmark
     A-2.2 as CONTACT solves it; the test suite passes CONTACT's rows, ``tests/data/contact/mbench_a22_right_ref.csv``).
 
@@ -55,16 +55,17 @@ def benchmark_rows(reference: list[dict], element_size: float = 2e-4) -> list[di
     ``pmax_MPa``. wheelrail solves the built-in S1002/UIC60 (the benchmark's files) at the same lateral shift, roll
     and yaw, for the reference's normal force (its friction changes the vertical balance, which a normal problem
     without tangential forces does not have). Returns one dict per row with both solutions (SI) and wheelrail's
-    region."""
+    region. ``method`` is wheelrail's method to set beside the reference (``"kpec"`` beside CONTACT's KPEC, which
+    neglects the yaw and says so)."""
     import warnings
 
     rows = []
     for r in reference:
         with warnings.catch_warnings(record=True):
             warnings.simplefilter("always")
-            nc = solve_contact(float(r["fn_N"]), dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]), method="exact",
-                               load_direction="normal", element_size=element_size,
-                               yaw=float(r["yaw_rad"]))  # fmt: skip
+            extra = {"element_size": element_size} if method == "exact" else {}
+            nc = solve_contact(float(r["fn_N"]), dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]), method=method,
+                               load_direction="normal", yaw=float(r["yaw_rad"]), **extra)  # fmt: skip
         rows.append({
             "y_mm": float(r["y_mm"]), "yaw_mrad": float(r["yaw_rad"]) * 1e3, "fn_N": float(r["fn_N"]),
             "ref": (float(r["approach_mm"]) * 1e-3, float(r["area_mm2"]) * 1e-6, float(r["pmax_MPa"]) * 1e6),

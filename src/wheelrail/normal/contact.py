@@ -50,7 +50,8 @@ NORMAL_METHODS.register(
 NORMAL_METHODS.register(
     "kpec",
     "kpec",
-    "Kik–Piotrowski with ellipse correction ε(y) (CONTACT's KPEC; gives Hertz on elliptic gaps)",
+    "Kik–Piotrowski with ellipse correction ε(y), region by region (CONTACT's KPEC on one region; gives Hertz on "
+    "elliptic gaps; CONTACT's own beside it in docs/normal-contact.md)",
     ("PiotrowskiKik2008", "CONTACT"),
 )
 
@@ -94,6 +95,10 @@ class NormalContact:
         The vertical force the pressure carries, Σ p ΔA cos γ with each element's own inclination, where the
         solution balanced it (the exact method lowering the wheel vertically); else load · cos γ of the first
         contact. [N]
+    lateral_load : float or None
+        The lateral component of the normal force on the wheel, Σ p ΔA sin γ, positive towards the track centre (a
+        flange contact's guiding force); the exact method sums it element by element, else N sin γ of the first
+        contact. [N]
     elastic_limit : float
         The peak pressure above which the elastic solution is beyond the steel's elastic limit: the shakedown
         pressure 4k of the weaker body (:attr:`wheelrail.materials.Material.shakedown_pressure`). [Pa]
@@ -136,6 +141,7 @@ class NormalContact:
     geometry: object = field(default=None, compare=False, repr=False)
     requested_load: float | None = None
     vertical_load: float | None = None
+    lateral_load: float | None = None
     elastic_limit: float = math.inf
     neglected_yaw: float = 0.0
 
@@ -170,6 +176,9 @@ class NormalContact:
             "vertical_load_N": self.load * math.cos(self.contact_angle)
             if self.vertical_load is None
             else self.vertical_load,
+            "lateral_load_N": self.load * math.sin(self.contact_angle)
+            if self.lateral_load is None
+            else self.lateral_load,
             "approach_m": self.approach,
             "area_m2": self.area,
             "length_m": m.length,
@@ -575,6 +584,11 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
     else:
         raise ConvergenceError("the exact contact kept reaching the border of its window", [])
     patches = exact_patches(sol, 0, **kw, rolling_radius=R)
+    # the normal pressure's components in track coordinates, each element with its own inclination γ(y)
+    local = geometry.contact_angle - np.arctan(np.interp(sol.y, s, geometry.rail_slope))
+    force = sol.pressure.sum(axis=0) * element**2
+    vertical = float(np.sum(force * np.cos(local)))
+    lateral = float(np.sum(force * np.sin(local)))
     return NormalContact(
         method="exact",
         load=float(sum(p.load for p in patches)),
@@ -586,6 +600,7 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
         hertz=hz,
         geometry=geometry,
         vertical_load=vertical,
+        lateral_load=lateral,
     )
 
 
