@@ -38,14 +38,16 @@ def _num(name):
 def _nums(name):
     """argparse type of a comma list of finite numbers."""
 
+    one = _num(name)
+
     def conv(text):
+        parts = [t for t in str(text).split(",") if t.strip()]
         try:
-            vals = [float(t) for t in str(text).split(",") if t.strip()]
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} {text!r} is not a number or a comma list of numbers") from None
-        if not vals or not all(math.isfinite(v) for v in vals):
-            raise argparse.ArgumentTypeError(f"{name} {text!r} must be finite numbers")
-        return vals
+            return [one(t) for t in parts] if parts else one("")
+        except argparse.ArgumentTypeError:
+            raise argparse.ArgumentTypeError(
+                f"{name} {text!r} is not a number or a comma list of finite numbers"
+            ) from None
 
     return conv
 

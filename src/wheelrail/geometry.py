@@ -152,6 +152,11 @@ class ContactGeometry:
         """Slope dn/ds of the rail surface in the contact plane (0 at the contact point). [-]"""
         return np.gradient(self.rail_height, self.s)
 
+    def local_angle(self, s_points) -> np.ndarray:
+        """The rail surface's own contact angle at positions s of the contact plane, γ − atan(dn/ds): each
+        element's inclination in track coordinates. [rad]"""
+        return self.contact_angle - np.arctan(np.interp(s_points, self.s, self.rail_slope))
+
     @property
     def spacing(self) -> float:
         """Grid spacing of ``s``. [m]"""

@@ -36,7 +36,6 @@ from wheelrail.errors import InputError
 
 __all__ = [
     "water_viscosity",
-    "reduced_modulus",
     "film_constant",
     "film_thickness",
     "composite_roughness",
@@ -146,20 +145,6 @@ def water_viscosity(temperature: ArrayLike) -> np.ndarray | float:
     return out[()] if out.ndim == 0 else out
 
 
-def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float | None = None) -> float:
-    """E' = 2 / ((1 − ν1²)/E1 + (1 − ν2²)/E2), the reduced modulus of the EHL formulas [1]_ (second body = first
-    when not given). [Pa]
-
-    Examples
-    --------
-    >>> round(reduced_modulus(210e9, 0.28) / 1e9, 1)
-    227.9
-    """
-    E2 = E1 if E2 is None else E2
-    nu2 = nu1 if nu2 is None else nu2
-    return 2.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
-
-
 def film_constant(
     load: float,
     radius_x: float,
@@ -183,7 +168,8 @@ def film_constant(
     ellipticity : float
         k = b/a, the contact's semi-axis across over the one along the rolling direction. [-]
     modulus : float
-        Reduced modulus E'. [Pa]
+        Hamrock & Dowson's reduced modulus E' = 2/((1 − ν_w²)/E_w + (1 − ν_r²)/E_r), twice the contact modulus E*
+        of :func:`wheelrail.materials.combined_elastic`. [Pa]
     formula : {"isoviscous-elastic", "piezoviscous-elastic"}
     alpha : float
         Pressure–viscosity coefficient (piezoviscous-elastic only). [1/Pa]

@@ -185,18 +185,9 @@ def wet_curve(kp_contact):
     return creep_curve("ecf", WET_XI, V0, kp_contact, params="wet")
 
 
-def test_wet_set_reproduces_fig8_features(wet_curve):
-    # the wet set's calibration target (reference paper Fig. 8, 300 km/h, 14 t, 25 C, KP patch):
-    # A 0.04 at 0.6 %, B 0.035 near 2 %, C 0.07 near 4 %, 0.03 at 30 %; within +-0.005 in mu,
-    # +-0.2 % (A) and +-1 % (B, C) in creepage
-    xi, mu = wet_curve.creepage.values, wet_curve.mu.values
-    pts = loading_points(xi, mu)
-    assert None not in pts.values()
-    assert mu[pts["A"]] == pytest.approx(0.040, abs=0.005) and xi[pts["A"]] == pytest.approx(0.006, abs=0.002)
-    assert mu[pts["B"]] == pytest.approx(0.035, abs=0.005) and xi[pts["B"]] == pytest.approx(0.02, abs=0.01)
-    assert mu[pts["C"]] == pytest.approx(0.070, abs=0.005) and xi[pts["C"]] == pytest.approx(0.04, abs=0.01)
-    assert mu[-1] == pytest.approx(0.030, abs=0.005)
-    assert np.all(wet_curve.converged == 1)
+def test_wet_set_reproduces_fig8_features(wet_curve, assert_fig8_features):
+    # the wet set's calibration target (reference paper Fig. 8; the check: tests/tangential/conftest.py)
+    assert_fig8_features(wet_curve)
 
 
 def test_isothermal_set_has_no_negative_slope_on_loading(kp_contact):
@@ -276,7 +267,9 @@ def test_slip_memory_limits(kp_contact):
                 assert long.mu == pytest.approx(frozen.mu, rel=5e-3)
 
 
-def test_film_set_reproduces_fig8_features_and_falls_with_speed_like_the_planning_curve(kp_contact):
+def test_film_set_reproduces_fig8_features_and_falls_with_speed_like_the_planning_curve(
+    kp_contact, assert_fig8_features
+):
     # the wet-film set's target is the wet set's (reference paper Fig. 8); its wet strengths scale with
     # (v_ref + 85)/(v + 85) km/h, the shape of the planning curve 13.6/(v + 85): the first peak falls with speed
     from wheelrail.calibration import planning_adhesion
@@ -284,16 +277,9 @@ def test_film_set_reproduces_fig8_features_and_falls_with_speed_like_the_plannin
     first = {}
     for kmh in (200.0, 300.0, 400.0):
         c = creep_curve("ecf", WET_XI, kmh / 3.6, kp_contact, params="wet-film")
-        xi, mu = c.creepage.values, c.mu.values
-        pts = loading_points(xi, mu)
+        pts = assert_fig8_features(c) if kmh == 300.0 else loading_points(c.creepage.values, c.mu.values)
         assert None not in pts.values()
-        first[kmh] = mu[pts["A"]]
-        if kmh == 300.0:
-            assert mu[pts["A"]] == pytest.approx(0.040, abs=0.005) and xi[pts["A"]] == pytest.approx(0.006, abs=0.002)
-            assert mu[pts["B"]] == pytest.approx(0.035, abs=0.005) and xi[pts["B"]] == pytest.approx(0.02, abs=0.01)
-            assert mu[pts["C"]] == pytest.approx(0.070, abs=0.005) and xi[pts["C"]] == pytest.approx(0.04, abs=0.01)
-            assert mu[-1] == pytest.approx(0.030, abs=0.005)
-            assert np.all(c.converged == 1)
+        first[kmh] = c.mu.values[pts["A"]]
     planning = planning_adhesion(400.0) / planning_adhesion(200.0)
     assert first[200.0] > first[300.0] > first[400.0]
     assert first[400.0] / first[200.0] == pytest.approx(planning, abs=0.1)

@@ -4,7 +4,6 @@
 import numpy as np
 import pytest
 
-from wheelrail.analysis.extrema import loading_points
 from wheelrail.errors import InputError
 from wheelrail.parameters import ParameterSet
 from wheelrail.parameters.laws import ThirdBodyLaw
@@ -96,17 +95,9 @@ def mixed_curve(kp_contact):
     return creep_curve("mixed", WET_XI, 300 / 3.6, kp_contact, params="wet-mixed")
 
 
-def test_mixed_set_reproduces_fig8_features(mixed_curve):
-    # the paper's Fig. 8 (300 km/h, 14 t, 25 °C, KP patch): A 0.04 at 0.6 %, B 0.035 near 2 %, C 0.07 near 4 %,
-    # 0.03 at 30 %; the tolerances of the wet set's test (tests/tangential/test_ecf.py)
-    xi, mu = mixed_curve.creepage.values, mixed_curve.mu.values
-    pts = loading_points(xi, mu)
-    assert None not in pts.values()
-    assert mu[pts["A"]] == pytest.approx(0.040, abs=0.005) and xi[pts["A"]] == pytest.approx(0.006, abs=0.002)
-    assert mu[pts["B"]] == pytest.approx(0.035, abs=0.005) and xi[pts["B"]] == pytest.approx(0.02, abs=0.01)
-    assert mu[pts["C"]] == pytest.approx(0.070, abs=0.005) and xi[pts["C"]] == pytest.approx(0.04, abs=0.01)
-    assert mu[-1] == pytest.approx(0.030, abs=0.005)
-    assert np.all(mixed_curve.converged == 1)
+def test_mixed_set_reproduces_fig8_features(mixed_curve, assert_fig8_features):
+    # the paper's Fig. 8 with the tolerances of the wet set's test (the check: tests/tangential/conftest.py)
+    assert_fig8_features(mixed_curve)
 
 
 def test_a_users_rail_in_a_set_that_extends_wet_mixed(kp_contact, tmp_path):

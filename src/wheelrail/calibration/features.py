@@ -270,8 +270,7 @@ def mixed_coefficients(fit: dict) -> dict:
 
 def mixed_objective(x, contact, speed):
     law = ThirdBodyLaw("mixed", mixed_coefficients(dict(zip(MIXED_FIT_KEYS, np.exp(x)))))
-    ds = creep_curve(ModelSetup("mixed", params=law, options=_WET_OPTIONS), WET_XI, speed, contact)
-    return feature_error(wet_features(ds.creepage.values, ds.mu.values))
+    return feature_error(wet_features(*_curve(law, WET_XI, speed, contact)))
 
 
 def calibrate_mixed(start=None, maxiter=800):

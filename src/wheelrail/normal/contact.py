@@ -470,12 +470,12 @@ def _vertical_fixed_point(solve, gap, y, geometry, delta0, load, vertical_load, 
     """The exact solution with the wheel lowered vertically (CONTACT's approach): the gap closes by δ c(y)/c0 with
     the geometry's vertical closure c (the lateral part of the motion slides the wheel over the rail), and with a
     vertical load the normal load is adjusted until Σ p ΔA cos γ(y) carries it (γ(y) = γ0 − atan(rail slope), each
-    element's own inclination). Returns (solution, normal load, vertical force)."""
+    element's own inclination). Returns the solution."""
     s = geometry.s
     c = np.interp(y, s, geometry.vertical_closure)
     c0 = float(np.interp(0.0, s, geometry.vertical_closure))
     rate = c / c0 - 1.0
-    cos_local = np.cos(geometry.contact_angle - np.arctan(np.interp(y, s, geometry.rail_slope)))
+    cos_local = np.cos(geometry.local_angle(y))
     if vertical_load is not None:  # the first guess of the normal load from the first contact's angle
         load = vertical_load / math.cos(geometry.contact_angle)
     delta, target, sol, coarse = delta0, load, None, True
@@ -491,7 +491,7 @@ def _vertical_fixed_point(solve, gap, y, geometry, delta0, load, vertical_load, 
             target *= vertical_load / vertical
         if step < APPROACH_RTOL and off < APPROACH_RTOL:
             if not coarse:
-                return sol, target, vertical
+                return sol
             coarse = False
     raise ConvergenceError(
         f"the vertical approach of the exact contact did not settle in {APPROACH_MAXIT} rounds (last change of the "
@@ -505,8 +505,7 @@ def _yaw_term(geometry, y, yaw):
     angle γ(y): each strip's least gap lies near x_c = −a R_x (the contact point's lead; it places the window). [-]"""
     if not yaw:
         return np.zeros_like(y)
-    local = geometry.contact_angle - np.arctan(np.interp(y, geometry.s, geometry.rail_slope))
-    return yaw * math.cos(geometry.contact_angle) * np.tan(local)
+    return yaw * math.cos(geometry.contact_angle) * np.tan(geometry.local_angle(y))
 
 
 def _yawed_gap(geometry, x, y, yaw):
@@ -560,8 +559,9 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
         section = _yawed_gap(geometry, x, y, yaw) if yaw else np.interp(y, s, f)[None, :]
         gap = section + x[:, None] ** 2 / (2 * Rx)
         gap -= gap.min()  # the approach counts from the first contact of the yawed wheel
-        p_kp = _kp_pressure(kp, x, y)
-        if yaw:  # the KP start moved to each strip's least gap
+        if not yaw:
+            p_kp = _kp_pressure(kp, x, y)
+        else:  # the KP start moved to each strip's least gap
             xc = x[np.argmin(gap, axis=0)]
             p0 = _kp_pressure(kp, x - 0.5 * (x_lo + x_hi), y)
             p_kp = np.stack([np.interp(x - xc[j], x - 0.5 * (x_lo + x_hi), p0[:, j], left=0.0, right=0.0)
@@ -572,11 +572,9 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
                 kw_tol = {} if tol is None else {"tolerance": tol}
                 return solve_exact(g, x, y, el.contact_modulus, load=n, initial=p_kp if p0 is None else p0, **kw_tol)
 
-            sol, _, vertical = _vertical_fixed_point(solve, gap, y, geometry, delta_kp, load, vertical_load,
-                                                     element**2)  # fmt: skip
+            sol = _vertical_fixed_point(solve, gap, y, geometry, delta_kp, load, vertical_load, element**2)
         else:
             sol = solve_exact(gap, x, y, el.contact_modulus, load=load, initial=p_kp)
-            vertical = None
         pm = sol.pressure
         if not (pm[0].any() or pm[-1].any() or pm[:, 0].any() or pm[:, -1].any()):
             break
@@ -585,7 +583,7 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
         raise ConvergenceError("the exact contact kept reaching the border of its window", [])
     patches = exact_patches(sol, 0, **kw, rolling_radius=R)
     # the normal pressure's components in track coordinates, each element with its own inclination γ(y)
-    local = geometry.contact_angle - np.arctan(np.interp(sol.y, s, geometry.rail_slope))
+    local = geometry.local_angle(sol.y)
     force = sol.pressure.sum(axis=0) * element**2
     vertical = float(np.sum(force * np.cos(local)))
     lateral = float(np.sum(force * np.sin(local)))

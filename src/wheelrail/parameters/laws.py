@@ -104,11 +104,7 @@ LAW_SCHEMAS["mixed"] = {
     "film_formula": ("choice", ("isoviscous-elastic", "piezoviscous-elastic")),
     "load_share": ("choice", ("gaussian", "greenwood-tripp")),
     "gt_constant": ("-", 1e-9, 1.0),
-    "T_ref": ("degC", -50.0, 500.0),
-    "Le": ("um/MPa", 0.0, 1000.0),
-    "Lp": ("um/MPa", 1e-6, 1e5),
-    "Le_p": ("um/MPa/MPa", -10.0, 10.0),
-    "Lp_p": ("um/MPa/MPa", -100.0, 100.0),
+    **{k: LAW_SCHEMAS["transition"][k] for k in ("T_ref", "Le", "Lp", "Le_p", "Lp_p")},
 }
 #: the mixed law's defaults of its optional entries: the braking case's wheel radius on a straight rail [m], water's
 #: pressure-viscosity coefficient (unused by the isoviscous formula) [1/GPa], the formula, the load-share model

@@ -53,8 +53,8 @@ SIGMA, VISC_FACTOR, SHARE, GT_KE, SHEAR_M, ASP_HEAT = (
 )
 SHARE_GAUSSIAN = lay.SHARE_GAUSSIAN
 #: water's Vogel constants and the temperatures the form is used between (wheelrail.lubrication)
-VOGEL_A, VOGEL_B, VOGEL_C = 2.414e-5, 247.8, 140.0
-VISC_T_LOW, VISC_T_HIGH = 0.0, 370.0
+VOGEL_A, VOGEL_B, VOGEL_C = _lub.VOGEL_A, _lub.VOGEL_B, _lub.VOGEL_C
+VISC_T_LOW, VISC_T_HIGH = _lub.VISCOSITY_T_RANGE
 #: Greenwood & Tripp's ln F_{5/2} table (a constant of the compiled code)
 GT_LOG_F52 = np.array(_lub.GT_LOG_F52)
 GT_STEP = _lub.GT_STEP

@@ -336,18 +336,32 @@ def ecf(
     )
 
 
+#: laws bound to a contact (:func:`_bind`), per law object: a curve, a braking run or a map evaluates one contact many
+#: times, and binding checks the coefficients and builds the kernel's vector anew
+BOUND_CACHE_SIZE = 64
+
+
 def _bind(law, grid: ContactGrid, opts: ECFOptions, T_water: float):
     """The law as it applies to this contact (:meth:`ThirdBodyLaw.for_contact`): softening from the chosen
-    reference; a mixed law bound to the grid's load and extent (a = the longest half-length, b = half the width)."""
+    reference; a mixed law bound to the grid's load and extent (a = the longest half-length, b = half the width)
+    and Hamrock & Dowson's reduced modulus E' = 2E*. Kept per law object for the next call with the same contact."""
     if law.kind != "mixed":
-        return law.for_contact(T_water, opts.softening_reference)
-    from wheelrail.lubrication import reduced_modulus
+        key, contact = (opts.softening_reference, T_water), {}
+    else:
+        from wheelrail.materials import combined_elastic
 
-    a = float(np.max(grid.half_length))
-    b = 0.5 * (float(grid.y[-1] - grid.y[0]) + grid.dy)
-    wm, rm = opts.wheel_material, opts.rail_material
-    modulus = reduced_modulus(wm.youngs_modulus, wm.poisson_ratio, rm.youngs_modulus, rm.poisson_ratio)
-    return law.for_contact(T_water, opts.softening_reference, load=grid.load, semi_axes=(a, b), modulus=modulus)
+        a = float(np.max(grid.half_length))
+        b = 0.5 * (float(grid.y[-1] - grid.y[0]) + grid.dy)
+        modulus = 2.0 * combined_elastic(opts.wheel_material, opts.rail_material).contact_modulus
+        contact = {"load": grid.load, "semi_axes": (a, b), "modulus": modulus}
+        key = (opts.softening_reference, T_water, grid.load, a, b, modulus)
+    memo = law.__dict__.setdefault("_bound", {})
+    bound = memo.get(key)
+    if bound is None:
+        if len(memo) >= BOUND_CACHE_SIZE:
+            memo.clear()
+        bound = memo[key] = law.for_contact(T_water, opts.softening_reference, **contact)
+    return bound
 
 
 #: cells a job must march (time steps × loaded cells) before its default threads load numba: about 2 s of the
