@@ -90,6 +90,7 @@ _FIELD_OF = {
     "yaw": "yaw_mrad",
     "load_direction": "load_direction",
     "element": "element_mm",
+    "patch_separation": "patch_separation_mm",
     "method": "method",
     "epsilon": "epsilon",
     "smooth": "smooth_m3",
@@ -183,6 +184,8 @@ def _add_profile_options(p):
         help="the load is the vertical wheel load (default) or normal to the contact plane",
     )
     g.add_argument("--element", type=_num("element"), default=None, help="element size of --method exact [mm] (0.2)")
+    g.add_argument("--patch-separation", type=_num("patch separation"), default=None,
+                   help="regions closer form one patch, one plane, --method exact [mm] (8: D_SEP)")  # fmt: skip
     g.add_argument("--gauge", default=None, help=f"track gauge [mm] (default {_default('gauge_mm')})")
     g.add_argument("--gauge-height", default=None, help="gauge measuring depth below top of rail [mm] (default 14)")
     g.add_argument(
@@ -411,7 +414,7 @@ def _hertz_from_radii(args):
 #: contact options that a pure Hertz case from radii cannot use
 _HERTZ_IGNORES = (
     "wheel", "rail", "wheel_columns", "rail_columns", "dy", "roll", "roll_axis", "yaw", "load_direction", "element",
-    "epsilon", "gauge",
+    "patch_separation", "epsilon", "gauge",
     "gauge_height", "cant", "flange_back", "flange_back_pos", "nominal_radius", "smooth", "interpolation",
 )  # fmt: skip
 

@@ -16,7 +16,7 @@ the field side, origin at the track centre line; z vertical, positive downwards,
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -29,6 +29,7 @@ from wheelrail.profiles.io import envelope
 __all__ = [
     "TrackGeometry",
     "ContactGeometry",
+    "WheelBody",
     "place_wheel_on_rail",
     "wheel_region",
     "DEFAULT_WHEEL",
@@ -91,6 +92,37 @@ class TrackGeometry:
 
 
 @dataclass(frozen=True, eq=False)
+class WheelBody:
+    """The wheel as a body of revolution in track coordinates: its profile as radius r over the axial coordinate u,
+    the axle through ``centre`` (y, z) turned by the roll in the y–z plane, the wheelset yawed by ψ about the
+    vertical through (x = 0, y = ``pivot_y``). The exact normal method takes its gap from it (CONTACT's 3-D
+    surfaces): the rolling-direction curvature of every strip (Meusnier's cos γ/r with the strip's own angle and
+    radius), the yawed wheel's contact locus and its lead come out of the shape itself. [m, rad]"""
+
+    u: np.ndarray
+    r: np.ndarray
+    centre: tuple[float, float]
+    roll: float
+    yaw: float
+    pivot_y: float
+
+    def inside(self, x, y, z):
+        """r(u) − ρ at track points (x, y, z): positive inside the wheel, the distance to its surface along the
+        radius. [m]"""
+        c, sn = math.cos(self.yaw), math.sin(self.yaw)
+        # into the unyawed wheelset's frame: turn back by ψ about the vertical through (0, pivot_y)
+        yr = y - self.pivot_y
+        xb = x * c + yr * sn
+        yb = self.pivot_y - x * sn + yr * c
+        ca, sa = math.cos(self.roll), math.sin(self.roll)
+        dy, dz = yb - self.centre[0], z - self.centre[1]
+        u = dy * ca + dz * sa  # along the axle
+        w = -dy * sa + dz * ca  # radial, in the y–z plane (down positive)
+        rho = np.sqrt(xb * xb + w * w)
+        return np.interp(u, self.u, self.r) - rho
+
+
+@dataclass(frozen=True, eq=False)
 class ContactGeometry:
     """Wheel over rail in track and contact-plane coordinates (all SI).
 
@@ -146,6 +178,102 @@ class ContactGeometry:
     cant: float = 0.0
     region: str = "tread"
     vertical_closure: np.ndarray | None = None
+    wheel_body: WheelBody | None = None
+    plane_offset: float = 0.0
+    window: float = 0.04
+
+    def in_plane(self, angle: float, y_ref: float) -> ContactGeometry:
+        """The same wheel and rail seen in the contact plane inclined by ``angle`` through the rail's surface at
+        track y = ``y_ref`` (CONTACT's plane of a combined patch: the weighted reference angle through the weighted
+        reference point). [rad], [m]"""
+        z_ref = float(np.interp(y_ref, self.y_track, self.z_rail))
+        s, f, fr, closure, s_offset = _plane_section(self.y_track, self.z_rail, self.z_wheel, y_ref, z_ref, angle,
+                                                     self.window, self.spacing)  # fmt: skip
+        return replace(self, y_contact=float(y_ref), z_contact=z_ref, contact_angle=float(angle), s=s, separation=f,
+                       rail_height=fr, vertical_closure=closure, plane_offset=s_offset)  # fmt: skip
+
+    def interpenetration(self, vertical_approach: float) -> list[dict]:
+        """The regions where the wheel, lowered by ``vertical_approach`` from its first touch, overlaps the rail (in
+        the vertical view, as CONTACT locates its patches): each with its lateral extent ``y`` and the rail's ``z``
+        at its ends, its weight ∝ ∫ p^{5/2} dy and the weighted centre ``y_ref`` and surface angle ``angle``
+        (CONTACT's ``compute_wgt_center_1d``), laterally ordered. [m], [rad]"""
+        pen = vertical_approach - (self.z_rail - self.z_wheel)
+        idx = np.flatnonzero(pen > 0.0)
+        if idx.size == 0:
+            return []
+        slope_angle = -np.arctan(np.gradient(self.z_rail, self.y_track))
+        out = []
+        for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1):
+            w = pen[run] ** 2.5
+            total = float(np.sum(w))
+            out.append({
+                "y": (float(self.y_track[run[0]]), float(self.y_track[run[-1]])),
+                "z": (float(self.z_rail[run[0]]), float(self.z_rail[run[-1]])),
+                "weight": total,
+                "y_ref": float(np.sum(w * self.y_track[run])) / total,
+                "angle": float(np.sum(w * slope_angle[run])) / total,
+            })  # fmt: skip
+        return out
+
+    @property
+    def locus_x(self) -> float:
+        """Track x of the wheel's lowest point at the first contact (−(y_c − y_ws) tan ψ for a yawed wheelset; the
+        exact method's x counts from it). [m]"""
+        if self.wheel_body is None:
+            return 0.0
+        b = self.wheel_body
+        return -(self.y_contact - b.pivot_y) * math.tan(b.yaw)
+
+    def plane_s(self, y) -> np.ndarray:
+        """The contact plane's s of the rail's surface points at track y. [m]"""
+        y = np.asarray(y, dtype=float)
+        z = np.interp(y, self.y_track, self.z_rail)
+        g0 = self.contact_angle
+        return (y - self.y_contact) * math.cos(g0) - (z - self.z_contact) * math.sin(g0) - self.plane_offset
+
+    def reference_s(self, vertical_approach: float) -> float:
+        """The contact plane's s of CONTACT's reference point for a wheel lowered by ``vertical_approach`` from its
+        first touch: the centre of the vertical interpenetration p(y) weighted by ∫ (p − y²-free x-parabola)² dx ∝
+        p^{5/2} (CONTACT's ``compute_wgt_center_1d``), on the rail's surface. CONTACT centres an element on it. [m]"""
+        pen = vertical_approach - (self.z_rail - self.z_wheel)
+        w = np.where(pen > 0.0, pen, 0.0) ** 2.5
+        total = float(np.sum(w))
+        if total <= 0.0:
+            return 0.0
+        return float(self.plane_s(float(np.sum(w * self.y_track)) / total))
+
+    def gap(self, x, s_points, lower: float = 0.0) -> np.ndarray:
+        """The undeformed distance of the surfaces along the contact plane's normal at (x, s) of the plane, the
+        wheel (a body of revolution, :class:`WheelBody`) lowered vertically by ``lower`` from its first touch; x
+        along the rolling direction from :attr:`locus_x`, shape (len(x), len(s)). [m]"""
+        b = self.wheel_body
+        x = np.asarray(x, dtype=float)[:, None]
+        sp = np.asarray(s_points, dtype=float)[None, :]
+        g0 = self.contact_angle
+        cg, sg = math.cos(g0), math.sin(g0)
+        nr = np.interp(sp, self.s, self.rail_height)
+        nw0 = nr - np.interp(sp, self.s, self.separation)
+        # the line through (x, s) along the plane's normal n: track Δy = s cos γ + n sin γ, Δz = −s sin γ + n cos γ
+        xt = self.locus_x + x + 0.0 * sp
+        yc, zc = self.y_contact, self.z_contact - lower
+        sp = sp + self.plane_offset
+
+        def phi(n):
+            return b.inside(xt, yc + sp * cg + n * sg, zc - sp * sg + n * cg)
+
+        # the wheel's surface on that line, by the secant method from its section's value and the Meusnier estimate
+        n1 = nw0 - x * x * cg / (2.0 * self.rolling_radius)
+        n0 = n1 + 1e-6
+        f0, f1 = phi(n0), phi(n1)
+        for _ in range(8):
+            d = f1 - f0
+            safe = np.abs(d) > 1e-18
+            n2 = np.where(safe, n1 - f1 * (n1 - n0) / np.where(safe, d, 1.0), n1)
+            n0, f0 = n1, f1
+            n1, f1 = n2, phi(n2)
+            if float(np.max(np.abs(f1))) < 1e-10:
+                break
+        return nr - n1
 
     @cached_property
     def rail_slope(self) -> np.ndarray:
@@ -167,6 +295,29 @@ def _rotate(y, z, theta):
     """Rotate points so that the line z = 0 becomes the line of slope dz/dy = −tan θ (z down)."""
     c, s = math.cos(theta), math.sin(theta)
     return y * c + z * s, -y * s + z * c
+
+
+#: the steepest wheel slope |dz/dy| whose yawed lead the contact locus follows (the flange face reaches about 3) [-]
+LOCUS_MAX_SLOPE = 6.0
+
+
+def _yawed_locus(z_section, spacing, yaw, radius):
+    """The lowest points of a yawed wheel over the track's lateral grid (CONTACT's contact locus): at rolled distance
+    X from the axle's plane the wheel's section lies shifted laterally by ψX and raised by X²/(2R), so the lowest
+    point at y is max_X [z(y + ψX) − X²/(2R)] (z down), taken over the grid's own shifts k·Δy = ψX. Where the
+    wheel's slope is z', the locus leads by X = ψ R z' and lies lower by ψ² R z'²/2 (0.3 mm on a flange face at
+    16 mrad). Returns the locus and, per point, the lateral offset ψX of the section point it comes from. [m]"""
+    n = z_section.size
+    k_max = int(math.ceil(abs(yaw) ** 2 * radius * LOCUS_MAX_SLOPE / spacing))
+    out = z_section.copy()
+    shift = np.zeros(n)  # where on the section each locus point comes from: section y − track y
+    for k in range(1, k_max + 1):
+        drop = (k * spacing / yaw) ** 2 / (2.0 * radius)
+        for lo, src, sign in ((slice(0, n - k), z_section[k:], 1), (slice(k, n), z_section[: n - k], -1)):
+            better = src - drop > out[lo]
+            out[lo] = np.where(better, src - drop, out[lo])
+            shift[lo] = np.where(better, sign * k * spacing, shift[lo])
+    return out, shift
 
 
 def place_rail(rail: Profile, track: TrackGeometry, spacing: float, smooth: float | None = None, curve: bool = True):
@@ -196,6 +347,30 @@ def place_rail(rail: Profile, track: TrackGeometry, spacing: float, smooth: floa
     return y + shift, z - ztop, cant
 
 
+def _plane_section(yg, zrg, zwg, yc, zc, gamma, window, spacing):
+    """Both surfaces in the contact plane through (yc, zc) inclined by γ: the uniform s, the separation f(s) normal to
+    the plane (least value 0 at s = 0), the rail's height there, the separation's vertical closure, and the s of
+    (yc, zc) on the re-zeroed axis."""
+    sel = np.abs(yg - yc) <= window * 1.5 + 10 * spacing
+    sr, nr = _rotate(yg[sel] - yc, zrg[sel] - zc, -gamma)
+    sw, nw = _rotate(yg[sel] - yc, zwg[sel] - zc, -gamma)
+    s_lo, s_hi = max(sr.min(), sw.min(), -window), min(sr.max(), sw.max(), window)
+    n_lo, n_hi = int(math.ceil(s_lo / spacing)), int(math.floor(s_hi / spacing))
+    s = spacing * np.arange(n_lo, n_hi + 1)
+    _, fr = envelope(sr, nr, spacing, upper=True, y_range=(s[0], s[-1]))
+    _, fw = envelope(sw, nw, spacing, upper=False, y_range=(s[0], s[-1]))
+    f = fr - fw
+    # the separation's closure when the wheel is lowered vertically by a small dz (its lateral part in the plane
+    # slides the wheel over the rail): linear over the approaches of a contact (tens of µm)
+    dz = 50e-6
+    sw2, nw2 = _rotate(yg[sel] - yc, zwg[sel] + dz - zc, -gamma)
+    _, fw2 = envelope(sw2, nw2, spacing, upper=False, y_range=(s[0], s[-1]))
+    closure = (fw2 - fw) / dz
+    j = int(np.argmin(f))
+    s_offset = float(s[j])
+    return s - s_offset, f - f[j], fr, closure, s_offset
+
+
 def place_wheel_on_rail(
     wheel=DEFAULT_WHEEL,
     rail=DEFAULT_RAIL,
@@ -207,6 +382,7 @@ def place_wheel_on_rail(
     smooth: float | None = None,
     roll_axis: str = "wheelset",
     interpolation: str = "spline",
+    yaw: float = 0.0,
 ) -> ContactGeometry:
     """Place a wheel over its rail and find the contact point and the undeformed separation.
 
@@ -234,6 +410,11 @@ def place_wheel_on_rail(
         How the profiles join their points: a cubic spline along the arc length (default, CONTACT's approach,
         :meth:`Profile.curve`) or straight lines (the piecewise-linear surface, whose kinks are pressure
         singularities of the exact solution: its p_max does not converge with the element size).
+    yaw : float
+        Yaw ψ of the wheelset. The lowest points of a yawed wheel (its contact locus) lie at track y = y_ws + u cos ψ
+        for the axial coordinate u from the wheelset centre: the wheel's section moves towards the track centre by
+        u (1 − cos ψ), 0.05 mm at 12 mrad on a standard-gauge wheelset. The gap's own yaw term (the section turning
+        along the rolling direction) is the exact method's (:func:`wheelrail.normal.contact.solve_normal`). [rad]
 
     Returns
     -------
@@ -248,6 +429,7 @@ def place_wheel_on_rail(
     track = track or TrackGeometry()
     _finite("dy", dy, -0.1, 0.1, "m")
     _finite("roll", roll, -0.1, 0.1, "rad")
+    _finite("yaw", yaw, -0.1, 0.1, "rad")
     wheel = load_profile(wheel, kind="wheel")
     rail = load_profile(rail, kind="rail")
     if interpolation not in ("spline", "linear"):
@@ -269,6 +451,9 @@ def place_wheel_on_rail(
     if roll_axis not in ("wheelset", "datum"):
         raise InputError(f"unknown roll axis {roll_axis!r}; valid: wheelset, datum")
     y_d = 0.5 * track.flange_back_distance + track.datum_offset + dy  # the tread datum in track y
+    R0 = track.nominal_radius
+    ug, rg = envelope(yw, R0 + zw, spacing, upper=False)  # the radius over the axial coordinate (the outer side)
+    yc_axle, zc_axle = _rotate(0.0, -R0, -roll)  # the axle's centre, turned with the profile (about the datum)
     shift = 0.0
     if roll:
         yw, zw = _rotate(yw, zw, -roll)
@@ -276,6 +461,8 @@ def place_wheel_on_rail(
             th = -roll
             shift = y_d * (math.cos(th) - 1.0) + track.nominal_radius * math.sin(th)
     yw = yw + y_d + shift
+    if yaw:  # the yawed wheel's contact locus: axial coordinates from the wheelset centre (track y = dy) times cos ψ
+        yw = dy + (yw - dy) * math.cos(yaw)
     lo, hi = max(yr.min(), yw.min()), min(yr.max(), yw.max())
     if hi - lo < 10 * spacing:
         raise NoContactError(
@@ -284,6 +471,9 @@ def place_wheel_on_rail(
         )
     yg, zrg = envelope(yr, zr, spacing, upper=True, y_range=(lo, hi))
     _, zwg = envelope(yw, zw, spacing, upper=False, y_range=(lo, hi))
+    locus_shift = np.zeros_like(zwg)
+    if yaw:
+        zwg, locus_shift = _yawed_locus(zwg, spacing, yaw, R0)
     gap = zrg - zwg
     ic = int(np.argmin(gap))
     min_gap = float(gap[ic])
@@ -295,6 +485,8 @@ def place_wheel_on_rail(
             f"the nominal wheel height); the wheel is off the rail"
         )
     zwg = zwg + min_gap  # lower the wheel onto the rail
+    body = WheelBody(u=ug, r=rg, centre=(float(yc_axle + y_d + shift), float(zc_axle + min_gap)), roll=float(roll),
+                     yaw=float(yaw), pivot_y=float(dy))  # fmt: skip
     # contact angle from the rail slope (central difference over ±0.1 mm)
     k = max(1, int(round(1e-4 / spacing)))
     i0, i1 = max(ic - k, 0), min(ic + k, len(yg) - 1)
@@ -302,27 +494,9 @@ def place_wheel_on_rail(
     gamma = -math.atan(slope)
     yc, zc = float(yg[ic]), float(zrg[ic])
     # rolling radius: nominal radius plus the wheel's z at the contact point (z down)
-    y_w_local = yc - (y_d + shift) + y_datum
+    y_w_local = (dy + (yc + locus_shift[ic] - dy) / math.cos(yaw)) - (y_d + shift) + y_datum
     r_contact = track.nominal_radius + float(np.interp(y_w_local, wheel.y, wheel.z)) - z_datum
-    # contact plane: rotate both surfaces about the contact point so that the tangent is horizontal
-    sel = np.abs(yg - yc) <= window * 1.5 + 10 * spacing
-    sr, nr = _rotate(yg[sel] - yc, zrg[sel] - zc, -gamma)
-    sw, nw = _rotate(yg[sel] - yc, zwg[sel] - zc, -gamma)
-    s_lo, s_hi = max(sr.min(), sw.min(), -window), min(sr.max(), sw.max(), window)
-    n_lo, n_hi = int(math.ceil(s_lo / spacing)), int(math.floor(s_hi / spacing))
-    s = spacing * np.arange(n_lo, n_hi + 1)
-    _, fr = envelope(sr, nr, spacing, upper=True, y_range=(s[0], s[-1]))
-    _, fw = envelope(sw, nw, spacing, upper=False, y_range=(s[0], s[-1]))
-    f = fr - fw
-    # the separation's closure when the wheel is lowered vertically by a small dz (its lateral part in the plane
-    # slides the wheel over the rail): linear over the approaches of a contact (tens of µm)
-    dz = 50e-6
-    sw2, nw2 = _rotate(yg[sel] - yc, zwg[sel] + dz - zc, -gamma)
-    _, fw2 = envelope(sw2, nw2, spacing, upper=False, y_range=(s[0], s[-1]))
-    closure = (fw2 - fw) / dz
-    j = int(np.argmin(f))
-    s = s - s[j]
-    f = f - f[j]
+    s, f, fr, closure, s_offset = _plane_section(yg, zrg, zwg, yc, zc, gamma, window, spacing)
     return ContactGeometry(
         y_track=yg,
         z_rail=zrg,
@@ -342,6 +516,9 @@ def place_wheel_on_rail(
         track=track,
         cant=float(cant),
         region=wheel_region(wheel, y_w_local, gamma),
+        wheel_body=body,
+        plane_offset=s_offset,
+        window=float(window),
     )
 
 

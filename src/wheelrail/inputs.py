@@ -74,6 +74,9 @@ FIELDS = {
     ),
     "load_direction": Field("contact", str, "", "the load is vertical (default) or normal to the contact plane"),
     "element_mm": Field("contact", float, "mm", "element size of the exact normal contact"),
+    "patch_separation_mm": Field(
+        "contact", float, "mm", "regions closer than this form one patch in one plane (exact method; CONTACT's D_SEP)"
+    ),
     "method": Field("contact", str, "", "normal-contact method"),
     "epsilon": Field("contact", float, "1", "KP virtual-penetration factor"),
     "smooth_m3": Field("contact", float, "m^3", "lambda of the smoothing spline along the profiles' arc length"),
@@ -256,6 +259,7 @@ def contact_from_fields(fields: dict) -> ContactSetup:
                 "roll_mrad": ("roll", 1e-3),
                 "yaw_mrad": ("yaw", 1e-3),
                 "element_mm": ("element_size", 1e-3),
+                "patch_separation_mm": ("patch_separation", 1e-3),
                 "roll_axis": ("roll_axis", None),
                 "load_direction": ("load_direction", None),
                 "smooth_m3": ("smooth", None),
@@ -293,7 +297,8 @@ def _profile_with_columns(spec, side, text):
 #: contact fields a given Hertz ellipse (``semi_axes_mm``) makes meaningless
 _PROFILE_FIELDS = (
     "wheel", "rail", "wheel_columns", "rail_columns", "method", "epsilon", "dy_mm", "roll_mrad", "yaw_mrad",
-    "element_mm", "roll_axis", "smooth_m3", "interpolation", "gauge_mm", "gauge_height_mm", "cant", "flange_back_mm",
+    "element_mm", "patch_separation_mm",
+    "roll_axis", "smooth_m3", "interpolation", "gauge_mm", "gauge_height_mm", "cant", "flange_back_mm",
     "flange_back_pos_mm", "nominal_radius_mm",
 )  # fmt: skip
 
@@ -312,6 +317,11 @@ def _refuse_ignored(f: dict) -> None:
         raise InputError(f"epsilon is the KP virtual-penetration factor: method {method!r} does not use it")
     if "element_mm" in f and method != "exact":
         raise InputError(f"element_mm is the element size of the exact contact: method {method!r} does not use it")
+    if "patch_separation_mm" in f and method != "exact":
+        raise InputError(
+            f"patch_separation_mm is the exact contact's D_SEP: method {method!r} does not use it (its regions "
+            "follow combine_distance)"
+        )
 
 
 def model_from_fields(fields: dict, params: Any = None, options: Any = None) -> ModelSetup:
@@ -510,6 +520,7 @@ def field_defaults() -> dict:
         "yaw_mrad": ct.yaw * 1e3,
         "load_direction": ct.load_direction,
         "element_mm": ct.element_size * 1e3,
+        "patch_separation_mm": ct.patch_separation * 1e3,
         "method": ct.method,
         "epsilon": ct.epsilon,
         "smooth_m3": None,

@@ -14,12 +14,13 @@ REF = Path(__file__).resolve().parents[1] / "data" / "contact" / "mbench_a22_rig
 
 
 def _tip_warning(case):
-    """Δy 7 mm lies past the steepest point of S1002's flange, towards its tip: wheelrail says so."""
+    """Δy 6.5 and 7 mm lie past the steepest point of S1002's flange (y = −38.5 mm; CONTACT's wheel contact points
+    are at −40.3 and −41.1 mm), towards its tip: wheelrail says so."""
     import contextlib
 
     from wheelrail.errors import WheelRailWarning
 
-    return pytest.warns(WheelRailWarning, match="flange tip") if case == 15 else contextlib.nullcontext()
+    return pytest.warns(WheelRailWarning, match="flange tip") if case in (14, 15) else contextlib.nullcontext()
 
 
 def _cases():
@@ -42,46 +43,50 @@ def test_exact_p_max_converges_with_the_element_size_only_on_smooth_profiles(int
 
 
 @pytest.mark.parametrize(
-    "case, approach_tol",
-    # the tread positions Δy 0 and 0.5 mm and the flange positions 6, 6.5 and 7 mm, where CONTACT has one region,
-    # with the benchmark's roll and yaw; the approach at 6.5 mm is off by 3.9 %
-    [(1, 0.03), (2, 0.03), (13, 0.03), (14, 0.04), (15, 0.03)],
+    "case, area_tol",
+    # the tread positions Δy 0 and 0.5 mm, the two-region position 5 mm (one patch in CONTACT) and the flange
+    # positions 6, 6.5 and 7 mm, with the benchmark's roll and yaw; at 5 mm the area is 5.1 % small (10 µm of lateral
+    # shift there moves it by 6 %)
+    [(1, 0.05), (2, 0.05), (11, 0.055), (13, 0.05), (14, 0.05), (15, 0.05)],
 )
-def test_the_exact_solution_meets_contact_on_the_benchmark(case, approach_tol):
+def test_the_exact_solution_meets_contact_on_the_benchmark(case, area_tol):
     """At CONTACT's normal force of the patch (its friction changes the vertical balance, which a normal problem
-    without tangential forces cannot), the exact method's approach within the stated tolerance, p_max and area within
-    5 % of CONTACT's full solution (0.2 mm elements, tests/data/contact/mbench_a22_right_ref.csv)."""
+    without tangential forces cannot), the exact method's approach within 3 %, p_max within 5 % and the area within
+    the stated tolerance of CONTACT's full solution (0.2 mm elements, tests/data/contact/mbench_a22_right_ref.csv),
+    with as many patches and the reference angle within 0.01 rad."""
     r = _cases()[case]
     with _tip_warning(case):
         nc = solve_contact(float(r["fn_N"]), dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]), method="exact",
                            load_direction="normal", yaw=float(r["yaw_rad"]))  # fmt: skip
     assert len(nc.patches) == int(r["patches"]) and not any("yaw" in w for w in nc.warnings)
-    assert nc.approach == pytest.approx(float(r["approach_mm"]) * 1e-3, rel=approach_tol)
+    assert nc.approach == pytest.approx(float(r["approach_mm"]) * 1e-3, rel=0.031)
     assert nc.p_max == pytest.approx(float(r["pmax_MPa"]) * 1e6, rel=0.05)
-    assert nc.area == pytest.approx(float(r["area_mm2"]) * 1e-6, rel=0.05)
-    assert abs(nc.contact_angle) == pytest.approx(abs(float(r["deltcp_rad"])), abs=0.12)
+    assert nc.area == pytest.approx(float(r["area_mm2"]) * 1e-6, rel=area_tol)
+    assert abs(nc.contact_angle) == pytest.approx(abs(float(r["deltcp_rad"])), abs=0.01)
 
 
-def test_the_flange_needs_the_normal_section_radius():
-    """On the flange face (Δy 7 mm, γ ≈ 1.07 rad) the rolling circle seen in the inclined contact plane has the
-    radius R/cos γ (Meusnier): with R itself the patch is too short and the approach too large by about a quarter."""
-    import wheelrail.normal.contact as contact
+def test_the_wheel_bodys_gap_has_meusniers_curvature_on_the_flange():
+    """On the flange face (Δy 7 mm, γ ≈ 1.06 rad) the rolling circle seen in the inclined contact plane has the
+    curvature cos γ/R (Meusnier): the gap of the wheel as a body of revolution at the contact strip grows as
+    x² cos γ/(2R), less than half of x²/(2R); the strips beside it follow their own angle and radius."""
+    from wheelrail.geometry import place_wheel_on_rail
 
     r = _cases()[15]
-    kw = dict(dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]), method="exact", load_direction="normal")
-    with _tip_warning(15):
-        good = solve_contact(float(r["fn_N"]), **kw)
-    original = contact._normal_section_radius
-    try:
-        contact._normal_section_radius = lambda geo: geo.rolling_radius
-        with _tip_warning(15):
-            bad = solve_contact(float(r["fn_N"]), **kw)
-    finally:
-        contact._normal_section_radius = original
-    ref = float(r["approach_mm"]) * 1e-3
-    assert abs(good.approach / ref - 1) < 0.03 < bad.approach / ref - 1
-    assert good.main.length > 1.2 * bad.main.length
-    assert math.cos(good.contact_angle) < 0.5
+    geo = place_wheel_on_rail(dy=7e-3, roll=float(r["roll_rad"]))
+    x = np.array([0.0, 1e-3, 2e-3, 3e-3])
+    g = geo.gap(x, [0.0])[:, 0]
+    g -= g[0]
+    meusnier = x**2 * math.cos(geo.contact_angle) / (2 * geo.rolling_radius)
+    assert g[1:] == pytest.approx(meusnier[1:], rel=0.02)
+    assert math.cos(geo.contact_angle) < 0.5
+    # the strips 0.4 mm to either side follow the wheel's own angle there, γ_w = γ0 − atan(dn_w/ds) (±0.02 rad)
+    slope = np.gradient(geo.rail_height - geo.separation, geo.s)
+    for s_side in (-0.4e-3, 0.4e-3):
+        side = geo.gap(x, [s_side])[:, 0]
+        gamma_w = geo.contact_angle - math.atan(float(np.interp(s_side, geo.s, slope)))
+        expected = x[3] ** 2 * math.cos(gamma_w) / (2 * geo.rolling_radius)
+        assert side[3] - side[0] == pytest.approx(expected, rel=0.02)
+        assert abs(side[3] - side[0] - g[3]) > 0.025 * g[3]  # and differ from the contact strip's
 
 
 def test_a_peak_pressure_beyond_the_elastic_limit_is_said():
@@ -110,9 +115,10 @@ def test_the_docs_benchmark_table_is_the_run():
     tread = [r for r in rows if r["y_mm"] <= 4.5 or r["y_mm"] == 5.5]
     assert all(max(abs(e) for e in err(r)) < 0.01 for r in tread)
     flange = [r for r in rows if r["y_mm"] >= 6.0]
-    assert all(abs(err(r)[0]) < 0.04 and abs(err(r)[2]) < 0.025 and 0.0 < err(r)[1] < 0.065 for r in flange)
+    assert all(abs(err(r)[0]) < 0.01 and abs(err(r)[1]) < 0.02 and abs(err(r)[2]) < 0.015 for r in flange)
     five = next(r for r in rows if r["y_mm"] == 5.0)
-    assert five["patches"] == 2 and err(five)[1] < -0.1  # the open part: one plane per region
+    assert five["patches"] == 1 and abs(err(five)[0]) < 0.031 and abs(err(five)[1]) < 0.055 and abs(err(five)[2]) < 0.03
+    assert all(r["patches"] == 1 for r in rows)  # one patch wherever CONTACT has one (all 21 positions)
 
 
 def test_the_vertical_approach_balances_the_vertical_load_with_each_elements_inclination():
@@ -124,9 +130,11 @@ def test_the_vertical_approach_balances_the_vertical_load_with_each_elements_inc
     norm = solve_contact(1e4, approach_direction="normal", **kw)
     assert vert.summary()["vertical_load_N"] == pytest.approx(1e4, rel=1e-4)
 
-    def tread_share(nc):
-        far = [p for p in nc.patches if p.y_limits[0] > 2e-3]
-        return sum(p.load for p in far) / nc.load
+    def tread_share(nc):  # the load more than 4 mm laterally from the peak (the flange root's)
+        loads = [(p.pressure_map.sum(axis=1), p.y) for p in nc.patches]
+        y_peak = nc.main.y[int(np.argmax(nc.main.p_strip))]
+        far = sum(float(w[np.abs(y - y_peak) > 4e-3].sum()) for w, y in loads)
+        return far / sum(float(w.sum()) for w, _ in loads)
 
     assert tread_share(vert) > 1.2 * tread_share(norm) > 0
 
@@ -134,7 +142,8 @@ def test_the_vertical_approach_balances_the_vertical_load_with_each_elements_inc
 def test_yaw_moves_the_flange_patch_forward_and_kp_says_it_neglects_it():
     r = _cases()[14]  # Δy 6.5 mm, 15.6 mrad
     kw = dict(dy=6.5e-3, roll=float(r["roll_rad"]), load_direction="normal")
-    yawed = solve_contact(float(r["fn_N"]), method="exact", yaw=float(r["yaw_rad"]), **kw)
+    with _tip_warning(14):
+        yawed = solve_contact(float(r["fn_N"]), method="exact", yaw=float(r["yaw_rad"]), **kw)
     straight = solve_contact(float(r["fn_N"]), method="exact", **kw)
     lead = abs(float(np.average(yawed.main.x_centre, weights=yawed.main.p_strip)))
     R, g = yawed.rolling_radius, yawed.contact_angle
@@ -171,3 +180,63 @@ def test_the_docs_kpec_table_is_the_run():
     err = {r["y_mm"]: [w / c - 1 for w, c in zip(r["wheelrail"], r["ref"])] for r in rows}
     assert all(abs(e) < 0.02 for y in (0.5, 5.0) for e in err[y])
     assert abs(err[0.0][1]) < 0.03 and err[0.0][0] > 0.1 and err[0.0][2] < -0.25
+
+
+def test_two_patches_in_their_own_planes_meet_contact():
+    """CONTACT's variant of the benchmark with D_SEP = 6 mm keeps the tread and the flange root at Δy 5 mm as two
+    patches, each in its own contact plane, both lowered by one vertical approach
+    (tests/data/contact/mbench_a22_varfric_ref.csv). At CONTACT's total normal force wheelrail splits it between the
+    patches within 1 %, and each patch's approach, p_max and area agree within 3 %, its reference angle within
+    0.01 rad."""
+    with (REF.parent / "mbench_a22_varfric_ref.csv").open() as fh:
+        ref = list(csv.DictReader(fh))
+    r0 = ref[0]
+    nc = solve_contact(sum(float(r["fn_N"]) for r in ref), dy=float(r0["y_mm"]) * 1e-3, roll=float(r0["roll_rad"]),
+                       yaw=float(r0["yaw_rad"]), method="exact", load_direction="normal",
+                       patch_separation=float(r0["d_sep_mm"]) * 1e-3)  # fmt: skip
+    assert len(nc.patches) == 2
+    for p, r in zip(sorted(nc.patches, key=lambda q: q.load), sorted(ref, key=lambda q: float(q["fn_N"]))):
+        assert p.load == pytest.approx(float(r["fn_N"]), rel=0.01)
+        assert p.approach == pytest.approx(float(r["approach_mm"]) * 1e-3, rel=0.03)
+        assert p.p_max == pytest.approx(float(r["pmax_MPa"]) * 1e6, rel=0.03)
+        assert p.area == pytest.approx(float(r["area_mm2"]) * 1e-6, rel=0.03)
+        assert abs(p.contact_angle) == pytest.approx(abs(float(r["deltcp_rad"])), abs=0.01)
+    # with the benchmark's own D_SEP = 8 mm the same position is one patch (the table above)
+    one = solve_contact(9619.0, dy=5e-3, roll=float(r0["roll_rad"]), yaw=float(r0["yaw_rad"]), method="exact",
+                        load_direction="normal")  # fmt: skip
+    assert len(one.patches) == 1
+
+
+def test_the_flange_root_to_face_transition_holds_together():
+    """Δy 6.60–6.68 mm (no roll): the contact moves from the flange root (γ ≈ 0.6 rad) onto the face (1.2 rad). Each
+    position converges with the vertical load balanced, and the normal force rises steadily with the shift (no jump
+    of more than 35 % per 0.02 mm; before the shared vertical approach was solved by the secant method, 6.62–6.66
+    did not converge)."""
+    normal = []
+    for dy in (6.60e-3, 6.62e-3, 6.64e-3, 6.66e-3, 6.68e-3):
+        nc = solve_contact(1e4, dy=dy, method="exact")
+        assert nc.summary()["vertical_load_N"] == pytest.approx(1e4, rel=2e-4)
+        normal.append(nc.load)
+    steps = np.diff(normal) / np.array(normal[:-1])
+    assert np.all(steps > 0) and np.all(steps < 0.35)
+
+
+def test_regions_combine_and_turn_by_contacts_rule():
+    """combine_regions and turn_angles on two boxes: joined within D_SEP with the weighted angle; apart beyond it;
+    between D_SEP and D_TURN the angles turn towards the combined one, by (D_TURN − d)/(D_TURN − D_SEP)."""
+    from wheelrail.normal.exact import combine_regions, turn_angles
+
+    def two(gap):
+        a = {"y": (0.0, 2e-3), "z": (0.0, 0.0), "weight": 3.0, "y_ref": 1e-3, "angle": 0.3}
+        b = {"y": (2e-3 + gap, 4e-3 + gap), "z": (0.0, 0.0), "weight": 1.0, "y_ref": 3e-3 + gap, "angle": 0.1}
+        return [a, b]
+
+    joined = combine_regions(two(5e-3), separation=6e-3)
+    assert len(joined) == 1 and joined[0]["angle"] == pytest.approx(0.25) and joined[0]["regions"] == 2
+    apart = combine_regions(two(7e-3), separation=6e-3)
+    assert len(apart) == 2
+    turned = turn_angles(apart, separation=6e-3, turn=9e-3)
+    fac = (9e-3 - 7e-3) / 3e-3
+    assert turned[0]["angle"] == pytest.approx(0.3 + fac * (0.25 - 0.3))
+    assert turned[1]["angle"] == pytest.approx(0.1 + fac * (0.25 - 0.1))
+    assert [q["angle"] for q in turn_angles(combine_regions(two(10e-3), 6e-3), 6e-3, 9e-3)] == [0.3, 0.1]

@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from wheelrail import _validate as check
-from wheelrail.errors import ConvergenceError, InputError
+from wheelrail.errors import ConvergenceError, InputError, NoContactError
 from wheelrail.geometry import place_wheel_on_rail
 from wheelrail.materials import STEEL, CombinedElastic, Material, combined_elastic
 from wheelrail.normal.hertz import HertzSolution, curvatures_from_radii
@@ -338,6 +338,7 @@ def solve_normal(
     approach_direction: str = "vertical",
     vertical_load: float | None = None,
     yaw: float = 0.0,
+    patch_separation: float = 8e-3,
 ) -> NormalContact:
     """Solve the normal contact of a placed wheel/rail pair for a given load.
 
@@ -369,6 +370,10 @@ def solve_normal(
         Wheelset yaw ψ, in the gap of the exact method (each strip's gap h = f + x²/(2R_x) + a x with
         a = ψ cos γ0 tan γ(y): the patch moves along x where the contact angle is large and changes its shape there);
         the other methods neglect it and say so (``NormalContact.warnings``). [rad]
+    patch_separation : float
+        CONTACT's D_SEP for the exact method: regions of interpenetration whose bounding boxes lie closer form one
+        patch in one plane (their weighted reference angle); farther apart, each is a patch in its own plane, all
+        lowered by one vertical approach (8 mm, the Manchester benchmark's input). [m]
 
     Returns
     -------
@@ -380,15 +385,17 @@ def solve_normal(
     if vertical_load is not None:
         check.positive("vertical load", vertical_load, "N")
     yaw = check.in_range("yaw", yaw, -0.1, 0.1, "rad")
+    check.positive("patch separation", patch_separation, "m")
     nc = _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance,
-                       separate_angle, coupled, element_size, approach_direction, vertical_load, yaw)  # fmt: skip
+                       separate_angle, coupled, element_size, approach_direction, vertical_load, yaw,
+                       patch_separation)  # fmt: skip
     return replace(nc, elastic_limit=min(wheel.shakedown_pressure, rail.shakedown_pressure),
                    neglected_yaw=0.0 if nc.method == "exact" else yaw)  # fmt: skip
 
 
 def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance, separate_angle,
                   coupled, element_size, approach_direction="vertical", vertical_load=None,
-                  yaw=0.0) -> NormalContact:  # fmt: skip
+                  yaw=0.0, patch_separation=None) -> NormalContact:  # fmt: skip
     load = _check_load(load)
     key = NORMAL_METHODS[method].name
     check.in_range("epsilon", epsilon, 0.0, 1.0, "-", low_open=True)
@@ -417,7 +424,8 @@ def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window
         )
     if key == "exact":
         check.in_range("element_size", element_size, 1e-5, 2e-3, "m")
-        return _solve_exact(geometry, float(load), el, hz, element_size, kw, approach_direction, vertical_load, yaw)
+        return _solve_exact(geometry, float(load), el, hz, element_size, kw, approach_direction, vertical_load, yaw,
+                            patch_separation)  # fmt: skip
     eps_fn = kpec_epsilon(s, f, Rx, el.contact_modulus) if key == "kpec" else None
     delta, patches = kp_for_load(
         s,
@@ -458,80 +466,47 @@ def _normal_section_radius(geometry) -> float:
     return geometry.rolling_radius / math.cos(geometry.contact_angle)
 
 
-#: the vertical approach's fixed point (the gap's closure and the vertical balance follow the approach) stops when
-#: the approach and the vertical force change by less than this; it gives up after APPROACH_MAXIT rounds
+#: the shared vertical approach's secant iteration stops when the load it carries is within this of the target; it
+#: gives up after 4 APPROACH_MAXIT rounds
 APPROACH_RTOL = 1e-4
 APPROACH_MAXIT = 12
 #: the pressure tolerance of the vertical approach's rounds before the last (the last uses the solver's own)
 COARSE_TOLERANCE = 1e-4
 
 
-def _vertical_fixed_point(solve, gap, y, geometry, delta0, load, vertical_load, area):
-    """The exact solution with the wheel lowered vertically (CONTACT's approach): the gap closes by δ c(y)/c0 with
-    the geometry's vertical closure c (the lateral part of the motion slides the wheel over the rail), and with a
-    vertical load the normal load is adjusted until Σ p ΔA cos γ(y) carries it (γ(y) = γ0 − atan(rail slope), each
-    element's own inclination). Returns the solution."""
-    s = geometry.s
-    c = np.interp(y, s, geometry.vertical_closure)
-    c0 = float(np.interp(0.0, s, geometry.vertical_closure))
-    rate = c / c0 - 1.0
-    cos_local = np.cos(geometry.local_angle(y))
-    if vertical_load is not None:  # the first guess of the normal load from the first contact's angle
-        load = vertical_load / math.cos(geometry.contact_angle)
-    delta, target, sol, coarse = delta0, load, None, True
-    for _ in range(APPROACH_MAXIT):
-        # rounds with a coarse pressure tolerance until the approach and the balance settle, then one fine round
-        sol = solve(gap - delta * rate[None, :], target, None if sol is None else sol.pressure,
-                    COARSE_TOLERANCE if coarse else None)  # fmt: skip
-        vertical = float(np.sum(sol.pressure * cos_local[None, :]) * area)
-        step = abs(sol.approach / delta - 1)
-        delta = sol.approach
-        off = 0.0 if vertical_load is None else abs(vertical / vertical_load - 1)
-        if vertical_load is not None:
-            target *= vertical_load / vertical
-        if step < APPROACH_RTOL and off < APPROACH_RTOL:
-            if not coarse:
-                return sol
-            coarse = False
-    raise ConvergenceError(
-        f"the vertical approach of the exact contact did not settle in {APPROACH_MAXIT} rounds (last change of the "
-        f"approach {step:.2e})",
-        [],
-    )
-
-
-def _yaw_term(geometry, y, yaw):
-    """a(y) of the gap's slope along x at x = 0 of a wheelset yawed by ψ, ψ cos γ0 tan γ(y) with the local contact
-    angle γ(y): each strip's least gap lies near x_c = −a R_x (the contact point's lead; it places the window). [-]"""
-    if not yaw:
-        return np.zeros_like(y)
-    return yaw * math.cos(geometry.contact_angle) * np.tan(geometry.local_angle(y))
-
-
-def _yawed_gap(geometry, x, y, yaw):
-    """The separation f(x, s) of a wheelset yawed by ψ: at rolled distance x the wheel's profile section lies shifted
-    laterally by −ψx in track coordinates, i.e. by (−ψx cos γ0, ψx sin γ0) along and normal to the contact plane;
-    the wheel's surface there, n_w(s) = rail height − f, is interpolated at the shifted s (exactly, not to first
-    order: the flange's curvature makes the second order count). [m]"""
-    s, f, nr = geometry.s, geometry.separation, geometry.rail_height
-    nw = nr - f
-    g0 = geometry.contact_angle
-    ds = -yaw * x * math.cos(g0)  # (nx,)
-    dn = yaw * x * math.sin(g0)
-    ys = y[None, :] - ds[:, None]
-    return np.interp(y, s, nr)[None, :] - np.interp(ys, s, nw) - dn[:, None]
-
-
 def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertical", vertical_load=None,
-                 yaw=0.0) -> NormalContact:  # fmt: skip
+                 yaw=0.0, separation=None) -> NormalContact:  # fmt: skip
     """The exact solution on a window sized from the KP estimate, widened while the contact touches its border."""
-    from wheelrail.normal.exact import exact_patches, solve_exact
+    from wheelrail.normal.exact import EXACT_COMBINE_DISTANCE, combine_regions, exact_patches, solve_exact
 
+    separation = EXACT_COMBINE_DISTANCE if separation is None else separation
+
+    if geometry.wheel_body is None:
+        raise InputError("the exact method needs the wheel as a body: place it with place_wheel_on_rail")
+    if geometry.wheel_body.yaw != yaw:  # the gap of the yaw asked for
+        geometry = replace(geometry, wheel_body=replace(geometry.wheel_body, yaw=float(yaw)))
+
+    def estimate(geometry):
+        Rx = _normal_section_radius(geometry)
+        kwp = {**kw, "contact_angle": geometry.contact_angle}
+        return (Rx, *kp_for_load(geometry.s, geometry.separation, Rx, load, el.contact_modulus,
+                                 slope=geometry.rail_slope, approach_guess=None if hz is None else 0.97 * hz.approach,
+                                 **kwp))  # fmt: skip
+
+    Rx, delta_kp, kp = estimate(geometry)
+    # CONTACT's patches: the vertical interpenetration's regions joined by its rule; a single patch is solved in
+    # its own plane (the weighted reference angle through the weighted reference point)
+    regions = geometry.interpenetration(delta_kp / math.cos(geometry.contact_angle))
+    if approach_direction == "vertical":
+        return _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw, vertical_load,
+                                   delta_kp / math.cos(geometry.contact_angle), start=kp)  # fmt: skip
+    # the wheel moved along the first contact's normal: one plane, the first contact's, for every region
+    groups = combine_regions(regions, separation)
     s, f, R = geometry.s, geometry.separation, geometry.rolling_radius
-    Rx = _normal_section_radius(geometry)
-    delta_kp, kp = kp_for_load(s, f, Rx, load, el.contact_modulus, slope=geometry.rail_slope,
-                               approach_guess=None if hz is None else 0.97 * hz.approach, **kw)  # fmt: skip
+    kw = {**kw, "contact_angle": geometry.contact_angle}
     reach = 1.25 * delta_kp
+    s_ref = geometry.reference_s(delta_kp / math.cos(geometry.contact_angle))
+    groups_s = [tuple(geometry.plane_s(np.array(g["y"]))) for g in groups]
     for _ in range(4):
         inside = s[f < reach]
         y_lo = min(inside.min(), min(p.y_limits[0] for p in kp)) - 2 * element
@@ -542,46 +517,33 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
                 f"({s[0] * 1e3:.1f}..{s[-1] * 1e3:.1f} mm around the contact point): reduce the load"
             )
         x_half = math.sqrt(2 * Rx * reach) + 2 * element
-        ny = int(math.ceil((y_hi - y_lo) / element))
-        y = y_lo + element * (np.arange(ny) + 0.5)
-        x_lo, x_hi = -x_half, x_half
+        # CONTACT's grid: an element centred on the reference point (the interpenetration's weighted centre)
+        y = s_ref + element * np.arange(math.floor((y_lo - s_ref) / element), math.ceil((y_hi - s_ref) / element) + 1)
+        x_lo, x_hi, x_ref = -x_half, x_half, 0.0
         if yaw:  # the patch leads or lags where the contact angle is large: place the window on the yawed gap
-            lead = float(np.max(np.abs(_yaw_term(geometry, y, yaw)))) * Rx
+            lead = abs(yaw) * R * (abs(math.tan(geometry.contact_angle)) + 1.0)
             xp = np.linspace(-lead - 2 * x_half, lead + 2 * x_half, 801)
-            gp = _yawed_gap(geometry, xp, y, yaw) + xp[:, None] ** 2 / (2 * Rx)
+            gp = geometry.gap(xp, y)
             near = gp - gp.min() < reach
             ix, iy = np.flatnonzero(near.any(axis=1)), np.flatnonzero(near.any(axis=0))
             x_lo, x_hi = xp[ix[0]] - 2 * element, xp[ix[-1]] + 2 * element
+            x_ref = float(xp[np.argmin(gp[:, int(np.argmin(np.abs(y - s_ref)))])])
             y = y[max(iy[0] - 2, 0) : iy[-1] + 3]
-            ny = y.size
-        nx = 2 * int(math.ceil(0.5 * (x_hi - x_lo) / element))
-        x = 0.5 * (x_lo + x_hi) + element * (np.arange(nx) - (nx - 1) / 2)
-        section = _yawed_gap(geometry, x, y, yaw) if yaw else np.interp(y, s, f)[None, :]
-        gap = section + x[:, None] ** 2 / (2 * Rx)
+        x = x_ref + element * np.arange(math.floor((x_lo - x_ref) / element), math.ceil((x_hi - x_ref) / element) + 1)
+        gap = geometry.gap(x, y)  # the wheel as a body of revolution (yawed, rolled): CONTACT's 3-D distance
         gap -= gap.min()  # the approach counts from the first contact of the yawed wheel
-        if not yaw:
-            p_kp = _kp_pressure(kp, x, y)
-        else:  # the KP start moved to each strip's least gap
-            xc = x[np.argmin(gap, axis=0)]
-            p0 = _kp_pressure(kp, x - 0.5 * (x_lo + x_hi), y)
-            p_kp = np.stack([np.interp(x - xc[j], x - 0.5 * (x_lo + x_hi), p0[:, j], left=0.0, right=0.0)
-                             for j in range(ny)], axis=1)  # fmt: skip
-        if approach_direction == "vertical" and geometry.vertical_closure is not None:
-
-            def solve(g, n, p0, tol, x=x, y=y, p_kp=p_kp):
-                kw_tol = {} if tol is None else {"tolerance": tol}
-                return solve_exact(g, x, y, el.contact_modulus, load=n, initial=p_kp if p0 is None else p0, **kw_tol)
-
-            sol = _vertical_fixed_point(solve, gap, y, geometry, delta_kp, load, vertical_load, element**2)
-        else:
-            sol = solve_exact(gap, x, y, el.contact_modulus, load=load, initial=p_kp)
+        xc = x[np.argmin(gap, axis=0)]  # the KP start moved to each strip's least gap
+        p0 = _kp_pressure(kp, x - x_ref, y)
+        p_kp = np.stack([np.interp(x - xc[j], x - x_ref, p0[:, j], left=0.0, right=0.0)
+                         for j in range(y.size)], axis=1)  # fmt: skip
+        sol = solve_exact(gap, x, y, el.contact_modulus, load=load, initial=p_kp)
         pm = sol.pressure
         if not (pm[0].any() or pm[-1].any() or pm[:, 0].any() or pm[:, -1].any()):
             break
         reach *= 1.5
     else:
         raise ConvergenceError("the exact contact kept reaching the border of its window", [])
-    patches = exact_patches(sol, 0, **kw, rolling_radius=R)
+    patches = exact_patches(sol, 0, groups=groups_s, **kw, rolling_radius=R)
     # the normal pressure's components in track coordinates, each element with its own inclination γ(y)
     local = geometry.local_angle(sol.y)
     force = sol.pressure.sum(axis=0) * element**2
@@ -597,6 +559,140 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
         elastic=el,
         hertz=hz,
         geometry=geometry,
+        vertical_load=vertical,
+        lateral_load=lateral,
+    )
+
+
+def _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw, vertical_load, dz0, rounds=2,
+                        reach=1.3, start=None):  # fmt: skip
+    """The exact solution as CONTACT builds it: the regions of interpenetration joined into patches by its rule,
+    each patch in its own contact plane (the weighted reference angle, turned where two patches part, through the
+    weighted reference point) on a grid with an element centred there, all solved together for one vertical
+    approach Δz of the wheel: each patch's gap closes by Δz c_k(s) (its plane's vertical closure), and Δz is found
+    by the secant method so that Σ_k Σ p ΔA cos γ(s) carries the vertical load (or Σ p ΔA the normal load). The
+    windows reach ``reach`` times the first estimate of the approach and grow while a patch touches their border."""
+    from wheelrail.normal.exact import combine_regions, exact_patches, solve_exact, turn_angles
+
+    groups = turn_angles(combine_regions(regions, separation), separation)
+    wide = geometry.interpenetration(reach * dz0)
+    planes = []
+    for k, g in enumerate(groups):
+        # the window: the regions at the reach that overlap this patch's, cut half-way to its neighbours
+        cut_lo = -math.inf if k == 0 else 0.5 * (groups[k - 1]["y"][1] + g["y"][0])
+        cut_hi = math.inf if k == len(groups) - 1 else 0.5 * (g["y"][1] + groups[k + 1]["y"][0])
+        over = [w["y"] for w in wide if w["y"][1] >= g["y"][0] and w["y"][0] <= g["y"][1]] or [g["y"]]
+        span = np.array([max(min(w[0] for w in over), cut_lo), min(max(w[1] for w in over), cut_hi)])
+        geo = geometry.in_plane(g["angle"], g["y_ref"])
+        lo, hi = sorted(geo.plane_s(span))
+        s_ref = float(geo.plane_s(g["y_ref"]))
+        y = s_ref + element * np.arange(math.floor((lo - s_ref) / element) - 3, math.ceil((hi - s_ref) / element) + 4)
+        if y[0] <= geo.s[0] or y[-1] >= geo.s[-1]:
+            raise InputError(
+                "the exact contact reaches the end of the lateral window "
+                f"({geo.s[0] * 1e3:.1f}..{geo.s[-1] * 1e3:.1f} mm around the contact point): reduce the load"
+            )
+        Rx = _normal_section_radius(geo)
+        x_half = math.sqrt(2 * Rx * reach * dz0) + 3 * element
+        x_ref = 0.0
+        if geo.wheel_body.yaw:  # a yawed patch leads (or lags) its axle's plane: find it on the yawed gap
+            lead = abs(geo.wheel_body.yaw) * geo.rolling_radius * (abs(math.tan(geo.contact_angle)) + 1.0)
+            xp = np.linspace(-lead - x_half, lead + x_half, 601)
+            gp = geo.gap(xp, y)
+            x_ref = float(xp[np.argmin(gp[:, int(np.argmin(np.abs(y - s_ref)))])])
+            near = np.flatnonzero((gp - gp.min() < reach * dz0).any(axis=1))
+            x_lo, x_hi = xp[near[0]] - 3 * element, xp[near[-1]] + 3 * element
+        else:
+            x_lo, x_hi = -x_half, x_half
+        x = x_ref + element * np.arange(math.floor((x_lo - x_ref) / element), math.ceil((x_hi - x_ref) / element) + 1)
+        c = np.interp(y, geo.s, geo.vertical_closure)
+        planes.append({"geo": geo, "x": x, "y": y, "gap": geo.gap(x, y), "c": c, "p": None,
+                       "cos": np.cos(geo.local_angle(y))})  # fmt: skip
+    if start is not None and len(planes) == 1:  # the KP pressure as the first start (its plane is nearly this one)
+        q = planes[0]
+        q["p"] = _kp_pressure(start, q["x"] - float(q["x"][np.argmin(q["gap"].min(axis=1))]), q["y"])
+    floor = min(float(q["gap"].min()) for q in planes)  # the approach counts from the first touch of them all
+    target = load if vertical_load is None else vertical_load
+
+    def carried(dz, tol, scale=None):
+        """Σ over the planes of the load the target counts, the wheel lowered by dz; with ``scale`` each plane's
+        normal load is its last one times ``scale``, imposed exactly (the last round)."""
+        total = 0.0
+        for q in planes:
+            c_ref = float(np.interp(0.0, q["geo"].s, q["geo"].vertical_closure))
+            h = q["gap"] - floor - dz * (q["c"] - c_ref)[None, :]
+            if scale is not None and q.get("sol") is None:
+                continue
+            given = ({"approach": dz * c_ref} if scale is None
+                     else {"load": float(q["sol"].pressure.sum()) * element**2 * scale})  # fmt: skip
+            try:
+                sol = solve_exact(h, q["x"], q["y"], el.contact_modulus, initial=q["p"], **given,
+                                  **({} if tol is None else {"tolerance": tol}))  # fmt: skip
+            except NoContactError:
+                q["sol"], q["p"] = None, None
+                continue
+            q["sol"], q["p"], q["own"] = sol, sol.pressure, float(sol.approach - h.min())  # its own penetration
+            weight = q["cos"] if vertical_load is not None else 1.0
+            total += float(np.sum(sol.pressure * weight)) * element**2
+        return total
+
+    dz, f = dz0, carried(dz0, COARSE_TOLERANCE)
+    history = [(dz, f)]
+    for _ in range(4 * APPROACH_MAXIT):
+        if f > 0 and abs(f / target - 1) < APPROACH_RTOL:
+            break
+        if len(history) >= 2 and history[-1][1] > 0 and history[-2][1] > 0 and history[-1][1] != history[-2][1]:
+            (d0, f0), (d1, f1) = history[-2], history[-1]
+            new = d1 + (target - f1) * (d1 - d0) / (f1 - f0)
+            dz = new if new > 0 else 0.5 * d1
+        else:
+            dz = dz * (target / f) ** (2.0 / 3.0) if f > 0 else 1.5 * dz
+        f = carried(dz, COARSE_TOLERANCE)
+        history.append((dz, f))
+    else:
+        raise ConvergenceError(f"the shared vertical approach of {len(planes)} contact planes did not settle", [])
+    # the planes follow the regions at the approach found (CONTACT locates its patches at its final position)
+    again = combine_regions(geometry.interpenetration(dz), separation)
+    if rounds > 1 and len(again) == len(groups):
+        moved = max(abs(a - b["angle"]) for a, b in zip((g["angle"] for g in turn_angles(again, separation)), groups))
+        if moved > 2e-3:
+            return _solve_exact_planes(geometry, geometry.interpenetration(dz), separation, load, el, hz, element, kw,
+                                       vertical_load, dz, rounds - 1, reach)  # fmt: skip
+    f = carried(dz, None, scale=target / f)  # the last round: the solver's own tolerance, the target exactly
+    patches, vertical, lateral = [], 0.0, 0.0
+    for q in planes:
+        sol = q.get("sol")
+        if sol is None or not sol.pressure.any():
+            continue
+        pm = sol.pressure
+        if pm[0].any() or pm[-1].any() or pm[:, 0].any() or pm[:, -1].any():
+            if reach > 6.0:
+                raise ConvergenceError("the exact contact kept reaching the border of its window", [])
+            return _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw, vertical_load, dz0,
+                                       rounds, 1.5 * reach)  # fmt: skip
+        geo = q["geo"]
+        kwq = {**kw, "contact_angle": geo.contact_angle}
+        patches += [
+            replace(p, approach=q["own"])  # each patch's own penetration, as CONTACT reports it
+            for p in exact_patches(sol, 0, combine_distance=math.inf, **kwq, rolling_radius=geo.rolling_radius)
+        ]
+        force = pm.sum(axis=0) * element**2
+        local = geo.local_angle(sol.y)
+        vertical += float(np.sum(force * np.cos(local)))
+        lateral += float(np.sum(force * np.sin(local)))
+    patches.sort(key=lambda p: -p.load)
+    main_geo = next(q["geo"] for q in planes if q.get("sol") is not None and
+                    abs(q["geo"].contact_angle - patches[0].contact_angle) < 1e-12)  # fmt: skip
+    return NormalContact(
+        method="exact",
+        load=float(sum(p.load for p in patches)),
+        approach=patches[0].approach,
+        patches=patches,
+        contact_angle=patches[0].contact_angle,
+        rolling_radius=main_geo.rolling_radius,
+        elastic=el,
+        hertz=hz,
+        geometry=main_geo,
         vertical_load=vertical,
         lateral_load=lateral,
     )
@@ -698,6 +794,8 @@ def solve_contact(
         smooth=smooth,
         roll_axis=roll_axis,
         interpolation=interpolation,
+        # the yawed wheel's contact locus places the exact method's wheel; KP and KPEC neglect the yaw altogether
+        yaw=float(options.get("yaw", 0.0) or 0.0) if method == "exact" else 0.0,
     )
     if geo.region in ("flange tip", "flange back"):
         import warnings

@@ -70,6 +70,20 @@ class _Convolver:
         return f.irfft2(f.rfft2(p.astype(np.float32), self.pad) * self.kf, self.pad)[:nx, :ny].astype(float)
 
 
+_CONVOLVERS: dict = {}
+
+
+def _convolver(nx, ny, dx, dy, contact_modulus) -> _Convolver:
+    """The convolution of a grid, kept for the next solve on the same grid (a vertical approach's rounds, the
+    patches of one contact): the last eight grids."""
+    key = (nx, ny, round(dx, 15), round(dy, 15), float(contact_modulus))
+    conv = _CONVOLVERS.pop(key, None) or _Convolver(nx, ny, dx, dy, contact_modulus)
+    _CONVOLVERS[key] = conv
+    while len(_CONVOLVERS) > 8:
+        _CONVOLVERS.pop(next(iter(_CONVOLVERS)))
+    return conv
+
+
 @dataclass(frozen=True)
 class ExactSolution:
     """Pressure on the element grid (shape (nx, ny): x along axis 0), the approach and the iteration record."""
@@ -125,7 +139,7 @@ def solve_exact(
     nx, ny = h.shape
     dx, dy = float(x[1] - x[0]), float(y[1] - y[0])
     area = dx * dy
-    conv = _Convolver(nx, ny, dx, dy, contact_modulus)
+    conv = _convolver(nx, ny, dx, dy, contact_modulus)
     hmin = float(h.min())
     if initial is not None and load is not None and np.any(initial > 0):
         p = np.maximum(np.asarray(initial, float), 0.0)
@@ -136,7 +150,10 @@ def solve_exact(
     else:
         if approach <= hmin:
             raise NoContactError(f"no contact: approach {approach * 1e6:.3g} µm below the smallest gap")
-        p = np.where(h < approach, (approach - h) / conv.self_coefficient, 0.0) * 0.5
+        if initial is not None and np.any(initial > 0):
+            p = np.maximum(np.asarray(initial, float), 0.0)
+        else:
+            p = np.where(h < approach, (approach - h) / conv.self_coefficient, 0.0) * 0.5
     t = np.zeros_like(p)
     g_old = 1.0
     conj = False
@@ -254,11 +271,87 @@ class ExactPatch(Patch):
 EXACT_COMBINE_DISTANCE = 8e-3
 
 
+#: interpenetration regions whose surface angles differ by more than this stay apart (CONTACT's A_SEP, 90° in its
+#: Manchester benchmark input) [rad]
+EXACT_SEPARATE_ANGLE = 0.5 * math.pi
+
+
+def combine_regions(regions: list[dict], separation: float = EXACT_COMBINE_DISTANCE,
+                    angle: float = EXACT_SEPARATE_ANGLE) -> list[dict]:  # fmt: skip
+    """Join interpenetration regions into contact patches by CONTACT's rule (``combine_cpatches`` in its
+    m_wr_locatecp.f90): laterally adjacent regions whose bounding boxes in the track's y–z plane lie within
+    ``separation`` (D_SEP) and whose weighted surface angles differ by less than ``angle`` (A_SEP) form one patch;
+    its weight is the sum, its reference point and angle the weighted means (the patch's contact plane).
+
+    Parameters
+    ----------
+    regions : list of dict
+        From :meth:`wheelrail.geometry.ContactGeometry.interpenetration`, laterally ordered.
+    separation : float
+        [m]
+    angle : float
+        [rad]
+
+    Returns
+    -------
+    list of dict
+        Patches with ``y``, ``z`` (extent), ``weight``, ``y_ref``, ``angle`` and ``regions`` (how many joined).
+    """
+    out: list[dict] = []
+    for r in regions:
+        r = {**r, "regions": 1}
+        if out:
+            q = out[-1]
+            dist = math.hypot(r["y"][0] - q["y"][1], r["z"][0] - q["z"][1])
+            if dist <= separation and abs(r["angle"] - q["angle"]) <= angle:
+                w = q["weight"] + r["weight"]
+                out[-1] = {
+                    "y": (q["y"][0], r["y"][1]), "z": (q["z"][0], r["z"][1]), "weight": w,
+                    "y_ref": (q["y_ref"] * q["weight"] + r["y_ref"] * r["weight"]) / w,
+                    "angle": (q["angle"] * q["weight"] + r["angle"] * r["weight"]) / w,
+                    "regions": q["regions"] + 1,
+                }  # fmt: skip
+                continue
+        out.append(r)
+    return out
+
+
+def _group_of(groups, s_mid) -> int:
+    """Index of the interval of ``groups`` nearest to s_mid (0 inside it)."""
+    return int(np.argmin([max(lo - s_mid, s_mid - hi, 0.0) for lo, hi in groups]))
+
+
+def _same_group(groups, y, run_a, run_b) -> bool:
+    mid = lambda r: 0.5 * (y[r[0]] + y[r[1] - 1])  # noqa: E731
+    return _group_of(groups, mid(run_a)) == _group_of(groups, mid(run_b))
+
+
+def turn_angles(patches: list[dict], separation: float = EXACT_COMBINE_DISTANCE, turn: float | None = None,
+                angle: float = EXACT_SEPARATE_ANGLE) -> list[dict]:  # fmt: skip
+    """Turn the reference angles of neighbouring patches that lie between ``separation`` (D_SEP) and ``turn``
+    (D_TURN, default 1.5 D_SEP: CONTACT's 2 D_SEP − D_COMB with its D_COMB = D_SEP/2) apart towards their combined
+    angle, fully at D_SEP and not at D_TURN (CONTACT's ``turn_cpatch_refangle``): the planes change smoothly where
+    two patches part. [m], [rad]"""
+    turn = 1.5 * separation if turn is None else turn
+    out = [dict(q) for q in patches]
+    original = [q["angle"] for q in patches]
+    for i in range(len(out) - 1):
+        q, r = patches[i], patches[i + 1]
+        dist = math.hypot(r["y"][0] - q["y"][1], r["z"][0] - q["z"][1])
+        if separation <= dist <= turn and abs(original[i] - original[i + 1]) <= angle and turn > separation:
+            comb = (original[i] * q["weight"] + original[i + 1] * r["weight"]) / (q["weight"] + r["weight"])
+            fac = (turn - dist) / (turn - separation)
+            out[i]["angle"] += fac * (comb - original[i])
+            out[i + 1]["angle"] += fac * (comb - original[i + 1])
+    return out
+
+
 def exact_patches(sol: ExactSolution, origin_index: int, combine_distance: float = EXACT_COMBINE_DISTANCE,
-                  **kw) -> list[ExactPatch]:  # fmt: skip
-    """Split the solution into patches: runs of rows with contact (regions, separated by rows without), the regions
-    less than ``combine_distance`` apart laterally joined into one patch (CONTACT's rule with its benchmark's
-    D_SEP = 8 mm; ``extra["regions"]`` counts them). Largest load first."""
+                  groups=None, **kw) -> list[ExactPatch]:  # fmt: skip
+    """Split the solution into patches: runs of rows with contact (regions, separated by rows without), joined into
+    one patch where they fall in the same of ``groups`` (the patches' lateral intervals in the plane's s, from
+    :func:`combine_regions`) or, without groups, where they lie less than ``combine_distance`` apart laterally
+    (``extra["regions"]`` counts them). Largest load first."""
     p = sol.pressure.T  # rows (y) first
     dxe = float(sol.x[1] - sol.x[0])
     dye = float(sol.y[1] - sol.y[0]) if len(sol.y) > 1 else dxe
@@ -274,7 +367,9 @@ def exact_patches(sol: ExactSolution, origin_index: int, combine_distance: float
         k = j
         while k < n and has[k]:
             k += 1
-        if runs and (j - runs[-1][1]) * dye < combine_distance:
+        if runs and (
+            _same_group(groups, sol.y, runs[-1], (j, k)) if groups else (j - runs[-1][1]) * dye < combine_distance
+        ):
             runs[-1] = (runs[-1][0], k, runs[-1][2] + 1)
         else:
             runs.append((j, k, 1))

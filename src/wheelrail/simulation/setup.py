@@ -64,6 +64,9 @@ class ContactSetup:
         wheelset use it in every case. [rad]
     element_size : float
         Elements of the exact normal contact. [m]
+    patch_separation : float
+        CONTACT's D_SEP for the exact method: regions of interpenetration closer than this form one patch in one
+        plane (:func:`wheelrail.normal.contact.solve_normal`). [m]
     """
 
     normal_load: float = PAPER_WHEEL_LOAD
@@ -81,6 +84,7 @@ class ContactSetup:
     roll_axis: str = "wheelset"
     yaw: float = 0.0
     element_size: float = 2e-4
+    patch_separation: float = 8e-3
 
     def __post_init__(self):
         object.__setattr__(self, "normal_load", check.positive("normal load", self.normal_load, "N"))
@@ -99,6 +103,7 @@ class ContactSetup:
             raise InputError("smooth is the smoothing of the profile spline: it needs interpolation='spline'")
         object.__setattr__(self, "yaw", check.in_range("yaw", self.yaw, -0.1, 0.1, "rad"))
         check.in_range("element_size", self.element_size, 1e-5, 2e-3, "m")
+        check.in_range("patch_separation", self.patch_separation, 0.0, 0.1, "m", low_open=True)
         if self.smooth is not None:
             check.non_negative("smooth", self.smooth, "m^3")
         if self.semi_axes is not None:
@@ -136,7 +141,11 @@ class ContactSetup:
             load_direction=self.load_direction,
             roll_axis=self.roll_axis,
             yaw=self.yaw,
-            **({"element_size": self.element_size} if self.method == "exact" else {}),
+            **(
+                {"element_size": self.element_size, "patch_separation": self.patch_separation}
+                if self.method == "exact"
+                else {}
+            ),  # fmt: skip
         )
 
     def describe(self) -> dict:
