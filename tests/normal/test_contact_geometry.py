@@ -240,3 +240,17 @@ def test_regions_combine_and_turn_by_contacts_rule():
     assert turned[0]["angle"] == pytest.approx(0.3 + fac * (0.25 - 0.3))
     assert turned[1]["angle"] == pytest.approx(0.1 + fac * (0.25 - 0.1))
     assert [q["angle"] for q in turn_angles(combine_regions(two(10e-3), 6e-3), 6e-3, 9e-3)] == [0.3, 0.1]
+
+
+@pytest.mark.parametrize("case", [1, 2, 11, 13, 14, 15])
+def test_p_max_holds_from_02_to_01_mm_elements_on_the_benchmark(case):
+    """At the benchmark positions of issue 23's acceptance (Δy 0, 0.5, 5, 6, 6.5, 7 mm with their roll and yaw) the
+    exact p_max moves by less than 2 % when the elements are halved from 0.2 to 0.1 mm."""
+    r = _cases()[case]
+    kw = dict(dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]), yaw=float(r["yaw_rad"]), method="exact",
+              load_direction="normal")  # fmt: skip
+    with _tip_warning(case):
+        coarse = solve_contact(float(r["fn_N"]), element_size=2e-4, **kw)
+    with _tip_warning(case):
+        fine = solve_contact(float(r["fn_N"]), element_size=1e-4, **kw)
+    assert abs(fine.p_max / coarse.p_max - 1) < 0.02
