@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 # the kernels compiled ahead of time (so that a short command never loads numba): rebuilt when their sources change
 KERNELS := $(VENV)/.kernels
 KERNEL_SOURCES := $(addprefix src/wheelrail/,tangential/_kernels.py tangential/_scalars.py tangential/_codes.py \
-	parameters/layout.py lubrication.py normal/_elliptic_kernel.py)
+	parameters/layout.py lubrication.py normal/_elliptic_kernel.py tangential/_exact_kernels.py)
 
 .PHONY: demo test bench lint format install kernels clean
 

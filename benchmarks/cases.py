@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 RESULTS: dict[str, float] = {}
+#: aim ratios found outside :func:`aims` (name -> (value, aim)), printed with its ``ratio`` lines
+RATIOS: dict[str, tuple[float, float]] = {}
 #: parallel efficiency of the sweep benchmarks, by label
 EFFICIENCY: dict[str, float] = {}
 
@@ -61,6 +63,11 @@ def _tangential_cases():
     sk = RollingState.from_kalker_creepage(1.0, 0.002)
     mu = FrictionLaw(0.33)
     one = ECFOptions(threads=1)
+    from wheelrail.tangential.exact import exact_tangential
+
+    gx = hz.grid()
+    euro = [RollingState.from_kalker_creepage(10.0, xi) for xi in EXACT_CREEPAGES]
+    exact_tangential(gx, flh, euro[0], mu)  # the kernels' first compilation is not the benchmark
     return [
         ("ECF + temperature, 100x25, xi = 4 % (numba)", lambda: ecf(g, fl, s4, law), 200, "aim <= 1 ms; threads"),
         ("ECF + temperature, 100x25, xi = 4 % (1 thread)", lambda: ecf(g, fl, s4, law, one), 200, ""),
@@ -79,12 +86,23 @@ def _tangential_cases():
             "aim <= 0.25 ms; compiled Fortran ~0.5 ms",
         ),
         (
+            EXACT_CASE,
+            lambda: [exact_tangential(gx, flh, s, mu) for s in euro],
+            5,
+            "aim <= 50 ms a case (3 cases); CONTACT's ~1 s",
+        ),
+        (
             "FASTSIM 48x44, xi = 0.2 % (numpy ref)",
             lambda: fastsim(gf, flh, sk, mu, FastsimOptions(engine="numpy")),
             20,
             "",
         ),
     ]
+
+
+#: the Eurosprinter's creepages of issue 24 (Kalker's ξ), and the name of their benchmark (time for all three)
+EXACT_CREEPAGES = (0.0016, 0.0032, 0.008)
+EXACT_CASE = "exact tangential 48x44, Eurosprinter xi 0.16/0.32/0.8 %"
 
 
 def _braking_cases():
@@ -217,6 +235,10 @@ def ratios():
     for slow, fast in pairs:
         if slow in RESULTS and fast in RESULTS:
             out.append(f"ratio numpy/numba: {RESULTS[slow] / RESULTS[fast]:8.1f}   ({fast.split(',')[0]})")
+    if EXACT_CASE in RESULTS:
+        per = RESULTS[EXACT_CASE] / len(EXACT_CREEPAGES)
+        out.append(f"exact tangential: {per * 1e3:.1f} ms a case (mean of the three creepages)")
+        RATIOS["exact_tangential_vs_contact_1s"] = (1.0 / per, 20.0)
     comb, lon = "ECF combined, 100x25, xi 4 %, eta 1 %, spin 0.1/m", "ECF + temperature, 100x25, xi = 4 % (numba)"
     if comb in RESULTS and lon in RESULTS:
         out.append(f"ratio combined/longitudinal ECF: {RESULTS[comb] / RESULTS[lon]:5.2f}   (aim <= 1.5)")

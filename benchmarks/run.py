@@ -60,6 +60,7 @@ def main(argv=None):
             ratios[name] = (cases.EFFICIENCY["short"], 0.85)
         if "stop_realtime_2ms" in cases.STOP:
             ratios["stop_realtime_2ms"] = (cases.STOP["stop_realtime_2ms"], 100.0)
+        ratios.update(cases.RATIOS)
         # one machine-readable line per aim (issue 14): VALUE should be at least AIM
         for name, (value, aim) in ratios.items():
             print(f"ratio {name} {value:.3g} aim {aim:g}")

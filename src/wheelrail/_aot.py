@@ -33,6 +33,7 @@ SOURCES = tuple(
         "parameters/layout.py",
         "lubrication.py",
         "normal/_elliptic_kernel.py",
+        "tangential/_exact_kernels.py",
     )
 )
 PREFIX = "_aot_"
@@ -44,6 +45,8 @@ KERNELS = {
     "ecf_kernel": (_TANGENTIAL, (2, 2, 2, 1, 1, 0), "EcfScalars", "ECF_SCALAR_TYPES"),
     "fastsim_kernel": (_TANGENTIAL, (2, 1, 1, 1, 2, 0), "FastsimScalars", "FASTSIM_SCALAR_TYPES"),
     "complete_elliptic": ("wheelrail.normal._elliptic_kernel", (1, 1, 1), None, None),
+    "exact_march": ("wheelrail.tangential._exact_kernels", (2, 2, 2, 2, 2, 2, 2, 2), None, None),
+    "exact_start": ("wheelrail.tangential._exact_kernels", (2, 2, 2, 1, 2, 2), None, None),
 }
 _UNSET = object()
 _module = _UNSET

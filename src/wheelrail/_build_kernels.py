@@ -113,6 +113,8 @@ def _forward(dispatcher, n):
         return lambda a0, a1, a2: dispatcher(a0, a1, a2)
     if n == 6:
         return lambda a0, a1, a2, a3, a4, a5: dispatcher(a0, a1, a2, a3, a4, a5)
+    if n == 8:
+        return lambda a0, a1, a2, a3, a4, a5, a6, a7: dispatcher(a0, a1, a2, a3, a4, a5, a6, a7)
     raise ValueError(f"no forwarding function of {n} arguments")
 
 

@@ -483,7 +483,7 @@ def _cmd_curve(args):
         params = _friction(args)
     options = None
     if args.bound is not None:
-        if args.model != "fastsim":
+        if args.model != "fastsim":  # (FASTSIM's own option)
             raise WheelRailError("--bound sets FASTSIM's traction bound: use it with --model fastsim")
         options = {"bound": args.bound}
     model = model_from_fields(_fields(args, "model"), params=params, options=options)
@@ -597,8 +597,10 @@ def _yaw_creepages(args, setup, nc):
 
 
 def _friction(args):
-    if args.model != "fastsim":
-        raise WheelRailError("--mu and --falling set FASTSIM's friction law: use them with --model fastsim")
+    from wheelrail.tangential.models import TANGENTIAL_MODELS
+
+    if args.model is None or not TANGENTIAL_MODELS[args.model].info.get("friction_law"):
+        raise WheelRailError("--mu and --falling set a friction law: use them with --model fastsim or exact")
     values = {"mu0": args.mu if args.mu is not None else 0.3}
     if args.falling:
         try:

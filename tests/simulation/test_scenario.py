@@ -92,7 +92,7 @@ def test_bad_scenarios(kw, needle):
         (ContactSetup, dict(normal_load=0.0), "normal load"),
         (ContactSetup, dict(normal_load=True), "real number"),
         (ContactSetup, dict(method="analyn"), "valid: hertz, kp, kpec"),
-        (ModelSetup, dict(model="contact"), "valid: ecf, mixed, fastsim, polach"),
+        (ModelSetup, dict(model="contact"), "valid: ecf, mixed, fastsim, exact, polach"),
         (ModelSetup, dict(nx=1), "nx"),
         (ModelSetup, dict(thermal_memory="yes"), "true or false"),
     ],

@@ -47,11 +47,12 @@ def test_small_creepage_slope_is_kalkers_for_every_model(name):
         factor = 0.5 * (m.parameters.kA + m.parameters.kS) * state.creepage / state.kalker_creepage
     else:
         factor = 1.0
-    assert r.mu == pytest.approx(kalker * factor, rel=5e-3)
+    # the exact theory is Kalker's linear theory itself, discretised on its 48 × 44 elements
+    assert r.mu == pytest.approx(kalker * factor, rel=0.02 if name == "exact" else 5e-3)
 
 
 def test_unknown_names_list_the_valid_ones():
-    with pytest.raises(InputError, match="valid: ecf, mixed, fastsim, polach"):
+    with pytest.raises(InputError, match="valid: ecf, mixed, fastsim, exact, polach"):
         resolve("fastism")
 
 

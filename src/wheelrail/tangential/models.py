@@ -24,6 +24,7 @@ from wheelrail.parameters import ParameterSet
 from wheelrail.parameters.laws import ThirdBodyLaw
 from wheelrail.registry import Registry
 from wheelrail.tangential.ecf import ECFOptions, ecf
+from wheelrail.tangential.exact import ExactTangentialOptions, exact_tangential
 from wheelrail.tangential.fastsim import FastsimOptions, fastsim
 from wheelrail.tangential.friction import FrictionLaw
 from wheelrail.tangential.mixed import mixed_lubrication
@@ -63,6 +64,18 @@ TANGENTIAL_MODELS.register(
     default_params=None,
     temperature=False,
     transient=False,
+    friction_law=True,
+)
+TANGENTIAL_MODELS.register(
+    "exact",
+    exact_tangential,
+    "Kalker's exact theory of steady rolling on an element grid (Coulomb friction), semi-smooth Newton with FFT",
+    ("Kalker1990",),
+    options=ExactTangentialOptions,
+    default_params=None,
+    temperature=False,
+    transient=False,
+    friction_law=True,
 )
 TANGENTIAL_MODELS.register(
     "polach",
