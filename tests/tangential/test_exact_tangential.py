@@ -231,3 +231,80 @@ def test_falling_friction_follows_the_local_slip_speed(eurosprinter):
     assert run(1e-5).force_x == pytest.approx(run(1e-5, coulomb).force_x, rel=1e-6)
     peak = run(0.003).mu
     assert peak < 0.33 and peak > run(0.05).mu
+
+
+def test_an_interfacial_layer_meets_contacts_second_series(eurosprinter, reference_dir):
+    """CONTACT's tractcurv example, second series: the Eurosprinter with an elastic interfacial layer in series
+    (M = 4: 1.25 mm over G3 = 8.2 GPa) and exponential falling friction μ = 0.14 + 0.19 exp(−w/1.25 m/s). At ξ =
+    1e-5, where the layer quarters the slope, within 1.5 % of CONTACT's force; up to ξ = 0.3 % within 0.5 % of μN.
+    (Beyond, CONTACT's friction memory, not modelled here, keeps its μ higher: 2 % of μN at 1.6 %.)"""
+    rows = _rows(reference_dir, "tractcurv_ref.csv")[30:34]
+    g = eurosprinter.grid()
+    law = FrictionLaw(0.33, A=0.14 / 0.33, B=1 / 1.25)
+    opts = ExactTangentialOptions(layer_compliance=1.25e-3 / 8.2e9)
+    for r in rows:
+        xi = float(r["cksi"])
+        res = exact_tangential(g, eurosprinter.flexibilities, RollingState.from_kalker_creepage(10.0, xi), law, opts)
+        if xi < 1e-4:
+            assert res.force_x == pytest.approx(-float(r["fx"]), rel=0.015)
+        assert abs(res.force_x + float(r["fx"])) < 0.005 * 0.33 * 106.7e3
+
+
+def test_a_compliant_layer_tends_to_fastsim_with_its_flexibility(eurosprinter):
+    """A layer 200 times more compliant than the half-spaces makes the contact local: the exact theory tends to the
+    simplified theory with L = L_i + L_e (FASTSIM, pressure bound). The difference is Kalker's first-order step
+    along x (the leading element counted a whole step from the edge): it halves with the element size."""
+    from dataclasses import replace
+
+    from wheelrail.tangential.fastsim import FastsimOptions, fastsim
+
+    le = 1e-11
+    fl = eurosprinter.flexibilities
+    series = replace(fl, L1=fl.L1 + le, L2=fl.L2 + le, L3=fl.L3 + le)
+    st = RollingState.from_kalker_creepage(10.0, 0.005)
+    ref = fastsim(eurosprinter.grid(200, 100), series, st, FrictionLaw(0.33), FastsimOptions(bound="pressure"))
+    err = []
+    for nx in (48, 96):
+        o = ExactTangentialOptions(nx=nx, ny=44, layer_compliance=le)
+        err.append(exact_tangential(eurosprinter.grid(), fl, st, FrictionLaw(0.33), o).force_x / ref.force_x - 1)
+    assert 0 < err[0] < 0.04 and 0 < err[1] < 0.6 * err[0]
+
+
+def test_the_papers_layer_on_the_exact_theory_is_close_to_ecf(capsys):
+    """`--model exact --params wet`: the ECF third-body layer (Le, Voce hardening τc1 → τc2, flash temperature of the
+    plastic work, the 6 µs thermal lag) in series with the exact half-spaces. At the paper's 300 km/h on the KP
+    patch it gives the wet curve's features (A 0.5 %, B 1.6 %, C 5 %, 30 %) within 0.002 of the ECF strip model,
+    whose wheel/rail elasticity is Kalker's simplified L1, and the same largest temperatures within 3 K."""
+    args = ["curve", "--params", "wet", "--speed", "300", "--creepage", "0.5,1.6,5,30", "--json"]
+    assert main([*args, "--model", "exact"]) == 0
+    ex = json.loads(capsys.readouterr().out)
+    assert main([*args, "--model", "ecf"]) == 0
+    ec = json.loads(capsys.readouterr().out)
+    assert np.all(np.abs(np.array(ex["mu"]) - np.array(ec["mu"])) < 0.002)
+    assert np.all(np.abs(np.array(ex["T_max_C"]) - np.array(ec["T_max_C"])) < 3.0)
+    assert ex["mu"][2] > ex["mu"][1] < ex["mu"][0]  # the dip and the second peak
+
+
+def test_in_full_slip_the_layers_heat_is_the_sliding_power():
+    """At 30 % the elastic rates are small against the rigid slip: Σ q ΔA = F_x ξ_K V within 1 %, and the layer's
+    plastic displacement grows from the leading edge."""
+    from wheelrail.normal.contact import solve_contact
+    from wheelrail.parameters import ParameterSet
+
+    patch = solve_contact(68670.0).main
+    st = RollingState.from_creepage(300 / 3.6, 0.3)
+    r = exact_tangential(patch.grid(), patch.flexibilities, st, ParameterSet("dry").law())
+    assert r.dissipated_power == pytest.approx(r.force_x * st.kalker_creepage * st.rolling_speed, rel=0.01)
+    up = r.extra["plastic_displacement"]  # (ny, nx), x increasing: the leading edge last
+    mid = up.shape[0] // 2
+    assert np.all(np.diff(up[mid]) <= 1e-15)
+
+
+def test_a_law_of_frictional_energy_is_refused_with_a_pointer():
+    from wheelrail.normal.contact import solve_contact
+    from wheelrail.parameters import ParameterSet
+
+    patch = solve_contact(68670.0).main
+    with pytest.raises(Exception, match="--model ecf"):
+        exact_tangential(patch.grid(), patch.flexibilities, RollingState.from_creepage(30.0, 0.01),
+                         ParameterSet("wet-film").law())  # fmt: skip

@@ -95,9 +95,10 @@ def tangential_kernels(ix, iy, dx: float, dy: float, shear_modulus: float, poiss
 
 
 class _SteadyOperator:
-    """B τ = u(x) − u(x + dx) on an (nx, ny) grid (x along axis 0, the leading edge at the largest x), by FFT."""
+    """B τ = u(x) − u(x + dx) on an (nx, ny) grid (x along axis 0, the leading edge at the largest x), by FFT;
+    with an interfacial layer of compliance L_e (an array or a number, [m/Pa]) in series, u = C τ + L_e τ."""
 
-    def __init__(self, nx, ny, dx, dy, shear_modulus, poisson_ratio, rolling=True):
+    def __init__(self, nx, ny, dx, dy, shear_modulus, poisson_ratio, rolling=True, layer=0.0):
         from scipy import fft
 
         self._fft = fft
@@ -105,6 +106,7 @@ class _SteadyOperator:
         # single precision for rolling (the steady kernel is a difference of neighbours: a small range of values,
         # as in the normal solver); double for a shift, whose products are differences of large displacements
         self.dtype = np.float32 if rolling else np.float64
+        self.rolling = rolling
         self.pad = (fft.next_fast_len(2 * nx - 1, real=True), fft.next_fast_len(2 * ny - 1, real=True))
         lx = np.arange(-nx, nx + 1)
         ly = np.arange(-(ny - 1), ny)
@@ -120,7 +122,10 @@ class _SteadyOperator:
             full = np.zeros(self.pad)
             full[np.ix_(ii, jj)] = k
             self.kf.append(fft.rfft2(full.astype(self.dtype)))
-        self.diag = (float(kern[0][nx - 1, ny - 1]), float(kern[2][nx - 1, ny - 1]))
+        self.layer = np.broadcast_to(np.asarray(layer, float), (nx, ny)).copy() if np.any(layer) else None
+        base = (float(kern[0][nx - 1, ny - 1]), float(kern[2][nx - 1, ny - 1]))
+        # the diagonal each element sees: the half-spaces' own coefficient plus its layer
+        self.diag = base if self.layer is None else (base[0] + self.layer, base[1] + self.layer)
 
     def __call__(self, tx, ty):
         f = self._fft
@@ -133,7 +138,15 @@ class _SteadyOperator:
         u[0] = kxx * t[0] + kxy * t[1]
         u[1] = kxy * t[0] + kyy * t[1]
         out = f.irfft2(u, self.pad, axes=(1, 2))
-        return out[0, :nx, :ny], out[1, :nx, :ny]
+        ux, uy = out[0, :nx, :ny], out[1, :nx, :ny]
+        if self.layer is not None:  # the layer's own displacement here less the one a step upstream
+            lx, ly = self.layer * tx, self.layer * ty
+            ux = ux + lx
+            uy = uy + ly
+            if self.rolling:
+                ux[:-1] -= lx[1:]
+                uy[:-1] -= ly[1:]
+        return ux, uy
 
 
 @dataclass(frozen=True)
@@ -152,7 +165,7 @@ class ExactTangentialSolution:
 
 def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio, rolling: bool = True,
                      tolerance: float = 1e-6, max_iterations: int = 60, operator=None,
-                     start=None, initial=None) -> ExactTangentialSolution:  # fmt: skip
+                     start=None, initial=None, layer=0.0, bound_of_slip=None) -> ExactTangentialSolution:  # fmt: skip
     """Solve Kalker's discrete tangential problem for a traction bound g and a rigid slip per step.
 
     Parameters
@@ -178,6 +191,12 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
         default c∘(w dx), the march with one element's compliance. [Pa]
     initial : (ndarray, ndarray), optional
         Tractions to start from instead (a previous solution), projected onto the bound. [Pa]
+    layer : float or ndarray
+        Compliance L_e of an elastic interfacial layer in series with the half-spaces (CONTACT's M = 4 layer: its
+        thickness over its shear modulus; the ECF layer's Le). [m/Pa]
+    bound_of_slip : callable, optional
+        ``f(|S|) -> (g, dg/d|S|)``: a bound that follows each element's slip per step (falling friction), taken
+        into the Newton iteration with its derivative; ``bound`` is then its value at rest. [Pa], [Pa/m]
 
     Returns
     -------
@@ -192,7 +211,7 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
 
     nx, ny = bound.shape
     dx, dy = float(x[1] - x[0]), float(y[1] - y[0]) if len(y) > 1 else float(x[1] - x[0])
-    B = operator or _SteadyOperator(nx, ny, dx, dy, shear_modulus, poisson_ratio, rolling)
+    B = operator or _SteadyOperator(nx, ny, dx, dy, shear_modulus, poisson_ratio, rolling, layer)
     cx, cy = 1.0 / B.diag[0], 1.0 / B.diag[1]
     g = np.asarray(bound, float)
     gmax = float(g.max()) if g.size else 0.0
@@ -206,10 +225,17 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
         bx, by = B(tx, ty)
         return wx - bx, wy - by
 
-    def project(zx, zy):
+    def project(zx, zy, g=g):
         m = np.hypot(zx, zy)
         scale = np.where(m > g, g / np.where(m > 0, m, 1.0), 1.0)
         return zx * scale, zy * scale, m
+
+    def bound_at(sx, sy):
+        """The bound and its slope with the slip where it follows the slip, else the fixed one."""
+        if bound_of_slip is None:
+            return g, None
+        gs, dgs = bound_of_slip(np.hypot(sx, sy))
+        return np.asarray(gs, float), np.asarray(dgs, float)
 
     # start: the problem with B reduced to its diagonal and upstream neighbour, marched from the leading edge (the
     # simplified theory with the flexibility of one element: FASTSIM's structure)
@@ -219,34 +245,43 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
     if initial is not None:
         tx, ty, _ = project(*(np.array(a, float) for a in initial))
     elif start is None:
-        _aot.run("exact_start", (wx, wy, g, np.array([cx, cy]), tx, ty))
+        _aot.run("exact_start", (wx, wy, g, np.array([np.mean(cx), np.mean(cy)]), tx, ty))
     else:
         sx0, sy0 = (np.ascontiguousarray(a, float) for a in start)
         _aot.run("exact_start", (sx0, sy0, g, np.array([1.0, 1.0]), tx, ty))
     history = []
     for _ in range(max_iterations):
         sx, sy = slip(tx, ty)
+        gk, dgk = bound_at(sx, sy)
         zx, zy = tx + cx * sx, ty + cy * sy
-        px, py, m = project(zx, zy)
+        px, py, m = project(zx, zy, gk)
         fx, fy = tx - px, ty - py
         res = float(np.max(np.hypot(fx, fy))) / gmax
         history.append(res)
         if res < tolerance:
             break
         # the generalised Jacobian of F = τ − P(τ + c S(τ)): J v = v − P'(z) (v − c B v)
-        outside = m > g
+        outside = m > gk
         with np.errstate(divide="ignore", invalid="ignore"):
             ex = np.where(outside, zx / np.where(m > 0, m, 1.0), 0.0)
             ey = np.where(outside, zy / np.where(m > 0, m, 1.0), 0.0)
-            k = np.where(outside, g / np.where(m > 0, m, 1.0), 1.0)
+            k = np.where(outside, gk / np.where(m > 0, m, 1.0), 1.0)
+            smag = np.hypot(sx, sy)
+            # a bound following the slip: dP also has e dg = e g'(|S|) ê_S·dS with dS = −B dv (slip elements)
+            fol = None if dgk is None else np.where(outside & (smag > 0), dgk, 0.0)
+            esx, esy = (np.where(smag > 0, sx / np.where(smag > 0, smag, 1.0), 0.0),
+                        np.where(smag > 0, sy / np.where(smag > 0, smag, 1.0), 0.0))  # fmt: skip
 
-        def jv(v, ex=ex, ey=ey, k=k, outside=outside):
+        def jv(v, ex=ex, ey=ey, k=k, outside=outside, fol=fol, esx=esx, esy=esy):
             vx, vy = v[:n].reshape(nx, ny), v[n:].reshape(nx, ny)
             bx, by = B(vx, vy)
             qx, qy = vx - cx * bx, vy - cy * by  # (I − cB) v
             dot = ex * qx + ey * qy
             ox = np.where(outside, k * (qx - ex * dot), qx)
             oy = np.where(outside, k * (qy - ey * dot), qy)
+            if fol is not None:
+                dg = -fol * (esx * bx + esy * by)
+                ox, oy = ox + ex * dg, oy + ey * dg
             return np.concatenate(((vx - ox).ravel(), (vy - oy).ravel()))
 
         outside_f = np.ascontiguousarray(outside, dtype=float)
@@ -272,7 +307,7 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
         for _ in range(6):
             ntx, nty = tx + lam * dtx, ty + lam * dty
             s2x, s2y = slip(ntx, nty)
-            q2x, q2y, _ = project(ntx + cx * s2x, nty + cy * s2y)
+            q2x, q2y, _ = project(ntx + cx * s2x, nty + cy * s2y, bound_at(s2x, s2y)[0])
             if float(np.sum((ntx - q2x) ** 2 + (nty - q2y) ** 2)) < base or lam < 0.1:
                 break
             lam *= 0.5
@@ -284,9 +319,10 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
             history,
         )
     # the tractions on the bound exactly, the slip where they are
-    tx, ty, _ = project(tx, ty)
+    gk = bound_at(*slip(tx, ty))[0]
+    tx, ty, _ = project(tx, ty, gk)
     sx, sy = slip(tx, ty)
-    stick = np.hypot(tx, ty) < g * (1 - 1e-9)
+    stick = np.hypot(tx, ty) < gk * (1 - 1e-9)
     sx, sy = np.where(stick | (g <= 0), 0.0, sx), np.where(stick | (g <= 0), 0.0, sy)
     return ExactTangentialSolution(tx, ty, sx, sy, stick & (g > 0), len(history), history[-1])
 
@@ -310,28 +346,36 @@ class ExactTangentialOptions:
         Of the Newton iteration, relative to the largest traction bound (the products run in single precision, as
         the normal solver's: about 1e-8 is the floor). [-]
     max_iterations : int
+    layer_compliance : float
+        L_e of an elastic interfacial layer in series with the wheel and the rail (CONTACT's M = 4 layer, its
+        thickness over its shear modulus: 1.25 mm / 8.2 GPa = 0.15 µm/MPa in CONTACT's tractcurv example; 0: none).
+        [m/Pa]
     """
 
     nx: int = 48
     ny: int = 44
     tolerance: float = 1e-6
     max_iterations: int = 60
+    layer_compliance: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "nx", check.whole("nx", self.nx, 4, 2000))
         object.__setattr__(self, "ny", check.whole("ny", self.ny, 1, 2000))
         check.in_range("tolerance", self.tolerance, 0.0, 0.1, "-", low_open=True)
         object.__setattr__(self, "max_iterations", check.whole("max_iterations", self.max_iterations, 1, 10000))
+        object.__setattr__(self, "layer_compliance", check.non_negative("layer_compliance", self.layer_compliance,
+                                                                        "m/Pa"))  # fmt: skip
 
     @classmethod
     def from_dict(cls, d: dict) -> ExactTangentialOptions:
-        unknown = set(d) - {"nx", "ny", "tolerance", "max_iterations"}
+        unknown = set(d) - {"nx", "ny", "tolerance", "max_iterations", "layer_compliance"}
         if unknown:
             raise InputError(f"unknown option(s) of the exact tangential model: {', '.join(sorted(unknown))}")
         return cls(**d)
 
     def as_dict(self) -> dict:
-        return {"nx": self.nx, "ny": self.ny, "tolerance": self.tolerance, "max_iterations": self.max_iterations}
+        return {"nx": self.nx, "ny": self.ny, "tolerance": self.tolerance, "max_iterations": self.max_iterations,
+                "layer_compliance": self.layer_compliance}  # fmt: skip
 
 
 def _element_grid(grid: ContactGrid, nx: int, ny: int):
@@ -391,9 +435,11 @@ def exact_tangential(
         does not depend on them.
     state : RollingState
         Speeds, lateral creepage and spin (Kalker's creepage ξ_K = w/V is the longitudinal one). [m/s], [-], [1/m]
-    parameters : FrictionLaw, optional
-        Coulomb friction μ0 (default 0.3), or falling with the local slip speed, μ(V|S|/dx) (Eq. 4.2; the bound
-        follows the slip by Picard rounds, each a warm-started Newton solve).
+    parameters : FrictionLaw or ThirdBodyLaw, optional
+        Coulomb friction μ0 (default 0.3), or falling with the local slip speed, μ(V|S|/dx) (Eq. 4.2, inside the
+        Newton iteration); or an ECF third-body law (a set such as ``wet``): the layer's Le in series with the
+        half-spaces and its Voce hardening from τc1 to τc2 as the traction bound, with the flash temperature of
+        the plastic work (docs/model.md §4.5).
     options : ExactTangentialOptions, optional
     entry_temperature, water_temperature : float
         Not used (no temperature in this model). [°C]
@@ -421,8 +467,13 @@ def exact_tangential(
     if displacement is not None:
         raise InputError("the exact tangential model is steady: it takes no transient displacement")
     law = parameters or FrictionLaw()
+    from wheelrail.parameters.laws import ThirdBodyLaw
+
+    if isinstance(law, ThirdBodyLaw):
+        return _exact_layer(grid, flexibilities, state, law, options or ExactTangentialOptions(), entry_temperature,
+                            entry_temperature if water_temperature is None else water_temperature)  # fmt: skip
     if not isinstance(law, FrictionLaw):
-        raise InputError("the exact tangential model takes a FrictionLaw (Coulomb μ0)")
+        raise InputError("the exact tangential model takes a FrictionLaw or an ECF third-body law")
     opts = options or ExactTangentialOptions()
     cite("Kalker1990")
     x, y, p = _element_grid(grid, opts.nx, opts.ny)
@@ -436,30 +487,24 @@ def exact_tangential(
     wx = (xi - phi * Y) * dxe
     wy = (eta + phi * X) * dxe
     g = law.mu0 * p
-    fl = flexibilities  # FASTSIM's march with Kalker's flexibilities starts the Newton iteration
-    start = (dxe * (xi / fl.L1 - phi * Y / fl.L3), dxe * (eta / fl.L2 + phi * X / fl.L3))
+    fl = flexibilities  # FASTSIM's march with Kalker's flexibilities (and the layer's) starts the Newton iteration
+    le = opts.layer_compliance
+    start = (dxe * (xi / (fl.L1 + le) - phi * Y / (fl.L3 + le)), dxe * (eta / (fl.L2 + le) + phi * X / (fl.L3 + le)))
     V = float(state.rolling_speed)
-    operator = _SteadyOperator(len(x), len(y), dxe, dye, G, nu)
+    operator = _SteadyOperator(len(x), len(y), dxe, dye, G, nu, layer=le)
     sol = solve_tangential(x, y, g, wx, wy, G, nu, tolerance=opts.tolerance, max_iterations=opts.max_iterations,
                            start=start, operator=operator)  # fmt: skip
-    if law.falling:  # the bound follows the local slip speed: Picard rounds on g = μ(V|S|/dx) p
+    if law.falling:  # the bound follows the local slip speed, g = μ(V|S|/dx) p, inside the Newton iteration
         cite("Polach2005")
-        gmax = float(g.max())
-        for rounds in range(1, FALLING_MAXIT + 1):
-            g_new = law(V * np.hypot(sol.slip_x, sol.slip_y) / dxe) * p
-            change = float(np.max(np.abs(g_new - g))) / gmax
-            if change < FALLING_RTOL:
-                break
-            g = g + (1.0 if rounds <= 10 else 0.5) * (g_new - g)  # damped after ten rounds
-            sol = solve_tangential(x, y, g, wx, wy, G, nu, tolerance=opts.tolerance,
-                                   max_iterations=opts.max_iterations, operator=operator,
-                                   initial=(sol.tau_x, sol.tau_y))  # fmt: skip
-        else:
-            raise ConvergenceError(
-                f"the exact tangential problem with falling friction did not settle in {FALLING_MAXIT} rounds "
-                f"(last change of the bound {change:.2e} of its largest value)",
-                [change],
-            )
+        fall = law.mu0 * (1.0 - law.A)
+
+        def bound_of_slip(smag):
+            w = V * smag / dxe
+            return law(w) * p, -fall * law.B * np.exp(-law.B * w) * (V / dxe) * p
+
+        sol = solve_tangential(x, y, g, wx, wy, G, nu, tolerance=opts.tolerance, max_iterations=opts.max_iterations,
+                               operator=operator, initial=(sol.tau_x, sol.tau_y),
+                               bound_of_slip=bound_of_slip)  # fmt: skip
     area = dxe * dye
     sx, sy = sol.slip_x * V / dxe, sol.slip_y * V / dxe  # slip velocities [m/s]
     fx = float(sol.tau_x.sum()) * area
@@ -491,5 +536,142 @@ def exact_tangential(
         heat_flux=q.T,
         dissipated_power=float(q.sum()) * area,
         extra={"slip_x": sx.T, "slip_y": sy.T, "newton_iterations": sol.iterations},
+        grid=egrid,
+    )
+
+
+#: the layer's fixed point (plastic displacement and temperature) stops when the bound moves by less than this
+#: (relative to its largest value) and the temperature by less than LAYER_TTOL; it gives up after LAYER_MAXIT rounds
+LAYER_RTOL = 1e-4
+LAYER_TTOL = 0.01
+LAYER_MAXIT = 80
+#: the layer's thermal lag time (ECF's default, docs/tangential.md: it keeps a strongly softening layer well posed) [s]
+LAYER_LAG_TIME = 6e-6
+
+
+def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water_temperature) -> TangentialResult:
+    """The ECF third-body layer on the exact theory: L_e(p, T) in series with the half-spaces, the layer yielding at
+    τ_y = τc2 − Δτ exp(−u_p/(Δτ Lp)), Δτ = τc2 − τc1 (the incremental law of ECFOptions' default, with u_p the
+    plastic displacement accumulated from the leading edge), the plastic work q = τ·s heating the surfaces (the
+    1-D flash temperature of each strip, heat partition by equal surface temperatures), T feeding back into the
+    law. The rounds on (u_p, T) are accelerated by Anderson's method."""
+    from wheelrail.thermal.flash import flash_temperature
+
+    if law.needs_history:
+        raise InputError(f"the exact model takes a third-body law of pressure and temperature; a {law.kind} law "
+                         "(frictional energy or speed) is not built on it yet: use --model ecf")  # fmt: skip
+    cite("Kalker1990")
+    cite("Meierhofer2015")
+    law = law.for_contact(water_temperature, "water")
+    x, y, p = _element_grid(grid, opts.nx, opts.ny)
+    patch = getattr(grid, "patch", None)
+    G = float(getattr(patch, "shear_modulus", 82.03e9))
+    nu = float(getattr(patch, "poisson_ratio", 0.28))
+    nx, ny = len(x), len(y)
+    dxe = float(x[1] - x[0])
+    dye = float(y[1] - y[0]) if ny > 1 else dxe
+    xi, eta, phi = float(state.kalker_creepage), float(state.lateral_creepage), float(state.spin)
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    wx, wy = (xi - phi * Y) * dxe, (eta + phi * X) * dxe
+    V = float(state.rolling_speed)
+    loaded = p > 0
+    fl = flexibilities
+
+    def layer_of(up, T):
+        tc1, tc2, le, lp = (np.broadcast_to(np.asarray(v, float), p.shape) for v in law(p, T))
+        d = np.maximum(tc2 - tc1, 1.0)
+        ty_ = np.where(loaded, tc2 - d * np.exp(-up / (d * lp)), 0.0)
+        return ty_, np.where(loaded, le, 0.0)
+
+    def solve(state_vec, initial):
+        up, T = state_vec[: nx * ny].reshape(nx, ny), state_vec[nx * ny :].reshape(nx, ny)
+        bound, le = layer_of(up, T)
+        lm = float(np.mean(le[loaded])) if loaded.any() else 0.0
+        start = (dxe * (xi / (fl.L1 + lm) - phi * Y / (fl.L3 + lm)), dxe * (eta / (fl.L2 + lm) + phi * X / (fl.L3 + lm)))
+        sol = solve_tangential(x, y, bound, wx, wy, G, nu, tolerance=opts.tolerance,
+                               max_iterations=opts.max_iterations, layer=le, start=start,
+                               initial=initial)  # fmt: skip
+        smag = np.hypot(sol.slip_x, sol.slip_y)
+        up_new = np.cumsum(smag[::-1], axis=0)[::-1]  # from the leading edge (the largest index) to here
+        q = (sol.tau_x * sol.slip_x + sol.tau_y * sol.slip_y) * V / dxe
+        T_surf = flash_temperature(q.T[:, ::-1], dxe, float(state.wheel_speed), float(state.vehicle_speed),
+                                   entry_temperature)[:, ::-1].T  # fmt: skip
+        # the layer follows the surface over the thermal lag time (ECFOptions' default, 6 µs: ℓ = V τ_th), marched
+        # from the leading edge with the exponential integrator
+        keep = math.exp(-dxe / (V * LAYER_LAG_TIME)) if LAYER_LAG_TIME > 0 else 0.0
+        T_new = np.empty_like(T_surf)
+        prev = np.full(ny, float(entry_temperature))
+        for i in range(nx - 1, -1, -1):
+            prev = T_surf[i] + (prev - T_surf[i]) * keep
+            T_new[i] = prev
+        surface[0] = T_surf
+        return sol, np.concatenate((up_new.ravel(), T_new.ravel())), bound, q
+
+    surface = [None]
+
+    x0 = np.concatenate((np.zeros(nx * ny), np.full(nx * ny, float(entry_temperature))))
+    sol, x1, bound, q = solve(x0, None)
+    hist_x, hist_r = [], []
+    best = (np.inf, None)
+    unsettled = 0
+    for rounds in range(LAYER_MAXIT):
+        r = x1 - x0
+        new_bound, _ = layer_of(x1[: nx * ny].reshape(nx, ny), x1[nx * ny :].reshape(nx, ny))
+        gmax = max(float(bound.max()) if bound.size else 1.0, 1.0)
+        moved = np.abs(new_bound - bound) / gmax
+        dTs = np.abs(r[nx * ny :]).reshape(nx, ny)
+        db, dT = float(moved.max()), float(dTs.max())
+        if db < LAYER_RTOL and dT < LAYER_TTOL:
+            break
+        size = db / LAYER_RTOL + dT / LAYER_TTOL
+        if size < best[0]:
+            best = (size, (sol, x1, bound, q, surface[0]))
+        hist_x.append(x0.copy())
+        hist_r.append(r)
+        if len(hist_x) > 6:
+            hist_x.pop(0)
+            hist_r.pop(0)
+        nxt = x1
+        if len(hist_x) > 1 and rounds % 20 != 19:  # Anderson, restarted as plain rounds every twentieth
+            dR = np.array([hist_r[k + 1] - hist_r[k] for k in range(len(hist_r) - 1)]).T
+            dX = np.array([hist_x[k + 1] - hist_x[k] for k in range(len(hist_x) - 1)]).T
+            gam = np.linalg.lstsq(dR, r, rcond=None)[0]
+            nxt = x1 - (dX + dR) @ gam
+        else:
+            hist_x, hist_r = [], []
+            nxt = x0 + 0.5 * r
+        nxt[: nx * ny] = np.maximum(nxt[: nx * ny], 0.0)
+        x0 = nxt
+        sol, x1, bound, q = solve(x0, (sol.tau_x, sol.tau_y))
+    else:
+        # not settled: the best round is reported with its unsettled elements counted (as the ECF counts its
+        # cells; the curve and the braking run flag the point), never hidden
+        sol, x1, bound, q, surface[0] = best[1]
+        unsettled = int(np.count_nonzero(loaded & ((moved > LAYER_RTOL) | (dTs > LAYER_TTOL))))
+        unsettled = max(unsettled, 1)
+    T = surface[0]  # the surface's flash temperature (the layer's lags it)
+    area = dxe * dye
+    sx, sy = sol.slip_x * V / dxe, sol.slip_y * V / dxe
+    from wheelrail.normal.patch import ContactGrid
+
+    egrid = ContactGrid(y=y, dy=dye, x=np.tile(x, (ny, 1)), dx=np.full(ny, dxe),
+                        x_lead=np.full(ny, float(x[-1]) + 0.5 * dxe), half_length=np.full(ny, 0.5 * nx * dxe),
+                        pressure=p.T, patch=patch)  # fmt: skip
+    return TangentialResult(
+        model="exact",
+        force_x=float(sol.tau_x.sum()) * area,
+        force_y=float(sol.tau_y.sum()) * area,
+        moment_z=float(np.sum(X * sol.tau_y - Y * sol.tau_x)) * area,
+        normal_load=float(p.sum()) * area,
+        tau_x=sol.tau_x.T,
+        tau_y=sol.tau_y.T,
+        temperature=T.T,
+        elastic=sol.stick.T,
+        heat_flux=q.T,
+        dissipated_power=float(q.sum()) * area,
+        n_unconverged=unsettled,
+        extra={"slip_x": sx.T, "slip_y": sy.T, "plastic_displacement": x1[: nx * ny].reshape(nx, ny).T,
+               "yield_stress": bound.T, "layer_temperature": x1[nx * ny :].reshape(nx, ny).T,
+               "newton_iterations": sol.iterations},  # fmt: skip
         grid=egrid,
     )

@@ -69,11 +69,12 @@ TANGENTIAL_MODELS.register(
 TANGENTIAL_MODELS.register(
     "exact",
     exact_tangential,
-    "Kalker's exact theory of steady rolling on an element grid (Coulomb friction), semi-smooth Newton with FFT",
+    "Kalker's exact theory of steady rolling on an element grid: Coulomb or falling friction, or the ECF layer",
     ("Kalker1990",),
     options=ExactTangentialOptions,
     default_params=None,
-    temperature=False,
+    # temperature with an ECF third-body law (a set such as wet), none with a friction law
+    temperature=lambda params: isinstance(params, ThirdBodyLaw),
     transient=False,
     friction_law=True,
 )
@@ -119,7 +120,8 @@ class Model:
 
     @property
     def has_temperature(self) -> bool:
-        return bool(TANGENTIAL_MODELS[self.name].info["temperature"])
+        info = TANGENTIAL_MODELS[self.name].info["temperature"]
+        return bool(info(self.parameters) if callable(info) else info)
 
     @property
     def is_transient(self) -> bool:
@@ -198,6 +200,12 @@ def _parameters(name: str, params):
         if isinstance(params, dict):
             return PolachParameters.from_values(params), {}, None, {}
         raise InputError("Polach parameters: a set name, a ParameterSet, PolachParameters or a dict")
+    if name == "exact" and (isinstance(params, (ParameterSet, ThirdBodyLaw))
+                            or (isinstance(params, str) and not params.lower().endswith(".toml"))):  # fmt: skip
+        if isinstance(params, ThirdBodyLaw):  # the ECF third-body layer on the exact theory
+            return params, {}, None, {}
+        ps = params if isinstance(params, ParameterSet) else ParameterSet(params, "ecf")
+        return ps.law(), {}, ps.name, ps.provenance
     if params is None:
         return FrictionLaw(), {}, None, {}
     if isinstance(params, str) and params.lower().endswith(".toml"):  # a set written by ``wheelrail calibrate``
