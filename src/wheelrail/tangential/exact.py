@@ -541,9 +541,11 @@ def exact_tangential(
 
 
 #: the layer's fixed point (plastic displacement and temperature) stops when the bound moves by less than this
-#: (relative to its largest value) and the temperature by less than LAYER_TTOL; it gives up after LAYER_MAXIT rounds
-LAYER_RTOL = 1e-4
-LAYER_TTOL = 0.01
+#: (relative to its largest value) and the temperature by less than LAYER_TTOL; it gives up after LAYER_MAXIT rounds.
+#: The bound's floor is the single-precision slip: where an element just starts to yield the Voce curve is steep
+#: (1/Lp), and the rounds stall at about 1e-3 of the largest bound there
+LAYER_RTOL = 2e-3
+LAYER_TTOL = 0.05
 LAYER_MAXIT = 80
 #: the layer's thermal lag time (ECF's default, docs/tangential.md: it keeps a strongly softening layer well posed) [s]
 LAYER_LAG_TIME = 6e-6
@@ -587,7 +589,8 @@ def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water
         up, T = state_vec[: nx * ny].reshape(nx, ny), state_vec[nx * ny :].reshape(nx, ny)
         bound, le = layer_of(up, T)
         lm = float(np.mean(le[loaded])) if loaded.any() else 0.0
-        start = (dxe * (xi / (fl.L1 + lm) - phi * Y / (fl.L3 + lm)), dxe * (eta / (fl.L2 + lm) + phi * X / (fl.L3 + lm)))
+        start = (dxe * (xi / (fl.L1 + lm) - phi * Y / (fl.L3 + lm)),
+                 dxe * (eta / (fl.L2 + lm) + phi * X / (fl.L3 + lm)))  # fmt: skip
         sol = solve_tangential(x, y, bound, wx, wy, G, nu, tolerance=opts.tolerance,
                                max_iterations=opts.max_iterations, layer=le, start=start,
                                initial=initial)  # fmt: skip
@@ -670,8 +673,13 @@ def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water
         heat_flux=q.T,
         dissipated_power=float(q.sum()) * area,
         n_unconverged=unsettled,
-        extra={"slip_x": sx.T, "slip_y": sy.T, "plastic_displacement": x1[: nx * ny].reshape(nx, ny).T,
-               "yield_stress": bound.T, "layer_temperature": x1[nx * ny :].reshape(nx, ny).T,
-               "newton_iterations": sol.iterations},  # fmt: skip
+        extra={
+            "slip_x": sx.T,
+            "slip_y": sy.T,
+            "plastic_displacement": x1[: nx * ny].reshape(nx, ny).T,
+            "yield_stress": bound.T,
+            "layer_temperature": x1[nx * ny :].reshape(nx, ny).T,
+            "newton_iterations": sol.iterations,
+        },  # fmt: skip
         grid=egrid,
     )
