@@ -226,6 +226,22 @@ def all_cases(quick=False):
         yield paper_case()
 
 
+def _exact_each(repeat: int = 3):
+    """Best-of time of the exact tangential model at each of :data:`EXACT_CREEPAGES`. [s]"""
+    from wheelrail.normal import ellipse_contact
+    from wheelrail.tangential import RollingState
+    from wheelrail.tangential.exact import exact_tangential
+    from wheelrail.tangential.friction import FrictionLaw
+
+    hz = ellipse_contact(6.304e-3, 12.607e-3, 106.7e3).main
+    g, fl, mu = hz.grid(), hz.flexibilities, FrictionLaw(0.33)
+    out = []
+    for xi in EXACT_CREEPAGES:
+        st = RollingState.from_kalker_creepage(10.0, xi)
+        out.append((xi, _best(lambda st=st: exact_tangential(g, fl, st, mu), repeat)))
+    return out
+
+
 def ratios():
     out = []
     pairs = [
@@ -237,7 +253,8 @@ def ratios():
             out.append(f"ratio numpy/numba: {RESULTS[slow] / RESULTS[fast]:8.1f}   ({fast.split(',')[0]})")
     if EXACT_CASE in RESULTS:
         per = RESULTS[EXACT_CASE] / len(EXACT_CREEPAGES)
-        out.append(f"exact tangential: {per * 1e3:.1f} ms a case (mean of the three creepages)")
+        out.append(f"exact tangential: {per * 1e3:.1f} ms a case (mean of the three creepages); each: "
+                   + ", ".join(f"{xi * 100:g} % {t * 1e3:.1f} ms" for xi, t in _exact_each()))  # fmt: skip
         RATIOS["exact_tangential_vs_contact_1s"] = (1.0 / per, 20.0)
     comb, lon = "ECF combined, 100x25, xi 4 %, eta 1 %, spin 0.1/m", "ECF + temperature, 100x25, xi = 4 % (numba)"
     if comb in RESULTS and lon in RESULTS:
