@@ -367,9 +367,10 @@ def solve_normal(
         The vertical load the exact solution's pressure must carry, Σ p ΔA cos γ(y) with each element's own
         inclination (``load`` is then only the start); ``None``: ``load`` is the normal force. [N]
     yaw : float
-        Wheelset yaw ψ, in the gap of the exact method (each strip's gap h = f + x²/(2R_x) + a x with
-        a = ψ cos γ0 tan γ(y): the patch moves along x where the contact angle is large and changes its shape there);
-        the other methods neglect it and say so (``NormalContact.warnings``). [rad]
+        Wheelset yaw ψ, in the gap of the exact method (the geometry's wheel body turned by ψ: each element's gap to
+        the yawed surface of revolution, so the patch leads by about ψ R tan γ where the contact angle is large and
+        changes its shape there; place the wheel with ``place_wheel_on_rail(yaw=ψ)`` for the yawed contact locus,
+        as :func:`solve_contact` does); the other methods neglect it and say so (``NormalContact.warnings``). [rad]
     patch_separation : float
         CONTACT's D_SEP for the exact method: regions of interpenetration whose bounding boxes lie closer form one
         patch in one plane (their weighted reference angle); farther apart, each is a patch in its own plane, all
