@@ -310,14 +310,28 @@ def _yawed_locus(z_section, spacing, yaw, radius):
     n = z_section.size
     k_max = int(math.ceil(abs(yaw) ** 2 * radius * LOCUS_MAX_SLOPE / spacing))
     out = z_section.copy()
-    shift = np.zeros(n)  # where on the section each locus point comes from: section y − track y
+    best = np.zeros(n, dtype=int)  # the grid shift k of each point's lowest point (section index − track index)
     for k in range(1, k_max + 1):
         drop = (k * spacing / yaw) ** 2 / (2.0 * radius)
         for lo, src, sign in ((slice(0, n - k), z_section[k:], 1), (slice(k, n), z_section[: n - k], -1)):
             better = src - drop > out[lo]
             out[lo] = np.where(better, src - drop, out[lo])
-            shift[lo] = np.where(better, sign * k * spacing, shift[lo])
-    return out, shift
+            best[lo] = np.where(better, sign * k, best[lo])
+    # the maximum between the grid's shifts: a parabola through the best shift and its two neighbours
+    idx = np.arange(n)
+
+    def f(k):
+        j = np.clip(idx + k, 0, n - 1)
+        return z_section[j] - (k * spacing / yaw) ** 2 / (2.0 * radius)
+
+    fm, f0, fp = f(best - 1), out, f(best + 1)
+    curv = fm - 2.0 * f0 + fp
+    inner = (idx + best - 1 >= 0) & (idx + best + 1 <= n - 1) & (curv < 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.where(inner, 0.5 * (fm - fp) / np.where(inner, curv, 1.0), 0.0)
+    t = np.clip(t, -0.5, 0.5)
+    out = np.where(inner, f0 - 0.25 * (fm - fp) * t, out)
+    return out, (best + t) * spacing
 
 
 def place_rail(rail: Profile, track: TrackGeometry, spacing: float, smooth: float | None = None, curve: bool = True):

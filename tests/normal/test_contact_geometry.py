@@ -254,3 +254,26 @@ def test_p_max_holds_from_02_to_01_mm_elements_on_the_benchmark(case):
     with _tip_warning(case):
         fine = solve_contact(float(r["fn_N"]), element_size=1e-4, **kw)
     assert abs(fine.p_max / coarse.p_max - 1) < 0.02
+
+
+def test_the_yawed_locus_puts_the_reference_point_where_contact_does():
+    """The yawed wheelset's contact locus (the wheel compressed laterally by cos ψ about the wheelset centre, its lowest
+    points leading and dropping by ψ² R z′²/2) and CONTACT's reference point (the p^{5/2}-weighted centre of the
+    vertical interpenetration at CONTACT's approach): within 5 µm of CONTACT's YCP(TR) at 19 of the 21 benchmark
+    positions; within 20 µm at Δy 0.5 mm (a nearly flat gap, where the centre follows the approach) and 50 µm at Δy
+    5 mm (two regions, whose weights follow it); without the locus the flange positions are more than 25 µm off."""
+    from wheelrail.geometry import place_wheel_on_rail
+
+    for case, r in _cases().items():
+        tol = {0.5: 20e-6, 5.0: 50e-6}.get(float(r["y_mm"]), 5e-6)
+        kw = dict(dy=float(r["y_mm"]) * 1e-3, roll=float(r["roll_rad"]))
+        dv = float(r["approach_mm"]) * 1e-3 / math.cos(float(r["deltcp_rad"]))
+        ref = float(r["ycp_mm"]) * 1e-3
+        off = []
+        for yaw in (float(r["yaw_rad"]), 0.0):
+            geo = place_wheel_on_rail(yaw=yaw, **kw)
+            pen = np.clip(dv - (geo.z_rail - geo.z_wheel), 0.0, None) ** 2.5
+            off.append(float(np.sum(pen * geo.y_track) / np.sum(pen)) - ref)
+        assert abs(off[0]) < tol, (case, off)
+        if float(r["y_mm"]) >= 6.5:
+            assert abs(off[1]) > 2.5e-5
