@@ -327,12 +327,6 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
     return ExactTangentialSolution(tx, ty, sx, sy, stick & (g > 0), len(history), history[-1])
 
 
-#: falling friction: the traction bound's Picard rounds stop when it changes by less than this (relative to its largest
-#: value) and give up after FALLING_MAXIT rounds
-FALLING_RTOL = 1e-4
-FALLING_MAXIT = 60
-
-
 @dataclass(frozen=True)
 class ExactTangentialOptions:
     """Options of the exact tangential model.
@@ -413,6 +407,92 @@ def _element_grid(grid: ContactGrid, nx: int, ny: int):
     return x, y, p
 
 
+@dataclass(frozen=True, eq=False)
+class _Problem:
+    """One patch's element grid and rolling state, shared by the friction and the layer forms of the model."""
+
+    x: np.ndarray
+    y: np.ndarray
+    p: np.ndarray
+    patch: object
+    state: RollingState
+
+    @classmethod
+    def of(cls, grid, opts, state):
+        x, y, p = _element_grid(grid, opts.nx, opts.ny)
+        return cls(x, y, p, getattr(grid, "patch", None), state)
+
+    @property
+    def G(self):
+        return float(getattr(self.patch, "shear_modulus", 82.03e9))
+
+    @property
+    def nu(self):
+        return float(getattr(self.patch, "poisson_ratio", 0.28))
+
+    @property
+    def dx(self):
+        return float(self.x[1] - self.x[0])
+
+    @property
+    def dy(self):
+        return float(self.y[1] - self.y[0]) if len(self.y) > 1 else self.dx
+
+    @property
+    def creepages(self):
+        st = self.state
+        return float(st.kalker_creepage), float(st.lateral_creepage), float(st.spin)
+
+    @property
+    def mesh(self):
+        return np.meshgrid(self.x, self.y, indexing="ij")
+
+    def rigid_slip(self):
+        """w dx per element (Eq. 4.6). [m]"""
+        xi, eta, phi = self.creepages
+        X, Y = self.mesh
+        return (xi - phi * Y) * self.dx, (eta + phi * X) * self.dx
+
+    def start(self, fl, le=0.0):
+        """FASTSIM's increments per element with Kalker's flexibilities and a layer in series: the Newton
+        iteration's start. [Pa]"""
+        xi, eta, phi = self.creepages
+        X, Y = self.mesh
+        d = self.dx
+        return d * (xi / (fl.L1 + le) - phi * Y / (fl.L3 + le)), d * (eta / (fl.L2 + le) + phi * X / (fl.L3 + le))
+
+    def result(self, sol, temperature=None, unsettled=0, extra=None) -> TangentialResult:
+        """Forces, maps (grid order (ny, nx)), heat flux τ·s and the element grid of a solution."""
+        from wheelrail.normal.patch import ContactGrid
+
+        x, y, p, dx = self.x, self.y, self.p, self.dx
+        V = float(self.state.rolling_speed)
+        X, Y = self.mesh
+        area = dx * self.dy
+        sx, sy = sol.slip_x * V / dx, sol.slip_y * V / dx  # slip velocities [m/s]
+        q = sol.tau_x * sx + sol.tau_y * sy
+        ny, nx = len(y), len(x)
+        egrid = ContactGrid(y=y, dy=self.dy, x=np.tile(x, (ny, 1)), dx=np.full(ny, dx),
+                            x_lead=np.full(ny, float(x[-1]) + 0.5 * dx), half_length=np.full(ny, 0.5 * nx * dx),
+                            pressure=p.T, patch=self.patch)  # fmt: skip
+        return TangentialResult(
+            model="exact",
+            force_x=float(sol.tau_x.sum()) * area,
+            force_y=float(sol.tau_y.sum()) * area,
+            moment_z=float(np.sum(X * sol.tau_y - Y * sol.tau_x)) * area,
+            normal_load=float(p.sum()) * area,
+            tau_x=sol.tau_x.T,
+            tau_y=sol.tau_y.T,
+            temperature=None if temperature is None else temperature.T,
+            elastic=sol.stick.T,
+            heat_flux=q.T,
+            dissipated_power=float(q.sum()) * area,
+            n_unconverged=unsettled,
+            extra={"slip_x": sx.T, "slip_y": sy.T, "newton_iterations": sol.iterations, **(extra or {})},
+            grid=egrid,
+        )
+
+
 def exact_tangential(
     grid: ContactGrid,
     flexibilities: Flexibilities,
@@ -476,24 +556,15 @@ def exact_tangential(
         raise InputError("the exact tangential model takes a FrictionLaw or an ECF third-body law")
     opts = options or ExactTangentialOptions()
     cite("Kalker1990")
-    x, y, p = _element_grid(grid, opts.nx, opts.ny)
-    patch = getattr(grid, "patch", None)
-    G = float(getattr(patch, "shear_modulus", 82.03e9))
-    nu = float(getattr(patch, "poisson_ratio", 0.28))
-    dxe = float(x[1] - x[0])
-    dye = float(y[1] - y[0]) if len(y) > 1 else dxe
-    xi, eta, phi = float(state.kalker_creepage), float(state.lateral_creepage), float(state.spin)
-    X, Y = np.meshgrid(x, y, indexing="ij")
-    wx = (xi - phi * Y) * dxe
-    wy = (eta + phi * X) * dxe
+    pb = _Problem.of(grid, opts, state)
+    x, y, p = pb.x, pb.y, pb.p
+    wx, wy = pb.rigid_slip()
     g = law.mu0 * p
-    fl = flexibilities  # FASTSIM's march with Kalker's flexibilities (and the layer's) starts the Newton iteration
     le = opts.layer_compliance
-    start = (dxe * (xi / (fl.L1 + le) - phi * Y / (fl.L3 + le)), dxe * (eta / (fl.L2 + le) + phi * X / (fl.L3 + le)))
-    V = float(state.rolling_speed)
-    operator = _SteadyOperator(len(x), len(y), dxe, dye, G, nu, layer=le)
-    sol = solve_tangential(x, y, g, wx, wy, G, nu, tolerance=opts.tolerance, max_iterations=opts.max_iterations,
-                           start=start, operator=operator)  # fmt: skip
+    V, dxe = float(state.rolling_speed), pb.dx
+    operator = _SteadyOperator(len(x), len(y), dxe, pb.dy, pb.G, pb.nu, layer=le)
+    kw = dict(tolerance=opts.tolerance, max_iterations=opts.max_iterations, operator=operator)
+    sol = solve_tangential(x, y, g, wx, wy, pb.G, pb.nu, start=pb.start(flexibilities, le), **kw)
     if law.falling:  # the bound follows the local slip speed, g = μ(V|S|/dx) p, inside the Newton iteration
         cite("Polach2005")
         fall = law.mu0 * (1.0 - law.A)
@@ -502,42 +573,9 @@ def exact_tangential(
             w = V * smag / dxe
             return law(w) * p, -fall * law.B * np.exp(-law.B * w) * (V / dxe) * p
 
-        sol = solve_tangential(x, y, g, wx, wy, G, nu, tolerance=opts.tolerance, max_iterations=opts.max_iterations,
-                               operator=operator, initial=(sol.tau_x, sol.tau_y),
-                               bound_of_slip=bound_of_slip)  # fmt: skip
-    area = dxe * dye
-    sx, sy = sol.slip_x * V / dxe, sol.slip_y * V / dxe  # slip velocities [m/s]
-    fx = float(sol.tau_x.sum()) * area
-    fy = float(sol.tau_y.sum()) * area
-    mz = float(np.sum(X * sol.tau_y - Y * sol.tau_x)) * area
-    q = sol.tau_x * sx + sol.tau_y * sy
-    from wheelrail.normal.patch import ContactGrid
-
-    ny_, nx_ = len(y), len(x)
-    egrid = ContactGrid(
-        y=y,
-        dy=dye,
-        x=np.tile(x, (ny_, 1)),
-        dx=np.full(ny_, dxe),
-        x_lead=np.full(ny_, float(x[-1]) + 0.5 * dxe),
-        half_length=np.full(ny_, 0.5 * nx_ * dxe),
-        pressure=p.T,
-        patch=patch,
-    )
-    return TangentialResult(
-        model="exact",
-        force_x=fx,
-        force_y=fy,
-        moment_z=mz,
-        normal_load=float(p.sum()) * area,
-        tau_x=sol.tau_x.T,
-        tau_y=sol.tau_y.T,
-        elastic=sol.stick.T,
-        heat_flux=q.T,
-        dissipated_power=float(q.sum()) * area,
-        extra={"slip_x": sx.T, "slip_y": sy.T, "newton_iterations": sol.iterations},
-        grid=egrid,
-    )
+        sol = solve_tangential(x, y, g, wx, wy, pb.G, pb.nu, initial=(sol.tau_x, sol.tau_y),
+                               bound_of_slip=bound_of_slip, **kw)  # fmt: skip
+    return pb.result(sol)
 
 
 #: the layer's fixed point (plastic displacement and temperature) stops when the bound moves by less than this
@@ -565,19 +603,14 @@ def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water
     cite("Kalker1990")
     cite("Meierhofer2015")
     law = law.for_contact(water_temperature, "water")
-    x, y, p = _element_grid(grid, opts.nx, opts.ny)
-    patch = getattr(grid, "patch", None)
-    G = float(getattr(patch, "shear_modulus", 82.03e9))
-    nu = float(getattr(patch, "poisson_ratio", 0.28))
+    pb = _Problem.of(grid, opts, state)
+    x, y, p = pb.x, pb.y, pb.p
+    G, nu = pb.G, pb.nu
     nx, ny = len(x), len(y)
-    dxe = float(x[1] - x[0])
-    dye = float(y[1] - y[0]) if ny > 1 else dxe
-    xi, eta, phi = float(state.kalker_creepage), float(state.lateral_creepage), float(state.spin)
-    X, Y = np.meshgrid(x, y, indexing="ij")
-    wx, wy = (xi - phi * Y) * dxe, (eta + phi * X) * dxe
+    dxe = pb.dx
+    wx, wy = pb.rigid_slip()
     V = float(state.rolling_speed)
     loaded = p > 0
-    fl = flexibilities
 
     def layer_of(up, T):
         tc1, tc2, le, lp = (np.broadcast_to(np.asarray(v, float), p.shape) for v in law(p, T))
@@ -589,8 +622,7 @@ def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water
         up, T = state_vec[: nx * ny].reshape(nx, ny), state_vec[nx * ny :].reshape(nx, ny)
         bound, le = layer_of(up, T)
         lm = float(np.mean(le[loaded])) if loaded.any() else 0.0
-        start = (dxe * (xi / (fl.L1 + lm) - phi * Y / (fl.L3 + lm)),
-                 dxe * (eta / (fl.L2 + lm) + phi * X / (fl.L3 + lm)))  # fmt: skip
+        start = pb.start(flexibilities, lm)
         sol = solve_tangential(x, y, bound, wx, wy, G, nu, tolerance=opts.tolerance,
                                max_iterations=opts.max_iterations, layer=le, start=start,
                                initial=initial)  # fmt: skip
@@ -608,12 +640,12 @@ def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water
             prev = T_surf[i] + (prev - T_surf[i]) * keep
             T_new[i] = prev
         surface[0] = T_surf
-        return sol, np.concatenate((up_new.ravel(), T_new.ravel())), bound, q
+        return sol, np.concatenate((up_new.ravel(), T_new.ravel())), bound
 
     surface = [None]
 
     x0 = np.concatenate((np.zeros(nx * ny), np.full(nx * ny, float(entry_temperature))))
-    sol, x1, bound, q = solve(x0, None)
+    sol, x1, bound = solve(x0, None)
     hist_x, hist_r = [], []
     best = (np.inf, None)
     unsettled = 0
@@ -628,7 +660,7 @@ def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water
             break
         size = db / LAYER_RTOL + dT / LAYER_TTOL
         if size < best[0]:
-            best = (size, (sol, x1, bound, q, surface[0]))
+            best = (size, (sol, x1, bound, surface[0]))
         hist_x.append(x0.copy())
         hist_r.append(r)
         if len(hist_x) > 6:
@@ -645,41 +677,17 @@ def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water
             nxt = x0 + 0.5 * r
         nxt[: nx * ny] = np.maximum(nxt[: nx * ny], 0.0)
         x0 = nxt
-        sol, x1, bound, q = solve(x0, (sol.tau_x, sol.tau_y))
+        sol, x1, bound = solve(x0, (sol.tau_x, sol.tau_y))
     else:
         # not settled: the best round is reported with its unsettled elements counted (as the ECF counts its
         # cells; the curve and the braking run flag the point), never hidden
-        sol, x1, bound, q, surface[0] = best[1]
+        sol, x1, bound, surface[0] = best[1]
         unsettled = int(np.count_nonzero(loaded & ((moved > LAYER_RTOL) | (dTs > LAYER_TTOL))))
         unsettled = max(unsettled, 1)
-    T = surface[0]  # the surface's flash temperature (the layer's lags it)
-    area = dxe * dye
-    sx, sy = sol.slip_x * V / dxe, sol.slip_y * V / dxe
-    from wheelrail.normal.patch import ContactGrid
-
-    egrid = ContactGrid(y=y, dy=dye, x=np.tile(x, (ny, 1)), dx=np.full(ny, dxe),
-                        x_lead=np.full(ny, float(x[-1]) + 0.5 * dxe), half_length=np.full(ny, 0.5 * nx * dxe),
-                        pressure=p.T, patch=patch)  # fmt: skip
-    return TangentialResult(
-        model="exact",
-        force_x=float(sol.tau_x.sum()) * area,
-        force_y=float(sol.tau_y.sum()) * area,
-        moment_z=float(np.sum(X * sol.tau_y - Y * sol.tau_x)) * area,
-        normal_load=float(p.sum()) * area,
-        tau_x=sol.tau_x.T,
-        tau_y=sol.tau_y.T,
-        temperature=T.T,
-        elastic=sol.stick.T,
-        heat_flux=q.T,
-        dissipated_power=float(q.sum()) * area,
-        n_unconverged=unsettled,
-        extra={
-            "slip_x": sx.T,
-            "slip_y": sy.T,
-            "plastic_displacement": x1[: nx * ny].reshape(nx, ny).T,
-            "yield_stress": bound.T,
-            "layer_temperature": x1[nx * ny :].reshape(nx, ny).T,
-            "newton_iterations": sol.iterations,
-        },  # fmt: skip
-        grid=egrid,
-    )
+    extra = {
+        "plastic_displacement": x1[: nx * ny].reshape(nx, ny).T,
+        "yield_stress": bound.T,
+        "layer_temperature": x1[nx * ny :].reshape(nx, ny).T,
+    }
+    # the surface's flash temperature (the layer's lags it)
+    return pb.result(sol, temperature=surface[0], unsettled=unsettled, extra=extra)
