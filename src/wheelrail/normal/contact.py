@@ -545,11 +545,7 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
     else:
         raise ConvergenceError("the exact contact kept reaching the border of its window", [])
     patches = exact_patches(sol, 0, groups=groups_s, **kw, rolling_radius=R)
-    # the normal pressure's components in track coordinates, each element with its own inclination γ(y)
-    local = geometry.local_angle(sol.y)
-    force = sol.pressure.sum(axis=0) * element**2
-    vertical = float(np.sum(force * np.cos(local)))
-    lateral = float(np.sum(force * np.sin(local)))
+    vertical, lateral = _track_components(geometry, sol, element)
     return NormalContact(
         method="exact",
         load=float(sum(p.load for p in patches)),
@@ -563,6 +559,14 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
         vertical_load=vertical,
         lateral_load=lateral,
     )
+
+
+def _track_components(geometry, sol, element) -> tuple[float, float]:
+    """Σ p ΔA cos γ(y) and Σ p ΔA sin γ(y) of an exact solution in the plane of ``geometry``: the normal pressure's
+    vertical and lateral components in track coordinates, each element with its own inclination. [N]"""
+    local = geometry.local_angle(sol.y)
+    force = sol.pressure.sum(axis=0) * element**2
+    return float(np.sum(force * np.cos(local))), float(np.sum(force * np.sin(local)))
 
 
 def _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw, vertical_load, dz0, rounds=2,
@@ -677,10 +681,8 @@ def _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw
             replace(p, approach=q["own"])  # each patch's own penetration, as CONTACT reports it
             for p in exact_patches(sol, 0, combine_distance=math.inf, **kwq, rolling_radius=geo.rolling_radius)
         ]
-        force = pm.sum(axis=0) * element**2
-        local = geo.local_angle(sol.y)
-        vertical += float(np.sum(force * np.cos(local)))
-        lateral += float(np.sum(force * np.sin(local)))
+        v, h = _track_components(geo, sol, element)
+        vertical, lateral = vertical + v, lateral + h
     patches.sort(key=lambda p: -p.load)
     main_geo = next(q["geo"] for q in planes if q.get("sol") is not None and
                     abs(q["geo"].contact_angle - patches[0].contact_angle) < 1e-12)  # fmt: skip
