@@ -276,6 +276,12 @@ EXACT_COMBINE_DISTANCE = 8e-3
 EXACT_SEPARATE_ANGLE = 0.5 * math.pi
 
 
+def _box_distance(q: dict, r: dict) -> float:
+    """Distance in the track's y–z plane from the end of region q's bounding box to the start of r's (laterally
+    ordered, CONTACT's ``cpatch_distance`` with their x ranges overlapping). [m]"""
+    return math.hypot(r["y"][0] - q["y"][1], r["z"][0] - q["z"][1])
+
+
 def combine_regions(regions: list[dict], separation: float = EXACT_COMBINE_DISTANCE,
                     angle: float = EXACT_SEPARATE_ANGLE) -> list[dict]:  # fmt: skip
     """Join interpenetration regions into contact patches by CONTACT's rule (``combine_cpatches`` in its
@@ -302,8 +308,7 @@ def combine_regions(regions: list[dict], separation: float = EXACT_COMBINE_DISTA
         r = {**r, "regions": 1}
         if out:
             q = out[-1]
-            dist = math.hypot(r["y"][0] - q["y"][1], r["z"][0] - q["z"][1])
-            if dist <= separation and abs(r["angle"] - q["angle"]) <= angle:
+            if _box_distance(q, r) <= separation and abs(r["angle"] - q["angle"]) <= angle:
                 w = q["weight"] + r["weight"]
                 out[-1] = {
                     "y": (q["y"][0], r["y"][1]), "z": (q["z"][0], r["z"][1]), "weight": w,
@@ -322,8 +327,9 @@ def _group_of(groups, s_mid) -> int:
 
 
 def _same_group(groups, y, run_a, run_b) -> bool:
-    mid = lambda r: 0.5 * (y[r[0]] + y[r[1] - 1])  # noqa: E731
-    return _group_of(groups, mid(run_a)) == _group_of(groups, mid(run_b))
+    """Whether two runs of rows (start, stop, ...) fall in the same of ``groups`` by their middles."""
+    a = _group_of(groups, 0.5 * (y[run_a[0]] + y[run_a[1] - 1]))
+    return a == _group_of(groups, 0.5 * (y[run_b[0]] + y[run_b[1] - 1]))
 
 
 def turn_angles(patches: list[dict], separation: float = EXACT_COMBINE_DISTANCE, turn: float | None = None,
@@ -337,7 +343,7 @@ def turn_angles(patches: list[dict], separation: float = EXACT_COMBINE_DISTANCE,
     original = [q["angle"] for q in patches]
     for i in range(len(out) - 1):
         q, r = patches[i], patches[i + 1]
-        dist = math.hypot(r["y"][0] - q["y"][1], r["z"][0] - q["z"][1])
+        dist = _box_distance(q, r)
         if separation <= dist <= turn and abs(original[i] - original[i + 1]) <= angle and turn > separation:
             comb = (original[i] * q["weight"] + original[i + 1] * r["weight"]) / (q["weight"] + r["weight"])
             fac = (turn - dist) / (turn - separation)
