@@ -155,6 +155,8 @@ CATALOGUE = [
     (["calibrate", "--model", "fastsim", "--data", "{meas.csv}", "--speed", "36", "--fit", "kA"], "no parameter 'kA'"),
     (["contact", "--method", "hertz", "--epsilon", "0.2"], "method 'hertz' does not use it"),
     (["contact", "--element", "0.1"], "method 'kp' does not use it"),
+    (["contact", "--patch-combination", "3"], "D_COMB: method 'kp' does not use it"),
+    (["contact", "--method", "exact", "--patch-combination", "9"], "must lie in [0, 0.008]"),
     (["curve", "--semi-axes", "6,4", "--wheel", "worn-wheel", "--dy", "5"], "wheel, dy_mm would be ignored"),
     (["curve", "--out", "{notasweep}/c.csv", "--speed=-300"], "outside (0, 1000) km/h"),
 ]

@@ -67,7 +67,7 @@ def in_range(
     ok_hi = v < high if high_open else v <= high
     if not (ok_lo and ok_hi):
         lb, rb = "(" if low_open else "[", ")" if high_open else "]"
-        raise InputError(f"{name}={value!r} must lie in {lb}{low:g}, {high:g}{rb}{_unit(unit)}")
+        raise InputError(f"{name}={v:.12g} must lie in {lb}{low:g}, {high:g}{rb}{_unit(unit)}")
     return v
 
 

@@ -91,6 +91,7 @@ _FIELD_OF = {
     "load_direction": "load_direction",
     "element": "element_mm",
     "patch_separation": "patch_separation_mm",
+    "patch_combination": "patch_combination_mm",
     "method": "method",
     "epsilon": "epsilon",
     "smooth": "smooth_m3",
@@ -186,6 +187,9 @@ def _add_profile_options(p):
     g.add_argument("--element", type=_num("element"), default=None, help="element size of --method exact [mm] (0.2)")
     g.add_argument("--patch-separation", type=_num("patch separation"), default=None,
                    help="regions closer form one patch, one plane, --method exact [mm] (8: D_SEP)")  # fmt: skip
+    g.add_argument("--patch-combination", type=_num("patch combination"), default=None,
+                   help="regions closer are combined fully; up to D_SEP they are sub-patches with reduced "
+                        "mutual influence, --method exact [mm] (4: D_COMB)")  # fmt: skip
     g.add_argument("--gauge", default=None, help=f"track gauge [mm] (default {_default('gauge_mm')})")
     g.add_argument("--gauge-height", default=None, help="gauge measuring depth below top of rail [mm] (default 14)")
     g.add_argument(
@@ -414,7 +418,7 @@ def _hertz_from_radii(args):
 #: contact options that a pure Hertz case from radii cannot use
 _HERTZ_IGNORES = (
     "wheel", "rail", "wheel_columns", "rail_columns", "dy", "roll", "roll_axis", "yaw", "load_direction", "element",
-    "patch_separation", "epsilon", "gauge",
+    "patch_separation", "patch_combination", "epsilon", "gauge",
     "gauge_height", "cant", "flange_back", "flange_back_pos", "nominal_radius", "smooth", "interpolation",
 )  # fmt: skip
 

@@ -77,6 +77,12 @@ FIELDS = {
     "patch_separation_mm": Field(
         "contact", float, "mm", "regions closer than this form one patch in one plane (exact method; CONTACT's D_SEP)"
     ),
+    "patch_combination_mm": Field(
+        "contact",
+        float,
+        "mm",
+        "regions closer than this are combined fully, farther up to D_SEP they are sub-patches (exact; D_COMB)",
+    ),  # fmt: skip
     "method": Field("contact", str, "", "normal-contact method"),
     "epsilon": Field("contact", float, "1", "KP virtual-penetration factor"),
     "smooth_m3": Field("contact", float, "m^3", "lambda of the smoothing spline along the profiles' arc length"),
@@ -260,6 +266,7 @@ def contact_from_fields(fields: dict) -> ContactSetup:
                 "yaw_mrad": ("yaw", 1e-3),
                 "element_mm": ("element_size", 1e-3),
                 "patch_separation_mm": ("patch_separation", 1e-3),
+                "patch_combination_mm": ("patch_combination", 1e-3),
                 "roll_axis": ("roll_axis", None),
                 "load_direction": ("load_direction", None),
                 "smooth_m3": ("smooth", None),
@@ -297,7 +304,7 @@ def _profile_with_columns(spec, side, text):
 #: contact fields a given Hertz ellipse (``semi_axes_mm``) makes meaningless
 _PROFILE_FIELDS = (
     "wheel", "rail", "wheel_columns", "rail_columns", "method", "epsilon", "dy_mm", "roll_mrad", "yaw_mrad",
-    "element_mm", "patch_separation_mm",
+    "element_mm", "patch_separation_mm", "patch_combination_mm",
     "roll_axis", "smooth_m3", "interpolation", "gauge_mm", "gauge_height_mm", "cant", "flange_back_mm",
     "flange_back_pos_mm", "nominal_radius_mm",
 )  # fmt: skip
@@ -322,6 +329,8 @@ def _refuse_ignored(f: dict) -> None:
             f"patch_separation_mm is the exact contact's D_SEP: method {method!r} does not use it (its regions "
             "follow combine_distance)"
         )
+    if "patch_combination_mm" in f and method != "exact":
+        raise InputError(f"patch_combination_mm is the exact contact's D_COMB: method {method!r} does not use it")
 
 
 def model_from_fields(fields: dict, params: Any = None, options: Any = None) -> ModelSetup:
@@ -521,6 +530,7 @@ def field_defaults() -> dict:
         "load_direction": ct.load_direction,
         "element_mm": ct.element_size * 1e3,
         "patch_separation_mm": ct.patch_separation * 1e3,
+        "patch_combination_mm": None if ct.patch_combination is None else ct.patch_combination * 1e3,
         "method": ct.method,
         "epsilon": ct.epsilon,
         "smooth_m3": None,

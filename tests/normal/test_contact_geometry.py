@@ -117,7 +117,7 @@ def test_the_docs_benchmark_table_is_the_run():
     flange = [r for r in rows if r["y_mm"] >= 6.0]
     assert all(abs(err(r)[0]) < 0.01 and abs(err(r)[1]) < 0.02 and abs(err(r)[2]) < 0.015 for r in flange)
     five = next(r for r in rows if r["y_mm"] == 5.0)
-    assert five["patches"] == 1 and abs(err(five)[0]) < 0.031 and abs(err(five)[1]) < 0.055 and abs(err(five)[2]) < 0.03
+    assert five["patches"] == 1 and max(abs(e) for e in err(five)) < 0.015
     assert all(r["patches"] == 1 for r in rows)  # one patch wherever CONTACT has one (all 21 positions)
 
 
@@ -193,7 +193,8 @@ def test_two_patches_in_their_own_planes_meet_contact():
     r0 = ref[0]
     nc = solve_contact(sum(float(r["fn_N"]) for r in ref), dy=float(r0["y_mm"]) * 1e-3, roll=float(r0["roll_rad"]),
                        yaw=float(r0["yaw_rad"]), method="exact", load_direction="normal",
-                       patch_separation=float(r0["d_sep_mm"]) * 1e-3)  # fmt: skip
+                       patch_separation=float(r0["d_sep_mm"]) * 1e-3,
+                       patch_combination=float(r0["d_comb_mm"]) * 1e-3)  # fmt: skip
     assert len(nc.patches) == 2
     for p, r in zip(sorted(nc.patches, key=lambda q: q.load), sorted(ref, key=lambda q: float(q["fn_N"]))):
         assert p.load == pytest.approx(float(r["fn_N"]), rel=0.01)
@@ -240,6 +241,45 @@ def test_regions_combine_and_turn_by_contacts_rule():
     assert turned[0]["angle"] == pytest.approx(0.3 + fac * (0.25 - 0.3))
     assert turned[1]["angle"] == pytest.approx(0.1 + fac * (0.25 - 0.1))
     assert [q["angle"] for q in turn_angles(combine_regions(two(10e-3), 6e-3), 6e-3, 9e-3)] == [0.3, 0.1]
+    # the two passes: within D_COMB one region, between D_COMB and D_SEP two sub-patches whose mutual influence is
+    # ((D_SEP − d)/(D_SEP − D_COMB))^0.8, beyond D_SEP two patches; D_TURN defaults to 2 D_SEP − D_COMB
+    close = combine_regions(two(2e-3), separation=6e-3, combination=3e-3)
+    assert len(close) == 1 and len(close[0]["subs"]) == 1 and close[0]["blend"].tolist() == [[1.0]]
+    subs = combine_regions(two(5e-3), separation=6e-3, combination=3e-3)[0]
+    assert len(subs["subs"]) == 2 and subs["angle"] == pytest.approx(0.25)
+    assert subs["blend"][0, 1] == subs["blend"][1, 0] == pytest.approx((1.0 / 3.0) ** 0.8)
+    assert np.diag(subs["blend"]).tolist() == [1.0, 1.0]
+    apart = combine_regions(two(7e-3), separation=6e-3, combination=3e-3)
+    default_turn = turn_angles(apart, separation=6e-3, combination=3e-3)
+    assert default_turn[0]["angle"] == pytest.approx(turned[0]["angle"])  # 2 × 6 − 3 = 9 mm
+
+
+def test_sub_patches_interact_by_their_factor():
+    """Two Hertzian bumps 8 mm apart on one grid, each its own sub-patch, at a prescribed approach: with the factor
+    1 the blended solution is the plain one (both feel each other fully), with 0 each sub-patch carries what it
+    carries alone, and in between the load lies between the two (less mutual pushing, more load)."""
+    from wheelrail.normal.exact import solve_exact
+
+    e = 2e-4
+    x = e * np.arange(-15, 16)
+    y = e * np.arange(-15, 56)
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    r = 0.3
+    bump = lambda yc: (X**2 + (Y - yc) ** 2) / (2 * r)  # noqa: E731
+    h = np.minimum(bump(0.0), bump(8e-3))
+    labels = np.where(Y < 4e-3, 1, 2)
+    E = 115e9
+    plain = solve_exact(h, x, y, E, approach=10e-6)
+    full = solve_exact(h, x, y, E, approach=10e-6, blend=(labels, np.array([[1.0, 1.0], [1.0, 1.0]])))
+    assert full.load == pytest.approx(plain.load, rel=1e-6)
+    alone = solve_exact(np.where(labels == 1, h, 1.0), x, y, E, approach=10e-6)
+    none = solve_exact(h, x, y, E, approach=10e-6, blend=(labels, np.eye(2)))
+    assert none.pressure[labels == 1].sum() == pytest.approx(alone.pressure.sum(), rel=1e-5)
+    half = solve_exact(h, x, y, E, approach=10e-6, blend=(labels, np.array([[1.0, 0.5], [0.5, 1.0]])))
+    assert plain.load < half.load < none.load
+    # elements outside every sub-patch take no contact
+    holed = solve_exact(h, x, y, E, approach=10e-6, blend=(np.where(Y < 4e-3, 1, 0), np.eye(1)))
+    assert not holed.pressure[Y >= 4e-3].any() and holed.load == pytest.approx(alone.load, rel=1e-5)
 
 
 @pytest.mark.parametrize("case", [1, 2, 11, 13, 14, 15])

@@ -339,6 +339,7 @@ def solve_normal(
     vertical_load: float | None = None,
     yaw: float = 0.0,
     patch_separation: float = 8e-3,
+    patch_combination: float | None = None,
 ) -> NormalContact:
     """Solve the normal contact of a placed wheel/rail pair for a given load.
 
@@ -375,6 +376,11 @@ def solve_normal(
         CONTACT's D_SEP for the exact method: regions of interpenetration whose bounding boxes lie closer form one
         patch in one plane (their weighted reference angle); farther apart, each is a patch in its own plane, all
         lowered by one vertical approach (8 mm, the Manchester benchmark's input). [m]
+    patch_combination : float, optional
+        CONTACT's D_COMB for the exact method: regions closer than this are combined fully; between it and
+        D_SEP they are sub-patches of one patch, solved together with their mutual elastic influence reduced by
+        ((D_SEP − d)/(D_SEP − D_COMB))^0.8 (default the smaller of 4 mm, CONTACT's default and the benchmark's
+        input, and D_SEP). [m]
 
     Returns
     -------
@@ -387,16 +393,18 @@ def solve_normal(
         check.positive("vertical load", vertical_load, "N")
     yaw = check.in_range("yaw", yaw, -0.1, 0.1, "rad")
     check.positive("patch separation", patch_separation, "m")
+    if patch_combination is not None:
+        check.in_range("patch combination", patch_combination, 0.0, patch_separation, "m")
     nc = _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance,
                        separate_angle, coupled, element_size, approach_direction, vertical_load, yaw,
-                       patch_separation)  # fmt: skip
+                       patch_separation, patch_combination)  # fmt: skip
     return replace(nc, elastic_limit=min(wheel.shakedown_pressure, rail.shakedown_pressure),
                    neglected_yaw=0.0 if nc.method == "exact" else yaw)  # fmt: skip
 
 
 def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance, separate_angle,
                   coupled, element_size, approach_direction="vertical", vertical_load=None,
-                  yaw=0.0, patch_separation=None) -> NormalContact:  # fmt: skip
+                  yaw=0.0, patch_separation=None, patch_combination=None) -> NormalContact:  # fmt: skip
     load = _check_load(load)
     key = NORMAL_METHODS[method].name
     check.in_range("epsilon", epsilon, 0.0, 1.0, "-", low_open=True)
@@ -426,7 +434,7 @@ def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window
     if key == "exact":
         check.in_range("element_size", element_size, 1e-5, 2e-3, "m")
         return _solve_exact(geometry, float(load), el, hz, element_size, kw, approach_direction, vertical_load, yaw,
-                            patch_separation)  # fmt: skip
+                            patch_separation, patch_combination)  # fmt: skip
     eps_fn = kpec_epsilon(s, f, Rx, el.contact_modulus) if key == "kpec" else None
     delta, patches = kp_for_load(
         s,
@@ -476,7 +484,7 @@ COARSE_TOLERANCE = 1e-4
 
 
 def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertical", vertical_load=None,
-                 yaw=0.0, separation=None) -> NormalContact:  # fmt: skip
+                 yaw=0.0, separation=None, combination=None) -> NormalContact:  # fmt: skip
     """The exact solution on a window sized from the KP estimate, widened while the contact touches its border."""
     from wheelrail.normal.exact import EXACT_COMBINE_DISTANCE, combine_regions, exact_patches, solve_exact
 
@@ -500,7 +508,8 @@ def _solve_exact(geometry, load, el, hz, element, kw, approach_direction="vertic
     regions = geometry.interpenetration(delta_kp / math.cos(geometry.contact_angle))
     if approach_direction == "vertical":
         return _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw, vertical_load,
-                                   delta_kp / math.cos(geometry.contact_angle), start=kp)  # fmt: skip
+                                   delta_kp / math.cos(geometry.contact_angle), start=kp,
+                                   combination=combination)  # fmt: skip
     # the wheel moved along the first contact's normal: one plane, the first contact's, for every region
     groups = combine_regions(regions, separation)
     s, f, R = geometry.s, geometry.separation, geometry.rolling_radius
@@ -570,16 +579,25 @@ def _track_components(geometry, sol, element) -> tuple[float, float]:
 
 
 def _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw, vertical_load, dz0, rounds=2,
-                        reach=1.3, start=None):  # fmt: skip
+                        reach=1.3, start=None, combination=None):  # fmt: skip
     """The exact solution as CONTACT builds it: the regions of interpenetration joined into patches by its rule,
     each patch in its own contact plane (the weighted reference angle, turned where two patches part, through the
     weighted reference point) on a grid with an element centred there, all solved together for one vertical
     approach Δz of the wheel: each patch's gap closes by Δz c_k(s) (its plane's vertical closure), and Δz is found
     by the secant method so that Σ_k Σ p ΔA cos γ(s) carries the vertical load (or Σ p ΔA the normal load). The
-    windows reach ``reach`` times the first estimate of the approach and grow while a patch touches their border."""
-    from wheelrail.normal.exact import combine_regions, exact_patches, solve_exact, turn_angles
+    windows reach ``reach`` times the first estimate of the approach and grow while a patch touches their border.
+    A patch of sub-patches (regions between D_COMB and D_SEP apart) is solved on one grid with their mutual
+    influence reduced; each sub-patch's elements are those within 0.4 D_COMB of its lateral extent, the others
+    take no contact (CONTACT's planform; the x limits it adds lie beyond the interpenetration and are left out)."""
+    from wheelrail.normal.exact import blend_distance, combine_regions, exact_patches, solve_exact, turn_angles
 
-    groups = turn_angles(combine_regions(regions, separation), separation)
+    combination = blend_distance(separation, combination)
+
+    def patches_of(regions):
+        return turn_angles(combine_regions(regions, separation, combination=combination), separation,
+                           combination=combination)  # fmt: skip
+
+    groups = patches_of(regions)
     wide = geometry.interpenetration(reach * dz0)
     planes = []
     for k, g in enumerate(groups):
@@ -611,7 +629,14 @@ def _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw
             x_lo, x_hi = -x_half, x_half
         x = x_ref + element * np.arange(math.floor((x_lo - x_ref) / element), math.ceil((x_hi - x_ref) / element) + 1)
         c = np.interp(y, geo.s, geo.vertical_closure)
-        planes.append({"geo": geo, "x": x, "y": y, "gap": geo.gap(x, y), "c": c, "p": None,
+        blend = None
+        if len(g["subs"]) > 1:  # the sub-patches' elements: within 0.4 D_COMB of their lateral extents
+            labels = np.zeros((x.size, y.size), dtype=int)
+            for k_sub, sub in enumerate(g["subs"], start=1):
+                s_lo, s_hi = sorted(geo.plane_s(np.array(sub["y"])))
+                labels[:, (y >= s_lo - 0.4 * combination) & (y <= s_hi + 0.4 * combination)] = k_sub
+            blend = (labels, g["blend"])
+        planes.append({"geo": geo, "x": x, "y": y, "gap": geo.gap(x, y), "c": c, "p": None, "blend": blend,
                        "cos": np.cos(geo.local_angle(y))})  # fmt: skip
     if start is not None and len(planes) == 1:  # the KP pressure as the first start (its plane is nearly this one)
         q = planes[0]
@@ -631,7 +656,7 @@ def _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw
             given = ({"approach": dz * c_ref} if scale is None
                      else {"load": float(q["sol"].pressure.sum()) * element**2 * scale})  # fmt: skip
             try:
-                sol = solve_exact(h, q["x"], q["y"], el.contact_modulus, initial=q["p"], **given,
+                sol = solve_exact(h, q["x"], q["y"], el.contact_modulus, initial=q["p"], blend=q["blend"], **given,
                                   **({} if tol is None else {"tolerance": tol}))  # fmt: skip
             except NoContactError:
                 q["sol"], q["p"] = None, None
@@ -657,12 +682,12 @@ def _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw
     else:
         raise ConvergenceError(f"the shared vertical approach of {len(planes)} contact planes did not settle", [])
     # the planes follow the regions at the approach found (CONTACT locates its patches at its final position)
-    again = combine_regions(geometry.interpenetration(dz), separation)
+    again = patches_of(geometry.interpenetration(dz))
     if rounds > 1 and len(again) == len(groups):
-        moved = max(abs(a - b["angle"]) for a, b in zip((g["angle"] for g in turn_angles(again, separation)), groups))
+        moved = max(abs(a["angle"] - b["angle"]) for a, b in zip(again, groups))
         if moved > 2e-3:
             return _solve_exact_planes(geometry, geometry.interpenetration(dz), separation, load, el, hz, element, kw,
-                                       vertical_load, dz, rounds - 1, reach)  # fmt: skip
+                                       vertical_load, dz, rounds - 1, reach, combination=combination)  # fmt: skip
     f = carried(dz, None, scale=target / f)  # the last round: the solver's own tolerance, the target exactly
     patches, vertical, lateral = [], 0.0, 0.0
     for q in planes:
@@ -674,7 +699,7 @@ def _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw
             if reach > 6.0:
                 raise ConvergenceError("the exact contact kept reaching the border of its window", [])
             return _solve_exact_planes(geometry, regions, separation, load, el, hz, element, kw, vertical_load, dz0,
-                                       rounds, 1.5 * reach)  # fmt: skip
+                                       rounds, 1.5 * reach, combination=combination)  # fmt: skip
         geo = q["geo"]
         kwq = {**kw, "contact_angle": geo.contact_angle}
         patches += [

@@ -84,6 +84,29 @@ def _convolver(nx, ny, dx, dy, contact_modulus) -> _Convolver:
     return conv
 
 
+class _Blended:
+    """u = Σ_i f_ij C * (p on sub-patch i) on sub-patch j: the convolution of a patch made of sub-patches whose
+    mutual influence is reduced by the factors f (CONTACT's ``normcg_matvec`` with its planform of sub-patches);
+    elements outside every sub-patch (label 0) get no displacement."""
+
+    def __init__(self, conv: _Convolver, labels: np.ndarray, factors: np.ndarray):
+        self.conv = conv
+        self.masks = [labels == k + 1 for k in range(len(factors))]
+        self.factors = np.asarray(factors, float)
+        self.self_coefficient = conv.self_coefficient
+
+    def __call__(self, p):
+        u = np.zeros(p.shape)
+        for i, mi in enumerate(self.masks):
+            part = np.where(mi, p, 0.0)
+            if not part.any():
+                continue
+            ci = self.conv(part)
+            for j, mj in enumerate(self.masks):
+                u[mj] += self.factors[i, j] * ci[mj]
+        return u
+
+
 @dataclass(frozen=True)
 class ExactSolution:
     """Pressure on the element grid (shape (nx, ny): x along axis 0), the approach and the iteration record."""
@@ -107,6 +130,7 @@ def solve_exact(
     tolerance: float = 1e-6,
     max_iterations: int = 2000,
     initial=None,
+    blend=None,
 ) -> ExactSolution:
     """Solve the normal contact on a regular grid for a given load or a given approach.
 
@@ -128,6 +152,9 @@ def solve_exact(
         [-]
     initial : ndarray, optional
         A starting pressure (e.g. the Kik–Piotrowski one), shape (nx, ny). [Pa]
+    blend : (ndarray, ndarray), optional
+        Sub-patches of one patch: integer labels of shape (nx, ny) (1 … n; 0 outside every sub-patch, where no
+        contact is allowed) and the n × n factors on their mutual influence (:func:`combine_regions`'s ``blend``).
 
     Returns
     -------
@@ -140,12 +167,20 @@ def solve_exact(
     dx, dy = float(x[1] - x[0]), float(y[1] - y[0])
     area = dx * dy
     conv = _convolver(nx, ny, dx, dy, contact_modulus)
+    if blend is not None:
+        labels = np.asarray(blend[0])
+        if labels.shape != h.shape or not (labels > 0).any():
+            raise InputError("the sub-patch labels must have the gap's shape and label some element")
+        conv = _Blended(conv, labels, blend[1])
+        inside = labels > 0
+        far = float(h[inside].max() - h[inside].min()) + 1.0  # outside the sub-patches: never in contact
+        h = np.where(inside, h, h[inside].max() + far)
     hmin = float(h.min())
     if initial is not None and load is not None and np.any(initial > 0):
         p = np.maximum(np.asarray(initial, float), 0.0)
         p *= load / (area * p.sum())
     elif load is not None:
-        p = np.where(h <= hmin + 0.25 * (np.median(h) - hmin), 1.0, 0.0)
+        p = np.where(h <= hmin + 0.25 * (np.median(h if blend is None else h[inside]) - hmin), 1.0, 0.0)
         p *= load / (area * p.sum())
     else:
         if approach <= hmin:
@@ -270,6 +305,9 @@ class ExactPatch(Patch):
 #: D_SEP apart (``combine_cpatches`` in its m_wr_locatecp.f90; 8 mm in its Manchester benchmark input) [m]
 EXACT_COMBINE_DISTANCE = 8e-3
 
+#: regions closer than this are combined fully; between it and D_SEP they stay sub-patches of one patch whose mutual
+#: elastic influence is reduced (CONTACT's D_COMB: 4 mm in its Manchester benchmark input and its default) [m]
+EXACT_BLEND_DISTANCE = 4e-3
 
 #: interpenetration regions whose surface angles differ by more than this stay apart (CONTACT's A_SEP, 90° in its
 #: Manchester benchmark input) [rad]
@@ -282,42 +320,81 @@ def _box_distance(q: dict, r: dict) -> float:
     return math.hypot(r["y"][0] - q["y"][1], r["z"][0] - q["z"][1])
 
 
+def blend_distance(separation: float, combination: float | None = None) -> float:
+    """D_COMB for a D_SEP: ``combination`` if given (at most D_SEP), else the smaller of 4 mm (CONTACT's default)
+    and D_SEP. [m]"""
+    return min(EXACT_BLEND_DISTANCE if combination is None else combination, separation)
+
+
+def blend_factor(distance: float, separation: float, combination: float) -> float:
+    """The factor on the elastic influence between two sub-patches of one patch ``distance`` apart:
+    ((D_SEP − d)/(D_SEP − D_COMB))^0.8, 1 up to D_COMB and 0 from D_SEP on (CONTACT's ``f_sep2`` in its
+    ``combine_cpatches``). [-]"""
+    if distance <= combination:
+        return 1.0
+    if distance >= separation:
+        return 0.0
+    return ((separation - distance) / (separation - combination)) ** 0.8
+
+
+def _join(q: dict, r: dict) -> dict:
+    w = q["weight"] + r["weight"]
+    return {
+        "y": (q["y"][0], r["y"][1]), "z": (q["z"][0], r["z"][1]), "weight": w,
+        "y_ref": (q["y_ref"] * q["weight"] + r["y_ref"] * r["weight"]) / w,
+        "angle": (q["angle"] * q["weight"] + r["angle"] * r["weight"]) / w,
+        "regions": q["regions"] + r["regions"],
+    }  # fmt: skip
+
+
 def combine_regions(regions: list[dict], separation: float = EXACT_COMBINE_DISTANCE,
-                    angle: float = EXACT_SEPARATE_ANGLE) -> list[dict]:  # fmt: skip
+                    angle: float = EXACT_SEPARATE_ANGLE, combination: float | None = None) -> list[dict]:  # fmt: skip
     """Join interpenetration regions into contact patches by CONTACT's rule (``combine_cpatches`` in its
-    m_wr_locatecp.f90): laterally adjacent regions whose bounding boxes in the track's y–z plane lie within
-    ``separation`` (D_SEP) and whose weighted surface angles differ by less than ``angle`` (A_SEP) form one patch;
-    its weight is the sum, its reference point and angle the weighted means (the patch's contact plane).
+    m_wr_locatecp.f90), in two passes over the laterally ordered regions whose weighted surface angles differ by
+    less than ``angle`` (A_SEP): regions whose bounding boxes in the track's y–z plane lie within ``combination``
+    (D_COMB) are combined fully; what then lies within ``separation`` (D_SEP) forms one patch of several
+    sub-patches, solved on one grid in one plane with their mutual elastic influence reduced by
+    :func:`blend_factor`. A patch's weight is the sum, its reference point and angle the weighted means (its
+    contact plane).
 
     Parameters
     ----------
     regions : list of dict
         From :meth:`wheelrail.geometry.ContactGeometry.interpenetration`, laterally ordered.
     separation : float
-        [m]
+        D_SEP. [m]
     angle : float
-        [rad]
+        A_SEP. [rad]
+    combination : float, optional
+        D_COMB (default :func:`blend_distance`). [m]
 
     Returns
     -------
     list of dict
-        Patches with ``y``, ``z`` (extent), ``weight``, ``y_ref``, ``angle`` and ``regions`` (how many joined).
+        Patches with ``y``, ``z`` (extent), ``weight``, ``y_ref``, ``angle``, ``regions`` (how many joined),
+        ``subs`` (the sub-patches' ``y`` and ``z`` extents, laterally ordered) and ``blend`` (their influence
+        factors, a square matrix with ones on its diagonal).
     """
-    out: list[dict] = []
-    for r in regions:
+    combination = blend_distance(separation, combination)
+    full: list[dict] = []
+    for r in regions:  # the first pass: combined fully within D_COMB
         r = {**r, "regions": 1}
-        if out:
-            q = out[-1]
-            if _box_distance(q, r) <= separation and abs(r["angle"] - q["angle"]) <= angle:
-                w = q["weight"] + r["weight"]
-                out[-1] = {
-                    "y": (q["y"][0], r["y"][1]), "z": (q["z"][0], r["z"][1]), "weight": w,
-                    "y_ref": (q["y_ref"] * q["weight"] + r["y_ref"] * r["weight"]) / w,
-                    "angle": (q["angle"] * q["weight"] + r["angle"] * r["weight"]) / w,
-                    "regions": q["regions"] + 1,
-                }  # fmt: skip
-                continue
-        out.append(r)
+        if full and _box_distance(full[-1], r) <= combination and abs(r["angle"] - full[-1]["angle"]) <= angle:
+            full[-1] = _join(full[-1], r)
+        else:
+            full.append(r)
+    out: list[dict] = []
+    for r in full:  # the second pass: sub-patches of one patch within D_SEP
+        box = {"y": r["y"], "z": r["z"]}
+        if out and _box_distance(out[-1], r) <= separation and abs(r["angle"] - out[-1]["angle"]) <= angle:
+            out[-1] = {**_join(out[-1], r), "subs": out[-1]["subs"] + [box]}
+        else:
+            out.append({**r, "subs": [box]})
+    for q in out:
+        subs = q["subs"]
+        q["blend"] = np.array([[1.0 if i == j else blend_factor(_box_distance(*sorted((a, b), key=lambda v: v["y"][0])),
+                                                                separation, combination)
+                                for j, b in enumerate(subs)] for i, a in enumerate(subs)])  # fmt: skip
     return out
 
 
@@ -333,12 +410,12 @@ def _same_group(groups, y, run_a, run_b) -> bool:
 
 
 def turn_angles(patches: list[dict], separation: float = EXACT_COMBINE_DISTANCE, turn: float | None = None,
-                angle: float = EXACT_SEPARATE_ANGLE) -> list[dict]:  # fmt: skip
+                angle: float = EXACT_SEPARATE_ANGLE, combination: float | None = None) -> list[dict]:  # fmt: skip
     """Turn the reference angles of neighbouring patches that lie between ``separation`` (D_SEP) and ``turn``
-    (D_TURN, default 1.5 D_SEP: CONTACT's 2 D_SEP − D_COMB with its D_COMB = D_SEP/2) apart towards their combined
+    (D_TURN, default CONTACT's 2 D_SEP − D_COMB, D_COMB from :func:`blend_distance`) apart towards their combined
     angle, fully at D_SEP and not at D_TURN (CONTACT's ``turn_cpatch_refangle``): the planes change smoothly where
     two patches part. [m], [rad]"""
-    turn = 1.5 * separation if turn is None else turn
+    turn = 2.0 * separation - blend_distance(separation, combination) if turn is None else turn
     out = [dict(q) for q in patches]
     original = [q["angle"] for q in patches]
     for i in range(len(out) - 1):

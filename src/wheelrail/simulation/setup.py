@@ -67,6 +67,9 @@ class ContactSetup:
     patch_separation : float
         CONTACT's D_SEP for the exact method: regions of interpenetration closer than this form one patch in one
         plane (:func:`wheelrail.normal.contact.solve_normal`). [m]
+    patch_combination : float, optional
+        CONTACT's D_COMB for the exact method: regions closer than this are combined fully, between it and D_SEP
+        they are sub-patches of one patch with reduced mutual influence (default the smaller of 4 mm and D_SEP). [m]
     """
 
     normal_load: float = PAPER_WHEEL_LOAD
@@ -85,6 +88,7 @@ class ContactSetup:
     yaw: float = 0.0
     element_size: float = 2e-4
     patch_separation: float = 8e-3
+    patch_combination: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "normal_load", check.positive("normal load", self.normal_load, "N"))
@@ -104,6 +108,8 @@ class ContactSetup:
         object.__setattr__(self, "yaw", check.in_range("yaw", self.yaw, -0.1, 0.1, "rad"))
         check.in_range("element_size", self.element_size, 1e-5, 2e-3, "m")
         check.in_range("patch_separation", self.patch_separation, 0.0, 0.1, "m", low_open=True)
+        if self.patch_combination is not None:
+            check.in_range("patch_combination", self.patch_combination, 0.0, self.patch_separation, "m")
         if self.smooth is not None:
             check.non_negative("smooth", self.smooth, "m^3")
         if self.semi_axes is not None:
@@ -142,7 +148,11 @@ class ContactSetup:
             roll_axis=self.roll_axis,
             yaw=self.yaw,
             **(
-                {"element_size": self.element_size, "patch_separation": self.patch_separation}
+                {
+                    "element_size": self.element_size,
+                    "patch_separation": self.patch_separation,
+                    "patch_combination": self.patch_combination,
+                }
                 if self.method == "exact"
                 else {}
             ),  # fmt: skip
