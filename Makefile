@@ -32,6 +32,7 @@ kernels: $(STAMP)
 demo: $(STAMP) $(KERNELS)
 	$(BIN)/wheelrail contact --load 14t-axle
 	$(BIN)/wheelrail paper --out results
+	@echo "wheelrail is installed in $(VENV): run '. $(VENV)/bin/activate' and the README's commands run as written"
 
 test: $(STAMP) $(KERNELS)
 	$(BIN)/python -m pytest -q

@@ -308,6 +308,17 @@ def test_the_thermal_memory_has_one_default():
     assert stop_from_fields({})["model"].thermal_memory is field_defaults()["thermal_memory"] is False
 
 
+def test_every_controller_takes_the_sweeps_control_period():
+    # a stop sweep fills every field's default, period_ms among them: each controller must take it (NoController
+    # did not, so the shipped examples/stop-sweep.toml failed for controller "none")
+    from wheelrail.inputs import field_defaults, stop_from_fields
+
+    defaults = {k: v for k, v in field_defaults().items() if k == "period_ms"}
+    for name in ("none", "wsp", "ideal"):
+        ctl = stop_from_fields({**defaults, "controller": name, "period_ms": 20.0})["controller"]
+        assert ctl.period == pytest.approx(0.02)
+
+
 # ---- the reference at the available adhesion ----------------------------------------------------------------
 def test_the_ideal_controller_meets_the_stop_at_the_available_adhesion():
     # two independent computations of the same bound: the closed loop holding every axle at the peak, and the

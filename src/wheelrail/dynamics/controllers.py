@@ -129,10 +129,12 @@ CONTROL_DEFAULTS = {
 }
 
 
+@dataclass
 class NoController:
-    """The brake applies the demand; nothing protects the wheels."""
+    """The brake applies the demand; nothing protects the wheels. ``period``: the control period, as the other
+    controllers' (it sets when the brake follows the demand). [s]"""
 
-    period = 0.01
+    period: float = 0.01
 
     def compiled(self, context: StopContext) -> dict:
         """The kernel's code and scalars of this controller."""
