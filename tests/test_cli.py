@@ -3,6 +3,7 @@ import math
 
 import pytest
 
+import wheelrail
 from wheelrail.cli import main
 
 
@@ -98,7 +99,9 @@ def test_curve_json_has_the_documented_arrays(capsys, tmp_path):
         assert len(d[key]) == 17
     assert d["creepage_pct"][-1] == pytest.approx(8.0)
     assert max(d["mu"]) == pytest.approx(0.07, abs=0.005)  # the second peak of the wet set
-    assert csvf.read_text().splitlines()[0].startswith("creepage [%],mu [1],Fx [N],Fy [N],Mz [N m]")
+    lines = csvf.read_text().splitlines()
+    assert lines[1].startswith("# wheelrail ") and lines[2].startswith("# command: wheelrail curve")
+    assert [ln for ln in lines if not ln.startswith("#")][0].startswith("creepage [%],mu [1],Fx [N],Fy [N],Mz [N m]")
     assert png.stat().st_size > 10_000
 
 
@@ -203,7 +206,20 @@ def test_paper_cli_subset(capsys, tmp_path):
     assert (tmp_path / "report.html").read_text().startswith("<!DOCTYPE html>")
     for f in ("fig07_speed", "fig08_adhesion", "fig09_stress_maps", "fig10_temperature_maps", "fig11_isothermal"):
         assert (tmp_path / "figures" / f"{f}.png").exists() and (tmp_path / "figures" / f"{f}.pdf").exists()
-    assert (tmp_path / "table1.csv").read_text().startswith("point,time [s],creepage [%]")
+    table = [ln for ln in (tmp_path / "table1.csv").read_text().splitlines() if not ln.startswith("#")]
+    assert table[0].startswith("point,time [s],creepage [%]")
+    # every file names its version and command (the provenance): CSV comments, the report, JSON, netCDF
+    head = (tmp_path / "table1.csv").read_text().splitlines()[:3]
+    assert head[1].startswith(f"# wheelrail {wheelrail.__version__}") and head[2].startswith(
+        "# command: wheelrail paper"
+    )
+    assert "## Provenance" in rep and "Command: `wheelrail paper" in rep
+    prov = json.loads((tmp_path / "summary.json").read_text())["provenance"]
+    assert prov["version"] == wheelrail.__version__ and prov["argv"][0] == "paper"
+    ds = xr.open_dataset(tmp_path / "data" / "fig8.nc", engine="scipy")
+    assert ds.attrs["Conventions"].startswith("CF-") and ds.attrs["source"] == f"wheelrail {wheelrail.__version__}"
+    assert "wheelrail paper" in ds.attrs["history"]
+    ds.close()
 
 
 def test_report_explanations_are_computed():
@@ -283,7 +299,7 @@ def test_curve_over_several_speeds_shows_the_falling_wet_peak(capsys, tmp_path):
     assert [ln.split(" km/h")[0].split(", ")[-1] for ln in lines] == ["50", "100", "200", "300"]
     peaks = [float(ln.split("max mu ")[1].split()[0]) for ln in lines]
     assert all(b < a for a, b in zip(peaks, peaks[1:]))
-    rows = out.read_text().splitlines()
+    rows = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")]
     assert rows[0].startswith("vehicle_speed [km/h],entry_temperature [degC],creepage [%]")
     assert len(rows) == 1 + 4 * 21
 

@@ -195,7 +195,7 @@ def read_columns(path, what: str, columns: list) -> tuple[list, str]:
     return out, ", ".join(said)
 
 
-def write_csv(path, columns, fmt: str = ".8g") -> None:
+def write_csv(path, columns, fmt: str = ".8g", comment=None) -> None:
     """Write columns as CSV with the one header convention ``name [unit]`` (docs/glossary.md).
 
     Parameters
@@ -203,6 +203,8 @@ def write_csv(path, columns, fmt: str = ".8g") -> None:
     path : str or Path
     columns : list of (name, unit, values)
         ``unit`` "1" for dimensionless quantities; booleans are written as 0/1, NaN as an empty field.
+    comment : list of str, optional
+        Lines written first, each starting with ``#`` (the provenance; every CSV reader of wheelrail skips them).
     """
     header = ",".join(f"{name} [{unit}]" for name, unit, _ in columns)
     arrays = [list(values) for _, _, values in columns]
@@ -215,6 +217,8 @@ def write_csv(path, columns, fmt: str = ".8g") -> None:
         return "" if math.isnan(v) else format(v, fmt)
 
     with open(path, "w") as fh:
+        for line in comment or ():
+            fh.write((line if line.startswith("#") else "# " + line) + "\n")
         fh.write(header + "\n")
         for i in range(n):
             fh.write(",".join(cell(a[i]) for a in arrays) + "\n")

@@ -825,11 +825,13 @@ def _cmd_wsp_test(args):
             from pathlib import Path
 
             from wheelrail._io import write_atomic
+            from wheelrail.provenance import comment_lines, markdown_note, record
 
             d = Path(args.out)
-            write_atomic(d / "wsp_test.json", to_json(result.table(), indent=2))
-            write_atomic(d / "wsp_test.md", result.markdown() + "\n")
-            write_atomic(d / "wsp_test.csv", result.csv())
+            rec = record(title="wheelrail WSP test")
+            write_atomic(d / "wsp_test.json", to_json({**result.table(), "provenance": rec}, indent=2))
+            write_atomic(d / "wsp_test.md", result.markdown() + "\n\n" + markdown_note(rec))
+            write_atomic(d / "wsp_test.csv", "\n".join(comment_lines(rec)) + "\n" + result.csv())
 
     result = run_wsp_test(spec, simulation=base, progress=prog, map_progress=_map_progress(), on_run=write)
     table = result.table()
@@ -1035,6 +1037,7 @@ def _cmd_calibrate(args):
     name = args.name or f"{Path(args.data).stem}-{args.model}"
     if args.out:
         from wheelrail._io import write_atomic, write_csv
+        from wheelrail.provenance import comment_lines, record
 
         out = Path(args.out)
         write_atomic(out / f"{name}.toml", result.to_toml(name))
@@ -1047,6 +1050,7 @@ def _cmd_calibrate(args):
                 ("residual", "1", result.fit_mu - result.data.mu),
                 ("weight", "1", result.data.weight),
             ],
+            comment=comment_lines(record(title=f"wheelrail calibration of {args.model}: data and fit")),
         )
         from wheelrail.plotting.calibration import plot_calibration
 
@@ -1272,7 +1276,31 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("profiles", help="list the built-in profiles")
     p.set_defaults(func=_cmd_profiles)
+
+    p = sub.add_parser("rerun", help="repeat a run from the provenance of a summary it wrote")
+    p.add_argument("summary", help="a JSON file a run wrote (*_summary.json, summary.json, a sweep's provenance.json)")
+    p.add_argument("--out", default=None, help="write the repeated run here instead of where the first run wrote")
+    p.set_defaults(func=_cmd_rerun)
     return parser
+
+
+def _cmd_rerun(args) -> int:
+    """Repeat the command a summary records, in the folder it ran in (its relative paths point from there)."""
+    import os
+    import shlex
+
+    from wheelrail.provenance import rerun_command
+
+    argv, cwd, notes = rerun_command(args.summary, args.out)
+    for note in notes:
+        print(f"wheelrail: warning: {note}", file=sys.stderr)
+    print(f"rerun: wheelrail {shlex.join(argv)}  (in {cwd})", file=sys.stderr)
+    here = os.getcwd()
+    os.chdir(cwd)
+    try:
+        return main(argv)
+    finally:
+        os.chdir(here)
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
@@ -1288,8 +1316,10 @@ def main(argv=None) -> int:
     import warnings
 
     from wheelrail.errors import WheelRailWarning
+    from wheelrail.provenance import command
 
-    with warnings.catch_warnings():  # the package's warnings: each shown once per place, as one line
+    with warnings.catch_warnings(), command(sys.argv[1:] if argv is None else list(argv)):
+        # the package's warnings: each shown once per place, as one line
         warnings.simplefilter("default", WheelRailWarning)
         warnings.showwarning = _show_warning
         return _run(args)

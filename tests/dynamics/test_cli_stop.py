@@ -86,8 +86,10 @@ def test_wsp_test_json_prints_the_table(capsys, tmp_path):
         assert r["extension_pct"] == pytest.approx(ext, abs=0.01)
         assert ext > -1.0
         assert 0 < r["utilisation"] <= 1.0 + 1e-6
-    assert (tmp_path / "wsp_test.csv").read_text().strip().count("\n") == 2
-    assert json.loads((tmp_path / "wsp_test.json").read_text()) == table
+    rows = [ln for ln in (tmp_path / "wsp_test.csv").read_text().splitlines() if not ln.startswith("#")]
+    assert len(rows) == 3  # the header and two runs, after the provenance comments
+    written = json.loads((tmp_path / "wsp_test.json").read_text())
+    assert written.pop("provenance")["argv"][0] == "wsp-test" and written == table
 
 
 def test_wsp_test_runs_a_users_controller(capsys, tmp_path):

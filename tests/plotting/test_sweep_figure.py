@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from wheelrail.errors import WheelRailWarning
 from wheelrail.plotting.sweep import plot_sweep
 
 
@@ -41,5 +42,5 @@ def test_an_incomplete_grid_is_a_scatter_on_the_same_axes():
 
 def test_a_field_with_one_value_is_said():
     ds = _sweep(np.arange(1, 10) * 1.0).assign_coords(demand_mps2=("case", np.ones(9)))
-    with pytest.warns(UserWarning, match="demand_mps2 takes one value"):
+    with pytest.warns(WheelRailWarning, match="demand_mps2 takes one value"):
         plot_sweep(ds, "stopping_distance_m", "speed_kmh", "demand_mps2")

@@ -48,7 +48,7 @@ def test_dataset_units_and_bounded_memory(paper_run, tmp_path):
     assert np.allclose(back.mu.values, ds.mu.values)
     assert back.T_map.attrs["units"] == "degC"
     back.close()
-    header = paths["csv"].read_text().splitlines()[0]
+    header = [ln for ln in paths["csv"].read_text().splitlines() if not ln.startswith("#")][0]
     assert header.startswith("time [s],vehicle_speed [m/s],wheel_speed [m/s],creepage [1],mu [1],Fx [N]")
     summary = json.loads(paths["summary"].read_text())
     assert set(summary["points"]) == set("ABCDE")

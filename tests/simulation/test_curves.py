@@ -27,7 +27,7 @@ def test_json_and_csv_follow_the_conventions(tmp_path):
     assert d["creepage_pct"] == pytest.approx([1.0, 2.0])
     f = tmp_path / "c.csv"
     curve_to_csv(ds, f)
-    lines = f.read_text().splitlines()
+    lines = [ln for ln in f.read_text().splitlines() if not ln.startswith("#")]  # after the provenance
     assert lines[0].split(",")[:3] == ["creepage [%]", "mu [1]", "Fx [N]"]
     assert float(lines[1].split(",")[1]) == pytest.approx(float(ds.mu[0]), rel=1e-5)
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+import wheelrail
 from wheelrail.errors import InputError
 from wheelrail.studies import SweepSpec, case_id, open_sweep, sweep, sweep_status
 
@@ -61,8 +62,12 @@ def test_serial_run_resume_and_determinism(tmp_path):
         fa = (tmp_path / "a" / "cases" / f"{cid}.nc").read_bytes()
         fb = (tmp_path / "b" / "cases" / f"{cid}.nc").read_bytes()
         assert fa == fb
-    idx = (tmp_path / "a" / "index.csv").read_text().splitlines()
+    text = (tmp_path / "a" / "index.csv").read_text().splitlines()
+    idx = [ln for ln in text if not ln.startswith("#")]
     assert len(idx) == 5 and idx[0].startswith("case,speed_kmh,max_creepage_pct")
+    assert text[0].startswith(f"# wheelrail {wheelrail.__version__}")  # the version and command of each run
+    runs = json.loads((tmp_path / "a" / "provenance.json").read_text())["runs"]
+    assert len(runs) == 2 and all(r["version"] == wheelrail.__version__ for r in runs)
     per_case = xr.open_dataset(tmp_path / "a" / "cases" / f"{a.case.values[0]}.nc", engine="scipy")
     assert float(per_case.mu.max()) == pytest.approx(float(a.mu_max.values[0]))
     per_case.close()
@@ -235,7 +240,7 @@ def test_a_sweep_of_closed_loop_stops(tmp_path, monkeypatch):
     fast = ds.speed_kmh.values == 60.0
     assert d[fast].min() > d[~fast].max()  # from a higher speed the stop is longer
     assert sweep_status(tmp_path / "s")["done"] == 4
-    idx = (tmp_path / "s" / "index.csv").read_text().splitlines()[0]
+    idx = [ln for ln in (tmp_path / "s" / "index.csv").read_text().splitlines() if not ln.startswith("#")][0]
     assert "stopping_distance_m" in idx and "controller" in idx
     with pytest.raises(InputError, match="unknown field 'programme'"):
         SweepSpec({"kind": "stop", "vary": {"programme": ["sine"]}})

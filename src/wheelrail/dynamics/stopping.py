@@ -134,6 +134,7 @@ class StopResult:
     summary_data: dict
     maps: list = field(repr=False, default_factory=list)
     controller_name: str = ""
+    setup: dict = field(default_factory=dict, repr=False)
     _dataset: Any = field(default=None, repr=False)
 
     def summary(self) -> dict:
@@ -154,18 +155,60 @@ class StopResult:
                 ds[k] = ("time", self.series[k], {"units": u, "long_name": d})
             for k, (u, d) in AXLE_SERIES.items():
                 ds[k] = (("time", "axle"), self.axles[k], {"units": u, "long_name": d})
+            ds.attrs["title"] = "wheelrail closed-loop stop"
             ds.attrs["summary"] = json.dumps(self.summary_data, default=float)
             ds.attrs["controller"] = self.controller_name
+            ds.attrs["setup"] = to_json(self.setup)
             self._dataset = ds
         return self._dataset
 
+    def provenance(self) -> dict:
+        """Where this stop came from (:func:`wheelrail.provenance.record`), with its parameter sets."""
+        from wheelrail.provenance import record
+
+        return record(title="wheelrail closed-loop stop",
+                      parameter_set={"name": self.setup.get("model", {}).get("params")})  # fmt: skip
+
     def save(self, directory, stem: str = "stop") -> dict:
-        """``<stem>.nc`` and ``<stem>_summary.json``, atomically."""
+        """``<stem>.nc`` (the series, the summary, the set-up and the provenance as CF global attributes) and
+        ``<stem>_summary.json`` (the summary, ``setup`` and ``provenance``), atomically."""
+        from wheelrail.provenance import netcdf_attributes
+
         d = ensure_directory(directory)
+        rec_ = self.provenance()
         nc, js = d / f"{stem}.nc", d / f"{stem}_summary.json"
-        write_atomic(nc, lambda p: self.dataset.to_netcdf(p, engine="scipy"))
-        write_atomic(js, to_json(self.summary_data, indent=2))
+        ds = self.dataset.copy()
+        ds.attrs.update(netcdf_attributes(rec_, ds.attrs["title"]))
+        write_atomic(nc, lambda p: ds.to_netcdf(p, engine="scipy"))
+        write_atomic(js, to_json({**self.summary_data, "setup": self.setup, "provenance": rec_}, indent=2))
         return {"netcdf": nc, "summary": js}
+
+
+def plain(obj, _depth: int = 0):
+    """A set-up object as plain data for JSON: dataclasses field by field (private fields left out), profiles by
+    name, numbers, strings, lists; arrays of more than 64 values as their shape; anything else by its repr."""
+    import dataclasses
+
+    if _depth > 8:
+        return repr(obj)
+    if isinstance(obj, (str, bool, int, float)) or obj is None:
+        return obj
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist() if obj.size <= 64 else f"array of shape {list(obj.shape)}"
+    if hasattr(obj, "kind") and hasattr(obj, "name") and hasattr(obj, "y") and hasattr(obj, "z"):
+        return f"{obj.kind} profile {obj.name}"
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        out = {"type": type(obj).__name__} if _depth else {}
+        out.update({f.name: plain(getattr(obj, f.name), _depth + 1) for f in dataclasses.fields(obj)
+                    if not f.name.startswith("_")})  # fmt: skip
+        return out
+    if isinstance(obj, dict):
+        return {str(k): plain(v, _depth + 1) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [plain(v, _depth + 1) for v in obj]
+    return repr(obj)
 
 
 def _top_speed(v0: float) -> float:
@@ -350,6 +393,17 @@ class StopSimulation:
                                       f"{exc}") from exc  # fmt: skip
         fields.update(sensor_res=sen.resolution, sensor_noise=sen.noise, radar=sen.radar, radar_noise=sen.radar_noise)
         return rec.typed(rec.ControlScalars, **fields)
+
+    def describe(self) -> dict:
+        """The set-up as plain data (SI; :func:`plain`): vehicle, scenario, controller, contact, model, track, map
+        axes, rail, sensors. ``stop.nc`` and the stop's summary carry it."""
+        parts = {"vehicle": self.vehicle, "scenario": self.scenario, "controller": self.controller,
+                 "contact": self.contact, "model": self.model, "track": self.track, "map_axes": self.map_axes,
+                 "rail": self.rail, "sensors": self.sensors, "direct": self.direct}  # fmt: skip
+        out = {k: plain(v, 1) for k, v in parts.items()}
+        ctl, kind = out["controller"], type(self.controller).__name__
+        out["controller"] = {**ctl, "type": kind} if isinstance(ctl, dict) else {"type": kind, "repr": ctl}
+        return out
 
     def run(self, progress=None) -> StopResult:
         """Integrate to standstill. ``progress(t, v)`` is called after every second or so of simulated time."""
@@ -604,7 +658,7 @@ class StopSimulation:
             ],
         }
         return StopResult(times, speeds, gseries[:, rec.GS_X], axles, gs, summary, maps,
-                          type(self.controller).__name__)  # fmt: skip
+                          type(self.controller).__name__, self.describe())  # fmt: skip
 
     def _check_along(self, series, gseries, maps) -> dict:
         """The maps against the model at the states the stop visited (creepage, speed, entry temperature per

@@ -95,12 +95,16 @@ def _run_paper(out: Path, progress, cases):
         if base in results and variant in results:
             f = fig.fig_curves([results[base], results[variant]], labels, title)
             fig.save(f, figs, stem, FORMATS)
+    from wheelrail.provenance import markdown_note, record
+
+    rec = record(title="wheelrail: reproduction of the reference paper")
     if "fig8" in results:
-        write_atomic(out / "table1.md", table_markdown(results["fig8"].point_table()))
+        note = f"\n<!-- wheelrail {rec['version']}, {rec['created_utc']}: {rec['command']} -->\n"
+        write_atomic(out / "table1.md", table_markdown(results["fig8"].point_table()) + note)
         write_atomic(out / "table1.csv", (out / "data" / "fig8_table1.csv").read_text())
     runtime = _time.perf_counter() - t0
-    summary = {"runtime_s": runtime, "cases": {k: r.summary() for k, r in results.items()}}
-    md = report_markdown(results, runtime)
+    summary = {"runtime_s": runtime, "cases": {k: r.summary() for k, r in results.items()}, "provenance": rec}
+    md = report_markdown(results, runtime) + "\n" + markdown_note(rec)
     write_atomic(out / "report.md", md)
     write_atomic(out / "report.html", markdown_to_html(md, "wheelrail: reproduction of the reference paper"))
     write_atomic(out / "summary.json", to_json(summary, indent=2))  # last: marks the run complete

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from wheelrail.errors import InputError
+from wheelrail.errors import InputError, WheelRailWarning
 from wheelrail.plotting._figure import new_figure
 
 __all__ = ["plot_sweep"]
@@ -50,7 +50,8 @@ def plot_sweep(
     (ix, xlabels), (iy, ylabels), vs = _axis(ds[x].values), _axis(ds[y].values), ds[metric].values.astype(float)
     if len(xlabels) < 2 or len(ylabels) < 2:
         flat = x if len(xlabels) < 2 else y
-        warnings.warn(f"plot_sweep: {flat} takes one value in this sweep, so the plot is a line of cases", stacklevel=2)
+        warnings.warn(f"plot_sweep: {flat} takes one value in this sweep, so the plot is a line of cases",
+                      WheelRailWarning, stacklevel=2)  # fmt: skip
     grid = np.full((len(ylabels), len(xlabels)), np.nan)
     grid[iy, ix] = vs
     cmap = mpl.colormaps["viridis"]

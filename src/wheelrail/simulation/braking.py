@@ -179,21 +179,34 @@ class BrakingResult:
         the ``figures`` formats (none by default) and, last, ``<stem>_summary.json``: the summary marks the output
         complete, so a run whose figures fail (a full disk) leaves its data but no summary. Each file is written
         atomically (temporary name, then rename). Returns the paths."""
+        from wheelrail import provenance as prov
+
         d = ensure_directory(directory)
+        rec = self.provenance()
         paths = {"netcdf": d / f"{stem}.nc", "csv": d / f"{stem}_timeseries.csv"}
-        write_atomic(paths["netcdf"], lambda p: self.dataset.to_netcdf(p, engine="scipy"))
+        ds = self.dataset.copy()  # (shallow: the data are shared, the attributes are this file's)
+        ds.attrs.update(prov.netcdf_attributes(rec, ds.attrs["title"]))
+        write_atomic(paths["netcdf"], lambda p: ds.to_netcdf(p, engine="scipy"))
         cols = [("time", "s", self.times)] + [(k, SERIES[k][0], self.series[k]) for k in SERIES]
-        write_atomic(paths["csv"], lambda p: write_csv(p, cols))
+        write_atomic(paths["csv"], lambda p: write_csv(p, cols, comment=prov.comment_lines(rec)))
         tab = self.point_table()
         paths["table1_csv"] = d / f"{stem}_table1.csv"
-        write_atomic(paths["table1_csv"], lambda p: _write_table_csv(p, tab))
+        write_atomic(paths["table1_csv"], lambda p: _write_table_csv(p, tab, prov.comment_lines(rec)))
         paths["table1_md"] = d / f"{stem}_table1.md"
-        write_atomic(paths["table1_md"], table_markdown(tab))
+        write_atomic(paths["table1_md"], table_markdown(tab) + _provenance_comment(rec))
         if figures:
             paths["figures"] = self.save_figures(d, tuple(figures))
         paths["summary"] = d / f"{stem}_summary.json"
-        write_atomic(paths["summary"], to_json(self.summary(), indent=2))
+        write_atomic(paths["summary"], to_json({**self.summary(), "provenance": rec}, indent=2))
         return paths
+
+    def provenance(self) -> dict:
+        """The record of where this run came from (:func:`wheelrail.provenance.record`): version, date, command,
+        input files and the parameter set's provenance."""
+        from wheelrail.provenance import record
+
+        ps = {"name": self.meta.get("parameter_set"), **self.meta.get("provenance", {})}
+        return record(parameter_set=ps, title="wheelrail transient braking run")
 
     def save_figures(self, directory: str | Path, formats: tuple[str, ...] = ("png",)) -> dict:
         """The standard figures of a run (the paper's Figs. 7–10), in the given formats. Returns the paths."""
@@ -230,11 +243,18 @@ def _finite_or_none(v):
     return v if math.isfinite(v) else None
 
 
-def _write_table_csv(path, rows):
+def _provenance_comment(rec: dict) -> str:
+    """The record as an HTML comment after a small Markdown table (invisible when rendered)."""
+    return f"\n<!-- wheelrail {rec['version']}, {rec['created_utc']}: {rec['command']} -->\n"
+
+
+def _write_table_csv(path, rows, comment=()):
     def num(v, fmt):
         return "" if v is None else format(v, fmt)
 
     with open(path, "w") as fh:
+        for line in comment:
+            fh.write(line + "\n")
         fh.write("point,time [s],creepage [%],mu [1],T_max [degC],tau_max [MPa],stable phase into point\n")
         for r in rows:
             fh.write(

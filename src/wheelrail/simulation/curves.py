@@ -297,8 +297,9 @@ def curve_to_json(ds: Any) -> dict:
 def curve_to_csv(ds: Any, path: str | Path) -> None:
     """Write a creep-curve Dataset as CSV (``name [unit]`` headers; creepage in %, τ in MPa)."""
     from wheelrail._io import write_csv
+    from wheelrail.provenance import comment_lines
 
-    write_csv(path, _csv_columns(ds), fmt=".6g")
+    write_csv(path, _csv_columns(ds), fmt=".6g", comment=comment_lines(_record(ds)))
 
 
 def curves_to_csv(tables: list, path: str | Path) -> None:
@@ -317,7 +318,19 @@ def curves_to_csv(tables: list, path: str | Path) -> None:
         ("entry_temperature", "degC", per_row("entry_temperature")),
     ]
     body = [(name, unit, np.concatenate([c[i][2] for c in cols])) for i, (name, unit, _) in enumerate(cols[0])]
-    write_csv(path, lead + body, fmt=".6g")
+    from wheelrail.provenance import comment_lines
+
+    write_csv(path, lead + body, fmt=".6g", comment=comment_lines(_record(tables[0])))
+
+
+def _record(ds: Any) -> dict:
+    """The provenance record of a creep curve (its parameter set's name and status from the Dataset)."""
+    import json
+
+    from wheelrail.provenance import record
+
+    ps = {"name": ds.attrs.get("parameter_set") or None, **json.loads(ds.attrs.get("provenance", "{}") or "{}")}
+    return record(title=f"wheelrail creep curve ({ds.attrs.get('model', '')})", parameter_set=ps)
 
 
 def _csv_columns(ds: Any) -> list:

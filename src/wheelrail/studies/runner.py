@@ -38,6 +38,11 @@ def _to_netcdf_local(ds, path):
     would otherwise take a lock through the scheduler for every file)."""
     import dask
 
+    from wheelrail.provenance import CF_CONVENTIONS
+
+    ds = ds.copy()  # the case's file: the same bytes for the same case (no date, no command: those are the store's)
+    note = "one case of a wheelrail sweep; the store's provenance.json names each run's command"
+    ds.attrs.update({"Conventions": CF_CONVENTIONS, "source": f"wheelrail {_version()}", "comment": note})
     with dask.config.set(scheduler="synchronous"):
         ds.to_netcdf(path, engine="scipy")
 

@@ -148,6 +148,25 @@ def prepare(out: Path, spec: SweepSpec) -> None:
         elif json.dumps(old, indent=1, sort_keys=True) != text:
             raise InputError(f"{out} holds the results of a different sweep spec; use another --out directory")
     write_atomic(spec_file, text)
+    _add_run(out)
+
+
+def _add_run(out: Path) -> None:
+    """Append this run's provenance (version, date, command) to ``provenance.json`` of the store: one record per
+    run of the sweep (a resumed sweep is a second run)."""
+    from wheelrail.provenance import record
+
+    old, _ = _read_json(out / "provenance.json")
+    runs = old.get("runs", []) if isinstance(old, dict) else []
+    runs.append(record(title="wheelrail sweep"))
+    write_atomic(out / "provenance.json", to_json({"runs": runs}, indent=1))
+
+
+def provenance_lines(out: Path) -> list[str]:
+    """``#`` lines naming the version and command of the store's runs (the head of ``index.csv``)."""
+    data, _ = _read_json(out / "provenance.json")
+    runs = data.get("runs", []) if isinstance(data, dict) else []
+    return [f"# wheelrail {r.get('version')}, {r.get('created_utc')}: {r.get('command')}" for r in runs[-3:]]
 
 
 def store_lock(out: Path):
@@ -296,7 +315,7 @@ def write_index(out: Path) -> None:
     the spec: ``speed_kmh``, ``T_max_C``)."""
     fields, mets = KINDS[_kind(out)]
     cols = ["case", *fields, *mets, "runtime_s"]
-    lines = [",".join(cols)]
+    lines = [*provenance_lines(out), ",".join(cols)]
     for r in _records(out):
         vals = [r["case"]] + [r["fields"][k] for k in fields] + [r["metrics"].get(m) for m in mets]
         vals.append(r["meta"]["runtime_s"])
