@@ -18,7 +18,7 @@ LAYERS = [
     {"simulation"},
     {"dynamics"},
     {"inputs", "calibration"},
-    {"studies", "paper"},
+    {"studies", "paper", "fmu"},
     {"cli", "_build_kernels"},
 ]
 LAYER = {c: i for i, layer in enumerate(LAYERS) for c in layer}

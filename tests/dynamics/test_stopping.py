@@ -395,3 +395,22 @@ def test_a_user_controller_plugs_in():
     assert ctl.calls == len(r.times)
     assert ctl.context.n_axles == 4 and ctl.context.period == 0.02
     assert math.isfinite(r.summary()["stopping_distance_m"])
+
+
+def test_a_stop_advanced_in_any_steps_is_the_stop_run_at_once():
+    # StopStepper keeps the whole state in the kernel's records: uneven steps, a demand set to its own value and
+    # a WSP that acts give the very stop run() gives
+    from wheelrail.dynamics import StopSimulation, WSPController
+
+    kw = dict(scenario=StopScenario(initial_speed=20.0), model=ModelSetup("polach", "wet", nx=20, ny=6),
+              controller=WSPController())  # fmt: skip
+    want = StopSimulation(**kw).run().summary()
+    st = StopSimulation(**kw).stepper()
+    rng = np.random.default_rng(5)
+    while st.running:
+        st.advance(int(rng.integers(1, 40)))
+    got = st.result().summary()
+    assert got["stopping_distance_m"] == want["stopping_distance_m"]
+    assert got["slide_time_s"] == want["slide_time_s"]
+    with pytest.raises(InputError, match="demand"):
+        st.set_demand(-1.0)

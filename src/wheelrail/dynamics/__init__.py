@@ -15,7 +15,7 @@ from wheelrail.dynamics.controllers import (
 )
 from wheelrail.dynamics.rail import RailState
 from wheelrail.dynamics.sensors import SpeedSensors, phonic_wheel_resolution
-from wheelrail.dynamics.stopping import StopResult, StopScenario, StopSimulation
+from wheelrail.dynamics.stopping import StopResult, StopScenario, StopSimulation, StopStepper
 from wheelrail.dynamics.track import Section, TrackConditions
 from wheelrail.dynamics.vehicle import Vehicle
 
@@ -42,5 +42,6 @@ __all__ = [
     "Section",
     "StopScenario",
     "StopSimulation",
+    "StopStepper",
     "StopResult",
 ]

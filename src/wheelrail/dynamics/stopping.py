@@ -32,7 +32,7 @@ from wheelrail.errors import ControllerError, ConvergenceError, InputError
 from wheelrail.materials import STEEL
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
 
-__all__ = ["StopScenario", "StopSimulation", "StopResult", "DEMAND_MASSES"]
+__all__ = ["StopScenario", "StopSimulation", "StopStepper", "StopResult", "DEMAND_MASSES"]
 
 #: per-axle series: name -> (unit, description), in the order of the kernel's record (``_records.S_*``)
 AXLE_SERIES = {
@@ -407,103 +407,19 @@ class StopSimulation:
 
     def run(self, progress=None) -> StopResult:
         """Integrate to standstill. ``progress(t, v)`` is called after every second or so of simulated time."""
-        import wheelrail.dynamics._kernels as K
-
-        t_wall = _time.perf_counter()
-        veh, sc = self.vehicle, self.scenario
-        maps = self.maps()
-        t_run = _time.perf_counter()
-        nc = self.contact.solve()
-        m = replace(self.model, params=self.parameter_sets[0]).resolve()
-        P, TH = self._scalars(nc, m)
-        ctx = self.context()
-        C = self._control(ctx)
-        tab = tables_of(maps)
-        n = veh.n_axles
-        behind = np.ascontiguousarray(veh.axle_positions, float)
-        if self.track is None:
-            ends, idx = np.array([np.inf]), np.array([0], np.int64)
-            clean, level, energy, recovery = np.array([-1], np.int64), np.ones(1), np.zeros(1), np.zeros(1)
-        else:
-            names = self.track.parameter_sets
-            secs = self.track.sections
-            ends = np.array([s.end for s in secs], float)
-            idx = np.array([names.index(s.params) for s in secs], np.int64)
-            clean = np.array([-1 if s.clean is None else names.index(s.clean) for s in secs], np.int64)
-            level = np.array([s.level for s in secs], float)
-            energy = np.array([s.cleaning for s in secs], float)
-            recovery = np.array([s.recovery for s in secs], float)
-        dem_t, dem_a, step = sc.demand.table()
-        sand = np.ascontiguousarray(self.rail.sand(n), float)
-        trk = rec.TrackTables(ends, idx, clean, level, energy, recovery, behind, sand, dem_t, dem_a, bool(step))
-        # the state: wheels rolling at the initial speed, brakes off, the treads and the rail at ambient
-        v0, r = sc.initial_speed, veh.wheel_radius
-        axle = np.zeros((n, rec.AXLE_COLUMNS))
-        axle[:, rec.A_OMEGA] = v0 / r
-        axle[:, rec.A_WMEAN] = v0
-        axle[:, rec.A_TREAD] = sc.ambient_temperature
-        rng = self.sensors.generator() if self.sensors.noisy else None
-        first_noise = rng.standard_normal(n) if rng is not None else np.zeros(n)
-        meas = v0 if not self.sensors.resolution else round(v0 / self.sensors.resolution) * self.sensors.resolution
-        axle[:, rec.A_MEAS] = meas + self.sensors.noise * first_noise
-        glob = np.zeros(rec.GLOB_SLOTS)
-        glob[rec.G_V] = v0
-        glob[rec.G_NEXT_THERMAL] = sc.thermal_period
-        glob[rec.G_T_ENTRY_MAX] = -np.inf
-        ref = np.zeros(rec.REF_SLOTS)
-        ref[rec.R_PROBE] = -1.0
-        rail, stamp = self.rail.arrays(n, float(behind[-1]), v0 * self.period)
-        n_th = int(sc.max_time / sc.thermal_period) + 3
-        st = rec.StopState(
-            axle, glob, ref, rail, stamp, np.zeros((stamp.size, 2)), np.zeros(n_th + 1), np.zeros((n, n_th))
-        )
-        external = C.code == rec.CTL_EXTERNAL
-        chunk = 1 if external else max(1, int(round(1.0 / self.period)))
-        big = max(1, int(round(1.0 / self.period)))
-        rec_buf = np.zeros((big, n, rec.SERIES))
-        glob_buf = np.zeros((big, rec.GLOBAL_SERIES))
-        valves = np.zeros((1, n), np.int64)
-        noise = np.zeros((big, n))
-        radar_noise = np.zeros(big)
-        advance = K.advance
-        if self.direct:
-            directs = [DirectModel(replace(self.model, params=p), self.contact, self.scenario.ambient_temperature)
-                       for p in self.parameter_sets]  # fmt: skip
-
-            def lookup(tab_, mi, xi, v, T):
-                return directs[mi].lookup(xi, v, T)
-
-            advance = K.python_twin(map_lookup=lookup)
-        rows, grows = [], []
+        stepper = StopStepper(self)
         next_report = 1.0
-        status = rec.RUNNING
-        filled = 0
-        while status == rec.RUNNING:
-            if filled == 0 and rng is not None:
-                noise[:] = rng.standard_normal(noise.shape)
-                radar_noise[:] = rng.standard_normal(radar_noise.shape)
-            if external and glob[rec.G_V] > P.v_stop and glob[rec.G_T] <= P.max_time:  # (else the kernel ends)
-                valves[0] = self._external_valves(st, trk, C, radar_noise[filled])
-            io = rec.ChunkIO(valves, noise[filled:], radar_noise[filled:], rec_buf[filled:], glob_buf[filled:])
-            done, status = advance(min(chunk, big - filled), P, TH, C, tab, trk, st, io)
-            filled += done
-            if filled >= big or status != rec.RUNNING:
-                rows.append(rec_buf[:filled].copy())
-                grows.append(glob_buf[:filled].copy())
-                filled = 0
-            if progress is not None and glob[rec.G_T] >= next_report:
-                progress(float(glob[rec.G_T]), float(glob[rec.G_V]))
-                next_report = glob[rec.G_T] + 1.0
-        if status == rec.TIMED_OUT:
-            raise ConvergenceError(
-                f"the vehicle had not stopped after {sc.max_time:g} s (v = {glob[rec.G_V] * 3.6:.1f} km/h): raise "
-                "StopScenario.max_time, or brake harder"
-            )
-        series = np.concatenate(rows) if rows else np.zeros((0, n, rec.SERIES))
-        gseries = np.concatenate(grows) if grows else np.zeros((0, rec.GLOBAL_SERIES))
-        runtime = _time.perf_counter() - t_wall
-        result = self._result(series, gseries, st, maps, runtime, _time.perf_counter() - t_run, m)
-        return result
+        while stepper.running:
+            stepper.advance(stepper.periods_per_second)
+            if progress is not None and stepper.time >= next_report:
+                progress(stepper.time, stepper.speed)
+                next_report = stepper.time + 1.0
+        return stepper.result()
+
+    def stepper(self) -> StopStepper:
+        """The stop set up to be advanced period by period (:class:`StopStepper`: what :meth:`run` does in one go,
+        with the demand settable between steps, as the braked-wheelset FMU does)."""
+        return StopStepper(self)
 
     def _external_valves(self, st, trk, C, radar_noise):
         """Sample a controller outside the kernel: its measurement now, its valves for the next period."""
@@ -693,3 +609,192 @@ class StopSimulation:
             return maps[np.minimum(np.searchsorted(ends, pos, side="right"), maps.size - 1)]
 
         return of_axle
+
+
+class StopStepper:
+    """A closed-loop stop advanced in steps of whole control periods, its demand settable between them.
+
+    :meth:`StopSimulation.run` is ``while stepper.running: stepper.advance(...)`` and ``stepper.result()``; the
+    braked-wheelset FMU (:mod:`wheelrail.fmu`) advances it by its communication step and sets the demand from its
+    input. The state lives in the kernel's records, so any split into steps gives the same stop.
+
+    Parameters
+    ----------
+    sim : StopSimulation
+    """
+
+    def __init__(self, sim: StopSimulation):
+        import wheelrail.dynamics._kernels as K
+
+        self.sim = sim
+        self._t_wall = _time.perf_counter()
+        veh, sc = sim.vehicle, sim.scenario
+        self.maps = sim.maps()
+        self._t_run = _time.perf_counter()
+        self.nc = sim.contact.solve()
+        self.model = replace(sim.model, params=sim.parameter_sets[0]).resolve()
+        self.P, self.TH = sim._scalars(self.nc, self.model)
+        self.C = sim._control(sim.context())
+        self.tab = tables_of(self.maps)
+        n = veh.n_axles
+        behind = np.ascontiguousarray(veh.axle_positions, float)
+        if sim.track is None:
+            ends, idx = np.array([np.inf]), np.array([0], np.int64)
+            clean, level, energy, recovery = np.array([-1], np.int64), np.ones(1), np.zeros(1), np.zeros(1)
+        else:
+            names = sim.track.parameter_sets
+            secs = sim.track.sections
+            ends = np.array([s.end for s in secs], float)
+            idx = np.array([names.index(s.params) for s in secs], np.int64)
+            clean = np.array([-1 if s.clean is None else names.index(s.clean) for s in secs], np.int64)
+            level = np.array([s.level for s in secs], float)
+            energy = np.array([s.cleaning for s in secs], float)
+            recovery = np.array([s.recovery for s in secs], float)
+        dem_t, dem_a, step = sc.demand.table()
+        sand = np.ascontiguousarray(sim.rail.sand(n), float)
+        self.trk = rec.TrackTables(ends, idx, clean, level, energy, recovery, behind, sand, dem_t, dem_a, bool(step))
+        # the state: wheels rolling at the initial speed, brakes off, the treads and the rail at ambient
+        v0, r = sc.initial_speed, veh.wheel_radius
+        axle = np.zeros((n, rec.AXLE_COLUMNS))
+        axle[:, rec.A_OMEGA] = v0 / r
+        axle[:, rec.A_WMEAN] = v0
+        axle[:, rec.A_TREAD] = sc.ambient_temperature
+        sensors = sim.sensors
+        self.rng = sensors.generator() if sensors.noisy else None
+        first_noise = self.rng.standard_normal(n) if self.rng is not None else np.zeros(n)
+        meas = v0 if not sensors.resolution else round(v0 / sensors.resolution) * sensors.resolution
+        axle[:, rec.A_MEAS] = meas + sensors.noise * first_noise
+        glob = np.zeros(rec.GLOB_SLOTS)
+        glob[rec.G_V] = v0
+        glob[rec.G_NEXT_THERMAL] = sc.thermal_period
+        glob[rec.G_T_ENTRY_MAX] = -np.inf
+        ref = np.zeros(rec.REF_SLOTS)
+        ref[rec.R_PROBE] = -1.0
+        rail, stamp = sim.rail.arrays(n, float(behind[-1]), v0 * sim.period)
+        n_th = int(sc.max_time / sc.thermal_period) + 3
+        self.st = rec.StopState(
+            axle, glob, ref, rail, stamp, np.zeros((stamp.size, 2)), np.zeros(n_th + 1), np.zeros((n, n_th))
+        )
+        self.external = self.C.code == rec.CTL_EXTERNAL
+        big = max(1, int(round(1.0 / sim.period)))
+        #: periods in about one second of simulated time (the size of the recording buffer)
+        self.periods_per_second = big
+        self._chunk = 1 if self.external else big
+        self._rec = np.zeros((big, n, rec.SERIES))
+        self._glob = np.zeros((big, rec.GLOBAL_SERIES))
+        self._valves = np.zeros((1, n), np.int64)
+        self._noise = np.zeros((big, n))
+        self._radar_noise = np.zeros(big)
+        self._advance = K.advance
+        if sim.direct:
+            directs = [DirectModel(replace(sim.model, params=p), sim.contact, sc.ambient_temperature)
+                       for p in sim.parameter_sets]  # fmt: skip
+
+            def lookup(tab_, mi, xi, v, T):
+                return directs[mi].lookup(xi, v, T)
+
+            self._advance = K.python_twin(map_lookup=lookup)
+        self._rows, self._grows = [], []
+        self._filled = 0
+        self.status = rec.RUNNING
+
+    @property
+    def running(self) -> bool:
+        """The vehicle is still moving (above the stop speed, within the time limit)."""
+        return self.status == rec.RUNNING
+
+    @property
+    def time(self) -> float:
+        """Simulated time. [s]"""
+        return float(self.st.glob[rec.G_T])
+
+    @property
+    def speed(self) -> float:
+        """Vehicle speed. [m/s]"""
+        return float(self.st.glob[rec.G_V])
+
+    @property
+    def position(self) -> float:
+        """Distance run since the start. [m]"""
+        return float(self.st.glob[rec.G_X])
+
+    def set_demand(self, deceleration: float) -> None:
+        """Demand ``deceleration`` [m/s²] from now on (a step at the current time; the actuator's dead time still
+        applies, so the demand's recent past is kept)."""
+        a = float(deceleration)
+        if not math.isfinite(a) or a < 0:
+            raise InputError(f"demand {deceleration!r} must be a finite deceleration >= 0 [m/s²]")
+        trk, t = self.trk, self.time
+        from wheelrail.dynamics._kernels import demand_at
+
+        now = getattr(demand_at, "py_func", demand_at)(trk, t)  # (the Python function: no compilation here)
+        if a == now and trk.dem_t[-1] <= t:
+            return
+        tt, aa = trk.dem_t, trk.dem_a
+        if trk.dem_step:  # zero before its start: the same as a profile that steps there
+            tt, aa = np.array([tt[0], tt[0]]), np.array([0.0, aa[0]])
+        # keep the samples the dead time can still reach, from the last one before them (it holds the value there)
+        i = int(np.searchsorted(tt, t - self.sim.scenario.actuator.dead_time - 1.0, side="right")) - 1
+        if i > 0:
+            tt, aa = tt[i:], aa[i:]
+        past = tt <= t  # what was to come is replaced by the new demand
+        tt = np.concatenate((tt[past], [t, t]))
+        aa = np.concatenate((aa[past], [now, a]))
+        self.trk = self.trk._replace(dem_t=np.ascontiguousarray(tt), dem_a=np.ascontiguousarray(aa), dem_step=False)
+
+    def advance(self, periods: int) -> int:
+        """Run up to ``periods`` control periods (fewer when the stop ends). Returns the periods run."""
+        sim, st = self.sim, self.st
+        P, glob, big = self.P, st.glob, self.periods_per_second
+        todo = int(periods)
+        ran = 0
+        while todo > 0 and self.status == rec.RUNNING:
+            f = self._filled
+            if f == 0 and self.rng is not None:
+                self._noise[:] = self.rng.standard_normal(self._noise.shape)
+                self._radar_noise[:] = self.rng.standard_normal(self._radar_noise.shape)
+            if self.external and glob[rec.G_V] > P.v_stop and glob[rec.G_T] <= P.max_time:  # (else the kernel ends)
+                self._valves[0] = sim._external_valves(st, self.trk, self.C, self._radar_noise[f])
+            io = rec.ChunkIO(self._valves, self._noise[f:], self._radar_noise[f:], self._rec[f:], self._glob[f:])
+            done, self.status = self._advance(min(self._chunk, big - f, todo), P, self.TH, self.C, self.tab,
+                                              self.trk, st, io)  # fmt: skip
+            self._filled += done
+            todo -= done
+            ran += done
+            if self._filled >= big or self.status != rec.RUNNING:
+                self._rows.append(self._rec[: self._filled].copy())
+                self._grows.append(self._glob[: self._filled].copy())
+                self._filled = 0
+            if done == 0:
+                break
+        return ran
+
+    def last(self) -> tuple[np.ndarray, np.ndarray]:
+        """The last recorded period: (per-axle row, axle × ``AXLE_SERIES``; global row, ``GS_*``), or the start
+        values before the first period."""
+        if self._filled:
+            return self._rec[self._filled - 1], self._glob[self._filled - 1]
+        if self._rows and len(self._rows[-1]):
+            return self._rows[-1][-1], self._grows[-1][-1]
+        n = self.sim.vehicle.n_axles
+        row = np.zeros((n, rec.SERIES))
+        row[:, rec.S_WHEEL] = self.sim.scenario.initial_speed
+        row[:, rec.S_VALVE] = 0
+        return row, np.array([0.0, self.speed, 0.0, np.nan, 0.0])
+
+    def result(self) -> StopResult:
+        """The stop's result (after the stop has ended: :attr:`running` false)."""
+        sc = self.sim.scenario
+        if self.status == rec.TIMED_OUT:
+            raise ConvergenceError(
+                f"the vehicle had not stopped after {sc.max_time:g} s (v = {self.speed * 3.6:.1f} km/h): raise "
+                "StopScenario.max_time, or brake harder"
+            )
+        if self.status == rec.RUNNING:
+            raise InputError("the stop has not ended yet: advance the stepper until it stops")
+        n = self.sim.vehicle.n_axles
+        series = np.concatenate(self._rows) if self._rows else np.zeros((0, n, rec.SERIES))
+        gseries = np.concatenate(self._grows) if self._grows else np.zeros((0, rec.GLOBAL_SERIES))
+        runtime = _time.perf_counter() - self._t_wall
+        return self.sim._result(series, gseries, self.st, self.maps, runtime, _time.perf_counter() - self._t_run,
+                                self.model)  # fmt: skip
