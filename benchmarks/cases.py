@@ -123,30 +123,35 @@ def warm_env(**extra):
 
 
 def braking_cli_ratio(repeat: int = 3):
-    """Wall time of the whole ``wheelrail braking --json`` process over the runtime_s it reports (aim <= 1.5).
+    """Wall time of the whole ``wheelrail braking --json`` process over the runtime_s it reports (aim <= 1.5), and
+    of ``wheelrail braking --out DIR --json``, which writes the netCDF, CSV, tables and summary (issue 25: aim
+    <= 1.5 too; the netCDF is written without importing xarray, wheelrail._netcdf).
 
     The process starts warm (compiled kernels cached on disk by an earlier run)."""
     import json
     import subprocess
     import sys
+    import tempfile
     import time
 
-    cmd = [sys.executable, "-m", "wheelrail.cli", "braking", "--json"]
     env = warm_env()
-    subprocess.run(cmd, capture_output=True, check=True, env=env)  # warm the caches
-    best = None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = subprocess.run(cmd, capture_output=True, check=True, text=True, env=env).stdout
-        wall = time.perf_counter() - t0
-        runtime = json.loads(out)["runtime_s"]
-        if best is None or wall / runtime < best[0] / best[1]:
-            best = (wall, runtime)
-    wall, runtime = best
-    return [
-        f"wheelrail braking --json: wall {wall:.2f} s, reported runtime_s {runtime:.2f} s: ratio {wall / runtime:.2f}"
-        " (aim <= 1.5)"
-    ]
+    lines = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, extra in (("braking --json", []), ("braking --out DIR --json", ["--out", tmp])):
+            cmd = [sys.executable, "-m", "wheelrail.cli", "braking", *extra, "--json"]
+            subprocess.run(cmd, capture_output=True, check=True, env=env)  # warm the caches
+            best = None
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                out = subprocess.run(cmd, capture_output=True, check=True, text=True, env=env).stdout
+                wall = time.perf_counter() - t0
+                runtime = json.loads(out)["runtime_s"]
+                if best is None or wall / runtime < best[0] / best[1]:
+                    best = (wall, runtime)
+            wall, runtime = best
+            lines.append(f"wheelrail {label}: wall {wall:.2f} s, reported runtime_s {runtime:.2f} s: ratio "
+                         f"{wall / runtime:.2f} (aim <= 1.5)")  # fmt: skip
+    return lines
 
 
 STOP = {}  # stop_benchmark's real-time ratios, printed by run.py as aim lines

@@ -10,7 +10,19 @@ SRC = Path(wheelrail.__file__).parent
 
 #: components from the ground up; a component may import only from its own layer or a lower one
 LAYERS = [
-    {"errors", "citations", "constants", "_validate", "registry", "_io", "units", "_version", "_aot", "provenance"},
+    {
+        "errors",
+        "citations",
+        "constants",
+        "_validate",
+        "registry",
+        "_io",
+        "units",
+        "_version",
+        "_aot",
+        "provenance",
+        "_netcdf",
+    },
     {"materials", "profiles", "analysis", "plotting", "lubrication"},
     {"geometry", "kalker", "thermal", "parameters"},
     {"normal"},

@@ -65,7 +65,7 @@ def _int(name):
 def _default(field):
     from wheelrail.inputs import field_defaults
 
-    v = field_defaults()[field]
+    v = field_defaults(stop=False)[field]  # (the options' help names contact defaults only)
     return "none" if v is None else f"{v:g}" if isinstance(v, float) else str(v)
 
 

@@ -499,14 +499,12 @@ def setup_from_fields(fields: dict) -> tuple[BrakingScenario, ContactSetup, Mode
     return scenario_from_fields(fields), contact_from_fields(fields), model_from_fields(fields)
 
 
-def field_defaults() -> dict:
-    """The default of every field in user units, read from the set-up dataclasses (the one place)."""
-    from wheelrail.dynamics import MapAxes, StopScenario, Vehicle, WSPController
-
+def field_defaults(stop: bool = True) -> dict:
+    """The default of every field in user units, read from the set-up dataclasses (the one place); without
+    ``stop`` the closed loop's fields are left out (and :mod:`wheelrail.dynamics` is not imported)."""
     sc, ct, md, pr, tr = BrakingScenario(), ContactSetup(), ModelSetup(), SineProgramme(), TrackGeometry()
-    veh, stop = Vehicle(), StopScenario()
     mdflt = {f.name: f.default for f in dc_fields(md)}
-    return {
+    out = {
         "speed_kmh": sc.initial_speed * 3.6,
         "deceleration_mps2": sc.deceleration,
         "ambient_C": sc.ambient_temperature,
@@ -548,6 +546,15 @@ def field_defaults() -> dict:
         "ny": mdflt["ny"],
         "thermal_memory": mdflt["thermal_memory"],
         "max_iterations": None,
+    }
+    return {**out, **_stop_defaults()} if stop else out
+
+
+def _stop_defaults() -> dict:
+    from wheelrail.dynamics import MapAxes, StopScenario, Vehicle, WSPController
+
+    veh, stop = Vehicle(), StopScenario()
+    return {
         "demand_mps2": stop.demand.deceleration,
         "demand_file": None,
         "controller": "wsp",

@@ -143,24 +143,35 @@ class StopResult:
 
     @property
     def dataset(self):
+        """The stop as an xarray Dataset (built on first use; units in attributes)."""
         if self._dataset is None:
             import xarray as xr
 
-            ds = xr.Dataset(
-                coords={"time": ("time", self.times, {"units": "s"}), "axle": np.arange(self.axles["mu"].shape[1])}
-            )
-            ds["vehicle_speed"] = ("time", self.vehicle_speed, {"units": "m/s", "long_name": "vehicle speed"})
-            ds["position"] = ("time", self.position, {"units": "m", "long_name": "position of the leading axle"})
-            for k, (u, d) in GLOBAL_SERIES.items():
-                ds[k] = ("time", self.series[k], {"units": u, "long_name": d})
-            for k, (u, d) in AXLE_SERIES.items():
-                ds[k] = (("time", "axle"), self.axles[k], {"units": u, "long_name": d})
-            ds.attrs["title"] = "wheelrail closed-loop stop"
-            ds.attrs["summary"] = json.dumps(self.summary_data, default=float)
-            ds.attrs["controller"] = self.controller_name
-            ds.attrs["setup"] = to_json(self.setup)
-            self._dataset = ds
+            variables, attrs = self._variables()
+            coords = {k: variables.pop(k) for k in ("time", "axle")}
+            self._dataset = xr.Dataset(variables, coords=coords, attrs=attrs)
         return self._dataset
+
+    def _variables(self) -> tuple[dict, dict]:
+        """The stop's variables (name -> (dims, values, attributes)) and global attributes: what :attr:`dataset`
+        holds and ``stop.nc`` is written from (:mod:`wheelrail._netcdf`, without importing xarray)."""
+        data = {
+            "time": (("time",), self.times, {"units": "s"}),
+            "axle": (("axle",), np.arange(self.axles["mu"].shape[1]), {}),
+            "vehicle_speed": (("time",), self.vehicle_speed, {"units": "m/s", "long_name": "vehicle speed"}),
+            "position": (("time",), self.position, {"units": "m", "long_name": "position of the leading axle"}),
+        }
+        for k, (u, d) in GLOBAL_SERIES.items():
+            data[k] = (("time",), self.series[k], {"units": u, "long_name": d})
+        for k, (u, d) in AXLE_SERIES.items():
+            data[k] = (("time", "axle"), self.axles[k], {"units": u, "long_name": d})
+        attrs = {
+            "title": "wheelrail closed-loop stop",
+            "summary": json.dumps(self.summary_data, default=float),
+            "controller": self.controller_name,
+            "setup": to_json(self.setup),
+        }
+        return data, attrs
 
     def provenance(self) -> dict:
         """Where this stop came from (:func:`wheelrail.provenance.record`), with its parameter sets."""
@@ -177,9 +188,11 @@ class StopResult:
         d = ensure_directory(directory)
         rec_ = self.provenance()
         nc, js = d / f"{stem}.nc", d / f"{stem}_summary.json"
-        ds = self.dataset.copy()
-        ds.attrs.update(netcdf_attributes(rec_, ds.attrs["title"]))
-        write_atomic(nc, lambda p: ds.to_netcdf(p, engine="scipy"))
+        from wheelrail._netcdf import write_netcdf
+
+        variables, attrs = self._variables()  # written without xarray (a short command does not import it)
+        attrs.update(netcdf_attributes(rec_, attrs["title"]))
+        write_atomic(nc, lambda p: write_netcdf(p, variables, attrs))
         write_atomic(js, to_json({**self.summary_data, "setup": self.setup, "provenance": rec_}, indent=2))
         return {"netcdf": nc, "summary": js}
 

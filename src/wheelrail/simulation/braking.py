@@ -96,20 +96,26 @@ class BrakingResult:
     def _build_dataset(self):
         import xarray as xr
 
+        variables, attrs = self._variables()
         # one constructor call (adding the variables one by one aligns the growing dataset each time: ~10x slower)
+        coords = {k: variables.pop(k) for k in ("time", "strip", "cell", "point") if k in variables}
+        return xr.Dataset(variables, coords=coords, attrs=attrs)
+
+    def _variables(self) -> tuple[dict, dict]:
+        """The run's variables (name -> (dims, values, attributes); coordinates named as their dimension) and
+        global attributes: what :attr:`dataset` holds and ``<stem>.nc`` is written from (:mod:`wheelrail._netcdf`,
+        without importing xarray)."""
         data = {k: ("time", self.series[k], {"units": unit, "long_name": desc}) for k, (unit, desc) in SERIES.items()}
         g = self.maps["grid"]
         data["x"] = (("strip", "cell"), g["x"], {"units": "m", "long_name": "rolling-direction coordinate"})
-        data["y"] = ("strip", g["y"], {"units": "m", "long_name": "lateral coordinate in the contact plane"})
+        data["y"] = (("strip",), g["y"], {"units": "m", "long_name": "lateral coordinate in the contact plane"})
         data["pressure"] = (("strip", "cell"), g["pressure"], {"units": "Pa", "long_name": "normal pressure"})
-        coords = {
-            "time": ("time", self.times, {"units": "s", "long_name": "time"}),
-            "strip": np.arange(g["x"].shape[0]),
-            "cell": np.arange(g["x"].shape[1]),
-        }
+        data["time"] = (("time",), self.times, {"units": "s", "long_name": "time"})
+        data["strip"] = (("strip",), np.arange(g["x"].shape[0]), {})
+        data["cell"] = (("cell",), np.arange(g["x"].shape[1]), {})
         names = self.maps.get("points", [])
         if names:
-            coords["point"] = names
+            data["point"] = (("point",), np.asarray(names, dtype=str), {})
             for key, unit, desc in (
                 ("tau_map", "Pa", "tangential stress at the points"),
                 ("T_map", "degC", "temperature at the points"),
@@ -124,7 +130,7 @@ class BrakingResult:
             "model_options": json.dumps(self.meta["options"]),
             "points_missing": json.dumps(self.points.get("missing", {})),
         }
-        return xr.Dataset(data, coords=coords, attrs=attrs)
+        return data, attrs
 
     def point_table(self) -> list[dict]:
         """Table 1: time, creepage, μ, T_max, τ_max at A–E (present points only)."""
@@ -184,9 +190,11 @@ class BrakingResult:
         d = ensure_directory(directory)
         rec = self.provenance()
         paths = {"netcdf": d / f"{stem}.nc", "csv": d / f"{stem}_timeseries.csv"}
-        ds = self.dataset.copy()  # (shallow: the data are shared, the attributes are this file's)
-        ds.attrs.update(prov.netcdf_attributes(rec, ds.attrs["title"]))
-        write_atomic(paths["netcdf"], lambda p: ds.to_netcdf(p, engine="scipy"))
+        from wheelrail._netcdf import write_netcdf
+
+        variables, attrs = self._variables()  # written without xarray (a short command does not import it)
+        attrs.update(prov.netcdf_attributes(rec, attrs["title"]))
+        write_atomic(paths["netcdf"], lambda p: write_netcdf(p, variables, attrs))
         cols = [("time", "s", self.times)] + [(k, SERIES[k][0], self.series[k]) for k in SERIES]
         write_atomic(paths["csv"], lambda p: write_csv(p, cols, comment=prov.comment_lines(rec)))
         tab = self.point_table()
