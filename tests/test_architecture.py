@@ -22,6 +22,7 @@ LAYERS = [
         "_aot",
         "provenance",
         "_netcdf",
+        "_progress",
     },
     {"materials", "profiles", "analysis", "plotting", "lubrication"},
     {"geometry", "kalker", "thermal", "parameters"},

@@ -203,7 +203,14 @@ def test_paper_cli_subset(capsys, tmp_path):
         json.loads((tmp_path / "summary.json").read_text())["cases"]["fig8"]["mu_max"]
     )
     ds.close()
-    assert (tmp_path / "report.html").read_text().startswith("<!DOCTYPE html>")
+    page = (tmp_path / "report.html").read_text()
+    assert page.startswith("<!DOCTYPE html>")
+    # the page (Python-Markdown in the jinja2 template) holds every figure and table of the Markdown report
+    md_tables = sum(
+        1 for a, b in zip(rep.splitlines(), rep.splitlines()[1:]) if a.startswith("|") and b.startswith("|-")
+    )
+    assert page.count("<img ") == rep.count("![") and page.count("<table>") == md_tables > 0
+    assert f"wheelrail {wheelrail.__version__}" in page
     for f in ("fig07_speed", "fig08_adhesion", "fig09_stress_maps", "fig10_temperature_maps", "fig11_isothermal"):
         assert (tmp_path / "figures" / f"{f}.png").exists() and (tmp_path / "figures" / f"{f}.pdf").exists()
     table = [ln for ln in (tmp_path / "table1.csv").read_text().splitlines() if not ln.startswith("#")]

@@ -237,32 +237,33 @@ def is_number(text: str) -> bool:
 def directory_lock(out, what: str = "run"):
     """Hold ``out/.lock`` while writing results into ``out``; another writer gets one clear line.
 
-    The lock is an advisory ``flock`` on the file, released by the operating system if the process dies, so a
-    killed sweep never leaves a store locked.
+    The lock is filelock's (an advisory ``flock`` on POSIX, a locked file on Windows), released by the operating
+    system if the process dies, so a killed sweep never leaves a store locked; ``out/.lock.pid`` names the holder.
     """
-    try:
-        import fcntl
-    except ImportError:  # pragma: no cover - not POSIX: no lock
-        yield
-        return
+    from filelock import FileLock, Timeout
+
     path = Path(out) / ".lock"
-    fh = open(path, "a+")
+    owner = Path(out) / ".lock.pid"
+    lock = FileLock(str(path), timeout=0)
+    try:
+        lock.acquire()
+    except Timeout:
+        try:
+            who = owner.read_text(encoding="utf-8").strip()
+        except OSError:
+            who = ""
+        raise InputError(
+            f"{out} is being written by another {what} ({who or 'another process'}); wait for it to finish or use "
+            "another --out"
+        ) from None
     try:
         try:
-            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            owner.write_text(f"pid {os.getpid()}", encoding="utf-8")
         except OSError:
-            fh.seek(0)
-            who = fh.read().strip() or "another process"
-            raise InputError(
-                f"{out} is being written by another {what} ({who}); wait for it to finish or use another --out"
-            ) from None
-        fh.seek(0)
-        fh.truncate()
-        fh.write(f"pid {os.getpid()}")
-        fh.flush()
+            pass
         yield
     finally:
-        fh.close()
+        lock.release()
 
 
 def _strict(obj):

@@ -339,21 +339,29 @@ def _writable(path, figure: bool = False):
             )
 
 
-def _progress(label, every=1):
-    if not sys.stderr.isatty():
-        return None
+#: what this run's progress may draw: bars on a terminal, unless --json asks for quiet (set by _run)
+_BARS = {"on": None}
+#: stages still open (closed before a result is printed)
+_OPEN: list = []
 
-    def cb(i, n):
-        if i % every and i != n:
-            return
-        w = 30
-        k = int(w * i / n)
-        sys.stderr.write(f"\r{label} [{'#' * k}{'.' * (w - k)}] {i}/{n}")
-        if i == n:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
 
-    return cb
+def _bars() -> bool:
+    return sys.stderr.isatty() if _BARS["on"] is None else _BARS["on"]
+
+
+def _progress(label, every=1, unit="points"):
+    """A stage's ``progress(i, n)`` callback (wheelrail._progress: a tqdm bar with ETA on a terminal, a line per
+    long stage otherwise); ``every`` is kept for the callers' rhythm."""
+    from wheelrail._progress import Progress
+
+    p = Progress(label, unit=unit, bar=_bars())
+    _OPEN.append(p)
+    return p
+
+
+def _close_stages():
+    while _OPEN:
+        _OPEN.pop().close()
 
 
 # ---- commands ----------------------------------------------------------------------------------------------
@@ -636,7 +644,7 @@ def _cmd_braking(args):
         from wheelrail._io import ensure_directory
 
         ensure_directory(args.out)
-    res = BrakingSimulation(sc, ct, md).run(progress=_progress("braking", every=20))
+    res = BrakingSimulation(sc, ct, md).run(progress=_progress("braking", every=20, unit="steps"))
     summary = res.summary()
     if args.out:
         res.save(args.out, stem="braking", figures=formats)
@@ -668,28 +676,27 @@ def _cmd_braking(args):
 
 
 def _map_progress():
-    """The adhesion maps' progress on stderr: a line when a build starts (off a terminal too), the evaluations on a
-    terminal, the build's time and measured error when it ends."""
-    state = {"t": 0.0}
+    """The adhesion maps' progress on stderr: a line when a build starts (off a terminal too), then the evaluations
+    (wheelrail._progress), the build's time and measured error when it ends (:func:`_report_maps`)."""
+    from wheelrail._progress import Progress
+
+    state = {}
 
     def cb(evaluations, _total):
-        import time
-
         if evaluations == 0:
-            state["t"] = time.perf_counter()
             print("wheelrail: building an adhesion map (once: it is cached for later stops) ...", file=sys.stderr)
-        elif sys.stderr.isatty():
-            sys.stderr.write(f"\r  {evaluations} model evaluations, {time.perf_counter() - state['t']:.0f} s")
-            sys.stderr.flush()
+            state["p"] = Progress("adhesion map", unit="evaluations", bar=_bars())
+            _OPEN.append(state["p"])
+        elif "p" in state:
+            state["p"].update(evaluations)
 
     return cb
 
 
 def _report_maps(maps):
+    _close_stages()
     for m in maps:
         if not m.meta.get("cached"):
-            if sys.stderr.isatty():
-                sys.stderr.write("\n")
             nodes = " x ".join(str(k) for k in m.meta["nodes"])
             print(
                 f"wheelrail: adhesion map built in {m.meta['build_time_s']:.1f} s ({nodes} nodes placed to "
@@ -716,16 +723,17 @@ def _cmd_stop(args):
         ensure_directory(args.out)
     sim = StopSimulation(**stop_from_fields(fields))
     _report_maps(sim.maps(progress=_map_progress()))  # built once (or read from the cache), its error measured
-    prog = None
-    if sys.stderr.isatty():
+    from wheelrail._progress import Progress
 
-        def prog(t, v):
-            sys.stderr.write(f"\rstop: t {t:6.1f} s  v {v * 3.6:6.1f} km/h")
-            sys.stderr.flush()
+    v0 = sim.scenario.initial_speed * 3.6
+    stage = Progress("stop", total=int(round(v0)), unit="km/h", bar=_bars())
+
+    def prog(t, v):
+        stage.update(int(round(v0 - v * 3.6)), note=f"t {t:.0f} s")
 
     res = sim.run(progress=prog)
-    if prog is not None:
-        sys.stderr.write("\n")
+    stage.update(stage.total)
+    stage.close()
     s = res.summary()
     for w in s["warnings"]:
         print(f"wheelrail: warning: {w}", file=sys.stderr)
@@ -852,18 +860,21 @@ def _cmd_paper(args):
     from wheelrail.paper import run_paper
 
     ensure_directory(args.out)
-    prog = None
-    if sys.stderr.isatty():
+    from wheelrail._progress import Progress
 
-        def prog(case, i, n):
-            if i % 50 == 0 or i == n:
-                sys.stderr.write(f"\r{case:12s} {i:5d}/{n}")
-                if i == n:
-                    sys.stderr.write("\n")
-                sys.stderr.flush()
+    stages = {}
+
+    def prog(case, i, n):  # one stage per case: a bar on a terminal, a line for a long case otherwise
+        if case not in stages:
+            for p in stages.values():
+                p.close()
+            stages[case] = Progress(f"paper case {case}", total=n, unit="steps", bar=_bars())
+        stages[case](i, n)
 
     cases = args.cases.split(",") if args.cases else None
     summary = run_paper(args.out, progress=prog, cases=cases)
+    for p in stages.values():
+        p.close()
     if args.json:
         print(to_json(summary, indent=2))
     else:
@@ -883,22 +894,31 @@ def _status_line(st):
     )
 
 
+#: the sweep's bar, across the runner's calls
+_SWEEP_BAR: dict = {}
+
+
 def _sweep_progress(info, stream=None):
-    """Progress line: cases done/failed, rate, ETA and the dashboard address (on a terminal it is redrawn in
-    place; otherwise a line is written at every tenth of the cases)."""
+    """Progress of a sweep: on a terminal a tqdm bar (wheelrail._progress) with the failures, rate and ETA and
+    the dashboard's address; otherwise a line at every tenth of the cases."""
     stream = stream or sys.stderr
     eta = "?" if not math.isfinite(info["eta"]) else f"{info['eta']:.0f} s"
     dash = f"  dashboard {info['dashboard']}" if info.get("dashboard") else ""
-    line = f"cases done {info['done']}/{info['total']}, failed {info['failed']}, {info['rate']:.2f}/s, ETA {eta}{dash}"
     finished = info["done"] + info["failed"]
-    if stream.isatty():
-        stream.write("\r" + line + "   ")
+    if _bars() and stream is sys.stderr:
+        from wheelrail._progress import Progress
+
+        p = _SWEEP_BAR.get("p")
+        if p is None or p.total != info["total"] or p.closed:
+            p = _SWEEP_BAR["p"] = Progress("sweep", total=info["total"], unit="cases", bar=True)
+        p.update(finished, note=f"failed {info['failed']}{dash}")
         if finished == info["total"]:
-            stream.write("\n")
-    else:
-        step = max(1, info["total"] // 10)
-        if finished % step == 0 or finished == info["total"]:
-            stream.write(line + "\n")
+            p.close()
+        return
+    line = f"cases done {info['done']}/{info['total']}, failed {info['failed']}, {info['rate']:.2f}/s, ETA {eta}{dash}"
+    step = max(1, info["total"] // 10)
+    if finished % step == 0 or finished == info["total"]:
+        stream.write(line + "\n")
     stream.flush()
 
 
@@ -1477,8 +1497,11 @@ def main(argv=None) -> int:
 
 
 def _run(args) -> int:
+    _BARS["on"] = sys.stderr.isatty() and not getattr(args, "json", False)  # --json: quiet but for long stages
+    _OPEN.clear()  # (stages an earlier call in this process left open: theirs, not this run's)
     try:
         code = args.func(args)
+        _close_stages()
         if args.cite:
             from wheelrail.citations import bibtex, used
 

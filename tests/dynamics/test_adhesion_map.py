@@ -89,3 +89,20 @@ def test_direct_mode_agrees_with_the_map_on_a_short_stop():
     assert b["direct"] is True and a["direct"] is False
     assert b["stopping_distance_m"] == pytest.approx(a["stopping_distance_m"], rel=5e-3)
     assert a["map_error_along_stop"] <= a["maps"][0]["tolerance"] * 1.5
+
+
+def test_two_processes_build_one_map(tmp_path):
+    # the second waits on the entry's lock and then reads the first one's map: one build, one file
+    import subprocess
+    import sys
+
+    code = ("import json; from wheelrail.dynamics import build_map; from wheelrail.simulation import ModelSetup; "
+            "m = build_map(ModelSetup('polach', 'dry', nx=20, ny=6), top_speed=30.0, per_stratum=1); "
+            "print(json.dumps(m.meta['cached']))")  # fmt: skip
+    env = {**__import__("os").environ, "WHEELRAIL_CACHE": str(tmp_path)}
+    procs = [subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
+             for _ in range(2)]  # fmt: skip
+    cached = sorted(p.communicate(timeout=300)[0].strip() for p in procs)
+    assert [p.returncode for p in procs] == [0, 0]
+    assert cached == ["false", "true"]
+    assert len(list((tmp_path / "maps").glob("*.npz"))) == 1

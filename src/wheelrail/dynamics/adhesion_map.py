@@ -27,7 +27,7 @@ import numpy as np
 
 from wheelrail import __version__
 from wheelrail._io import ensure_directory, write_atomic
-from wheelrail.errors import InputError
+from wheelrail.errors import ConvergenceError, InputError
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
 from wheelrail.tangential.state import RollingState
 
@@ -126,9 +126,29 @@ class MapAxes:
 
 
 def cache_directory() -> Path:
-    """Where maps are cached: ``$WHEELRAIL_CACHE`` or ``~/.cache/wheelrail``, sub-folder ``maps``."""
-    base = os.environ.get("WHEELRAIL_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "wheelrail")
+    """Where maps are cached: ``$WHEELRAIL_CACHE`` or the user's cache folder of the platform (platformdirs:
+    ``~/.cache/wheelrail`` on Linux, ``~/Library/Caches/wheelrail`` on macOS, ``%LOCALAPPDATA%\\wheelrail\\Cache``
+    on Windows), sub-folder ``maps``."""
+    base = os.environ.get("WHEELRAIL_CACHE")
+    if not base:
+        from platformdirs import user_cache_dir
+
+        base = user_cache_dir("wheelrail", appauthor=False)
     return Path(base) / "maps"
+
+
+def _read_cached(path: Path, key: str):
+    """(map, None) from the cache file, or (None, why it cannot be used) (None, None: there is none)."""
+    if not path.exists():
+        return None, None
+    try:
+        amap = AdhesionMap.load(path)
+    except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
+        return None, str(exc) or type(exc).__name__
+    if amap.key != key:
+        return None, "its key does not match"
+    amap.meta["cached"] = True
+    return amap, None
 
 
 class DirectModel:
@@ -444,16 +464,36 @@ def build_map(
         axes = replace(axes, temperature=(axes.temperature[0],))
     key = _key(model, contact, axes, ambient)
     path = cache_directory() / f"{key}.npz"
-    notice = None
-    if cache and path.exists():
-        try:
-            amap = AdhesionMap.load(path)
-            if amap.key == key:
-                amap.meta["cached"] = True
+    if not cache:
+        return _build(model, contact, axes, ambient, key, per_stratum, progress, None)
+    amap, notice = _read_cached(path, key)
+    if amap is not None:
+        return amap
+    from filelock import FileLock, Timeout
+
+    try:
+        ensure_directory(path.parent)
+        lock = FileLock(str(path) + ".lock", timeout=3600)
+    except InputError:  # an unwritable cache: built and used from memory
+        return _build(model, contact, axes, ambient, key, per_stratum, progress, notice)
+    try:
+        with lock:  # another process building the same map: wait for it, then read what it wrote
+            amap, why = _read_cached(path, key)
+            if amap is not None:
                 return amap
-            notice = "its key does not match"
-        except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
-            notice = str(exc) or type(exc).__name__
+            amap = _build(model, contact, axes, ambient, key, per_stratum, progress, notice or why)
+            try:
+                amap.save(path)
+            except InputError:
+                pass  # an unwritable cache is not an error: the map is used from memory
+            return amap
+    except Timeout:
+        raise ConvergenceError(f"another process has been building the map {path.name} for an hour; "
+                               f"remove {path}.lock if it is gone") from None  # fmt: skip
+
+
+def _build(model, contact, axes, ambient, key, per_stratum, progress, notice) -> AdhesionMap:
+    """Tabulate the model with refinement and check it (:func:`build_map` without the cache)."""
     t0 = time.perf_counter()
     if progress is not None:
         progress(0, None)  # a build starts (not a read from the cache)
@@ -483,11 +523,6 @@ def build_map(
         cached=False,
         rebuilt_because=notice,
     )
-    if cache:
-        try:
-            amap.save(path)
-        except InputError:
-            pass  # an unwritable cache is not an error: the map is used from memory
     return amap
 
 
