@@ -8,7 +8,7 @@ KERNELS := $(VENV)/.kernels
 KERNEL_SOURCES := $(addprefix src/wheelrail/,tangential/_kernels.py tangential/_scalars.py tangential/_codes.py \
 	parameters/layout.py lubrication.py normal/_elliptic_kernel.py tangential/_exact_kernels.py)
 
-.PHONY: demo test bench lint format install kernels clean
+.PHONY: demo test bench lint format install kernels clean figures
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -37,16 +37,20 @@ demo: $(STAMP) $(KERNELS)
 test: $(STAMP) $(KERNELS)
 	$(BIN)/python -m pytest -q
 
+# every figure of the README and docs, and the numbers they print (docs/img/figures.json, checked by the tests)
+figures: $(STAMP) $(KERNELS)
+	$(BIN)/python docs/make_figures.py
+
 bench: $(STAMP) $(KERNELS)
 	$(BIN)/python benchmarks/run.py
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks examples
-	$(BIN)/ruff format --check src tests benchmarks examples
+	$(BIN)/ruff check src tests benchmarks examples docs
+	$(BIN)/ruff format --check src tests benchmarks examples docs
 
 format: $(STAMP)
-	$(BIN)/ruff format src tests benchmarks examples
-	$(BIN)/ruff check --fix src tests benchmarks examples
+	$(BIN)/ruff format src tests benchmarks examples docs
+	$(BIN)/ruff check --fix src tests benchmarks examples docs
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .benchmarks src/wheelrail/_aot_*

@@ -4,6 +4,7 @@ creepage controller. Prints the stopping distances and writes a comparison figur
 Run: python examples/controllers.py [OUTDIR]
 """
 
+import json
 import sys
 from pathlib import Path
 
@@ -30,3 +31,6 @@ for label, controller in (
 fig_controllers(results, "300 km/h, wet rail, 1.0 m/s² demand, one 4-axle car").savefig(
     out / "controllers.png", dpi=120
 )
+# the numbers the figure's legend prints (docs/make_figures.py keeps them beside docs/img/controllers.png)
+shown = {label: round(r.summary()["stopping_distance_m"]) for label, r in results.items()}
+(out / "controllers.json").write_text(json.dumps({"stopping_distance_m": shown}, indent=2), encoding="utf-8")

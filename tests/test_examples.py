@@ -1,5 +1,6 @@
 """The example scripts run (runnable documentation) and print what they promise."""
 
+import json
 import os
 import subprocess
 import sys
@@ -32,3 +33,8 @@ def test_example_runs(tmp_path, _map_cache, script, needle, image):
     assert r.returncode == 0, r.stderr
     assert needle in r.stdout
     assert (tmp_path / image).stat().st_size > 10_000
+    # the figure in docs/img shows the numbers the code gives now (else: make figures)
+    shown = json.loads((EXAMPLES.parent / "docs" / "img" / "figures.json").read_text(encoding="utf-8"))
+    if image in shown and shown[image]["numbers"]:
+        now = json.loads((tmp_path / f"{Path(image).stem}.json").read_text(encoding="utf-8"))
+        assert now == shown[image]["numbers"], f"docs/img/{image} is stale: run make figures"

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelrail.plotting._branches import branch_legend, label_points, plot_branches
 from wheelrail.plotting._figure import new_figure, save
 from wheelrail.plotting.contact import plot_strip_map
 
@@ -36,11 +37,24 @@ def fig_speed(result: Any, title="Fig. 7"):
 
 
 def _segments(ax, result, xi, mu):
-    for s in result.segments:
-        sl = slice(s["i0"], s["i1"] + 1)
-        ax.plot(xi[sl] * 100, mu[sl], "-", color=_COLORS[s["stable"]], lw=1.8)
+    """The curve coloured by phase (stable green, unstable red), loading solid and unloading dashed."""
+    parts = [(s["i0"], s["i1"], _COLORS[s["stable"]]) for s in result.segments]
+    plot_branches(ax, xi * 100, mu, "0.3", segments=parts or None, lw=1.8)
     ax.plot([], [], "-", color=_COLORS[True], label="stable phase")
     ax.plot([], [], "-", color=_COLORS[False], label="unstable phase")
+    branch_legend(ax)
+
+
+def _points(result, xi, mu):
+    return [(k, xi[i] * 100, mu[i]) for k in ("A", "B", "C", "D", "E") if (i := result.points.get(k)) is not None]
+
+
+def _suptitle(title, name):
+    """``title: name`` without the case id and the figure number the name repeats."""
+    import re
+
+    name = re.sub(r"^\w+: ", "", name or "").replace(f"({title})", "").strip()
+    return f"{title}: {name}" if name else title
 
 
 def fig_adhesion(result: Any, title="Fig. 8"):
@@ -56,20 +70,18 @@ def fig_adhesion(result: Any, title="Fig. 8"):
     a2.set_ylabel("adhesion coefficient μ [-]", color="b")
     a.set_title("(a) creepage and adhesion over time")
     _segments(b, result, xi, mu)
-    for k in ("A", "B", "C", "D", "E"):
-        i = result.points.get(k)
-        if i is not None:
-            b.plot(xi[i] * 100, mu[i], "ko", ms=5)
-            off = (4, -13) if k in ("B", "E") else (4, 5)
-            b.annotate(k, (xi[i] * 100, mu[i]), textcoords="offset points", xytext=off, fontsize=10)
+    pts = _points(result, xi, mu)
+    for _, x, y in pts:
+        b.plot(x, y, "ko", ms=5)
     b.set_xlabel("longitudinal creepage ξ [%]")
     b.set_ylabel("adhesion coefficient μ [-]")
-    b.set_xlim(left=0)
-    b.set_ylim(bottom=0)
+    b.set_xlim(0, 1.08 * float(np.max(xi)) * 100)  # room for the labels of the points at the largest creepage
+    b.set_ylim(0, 1.12 * float(np.max(mu)))
     b.grid(alpha=0.3)
     b.legend(fontsize=8, loc="lower right")
     b.set_title("(b) adhesion characteristic curve")
-    fig.suptitle(f"{title}: {result.scenario.name or ''}")
+    fig.suptitle(_suptitle(title, result.scenario.name))
+    label_points(b, pts)
     return fig
 
 
@@ -119,18 +131,26 @@ def fig_maps(result: Any, variable="tau_map", title="Fig. 9"):
 def fig_curves(results: Any, labels, title):
     """Adhesion characteristic curves of several runs on one axis (Figs. 11, 12)."""
     fig, ax = new_figure(figsize=(7, 4.5))
-    for r, lab in zip(results, labels):
+    labelled = []
+    xmax = ymax = 0.0
+    for j, (r, lab) in enumerate(zip(results, labels)):
         ds = r.dataset
-        (line,) = ax.plot(ds.creepage.values * 100, ds.mu.values, "-", lw=1.6, label=lab)
-        for k in ("A", "B", "C", "D", "E"):
-            i = r.points.get(k)
-            if i is not None:
-                ax.plot(float(ds.creepage[i]) * 100, float(ds.mu[i]), "o", color=line.get_color(), ms=4)
+        xi, mu = ds.creepage.values, ds.mu.values
+        color = f"C{j}"
+        plot_branches(ax, xi * 100, mu, color, label=lab)
+        pts = _points(r, xi, mu)
+        for _, x, y in pts:
+            ax.plot(x, y, "o", color=color, ms=4)
+        labelled.append((pts, color))
+        xmax, ymax = max(xmax, float(np.max(xi))), max(ymax, float(np.max(mu)))
+    branch_legend(ax)
     ax.set_xlabel("longitudinal creepage ξ [%]")
     ax.set_ylabel("adhesion coefficient μ [-]")
-    ax.set_xlim(left=0)
-    ax.set_ylim(bottom=0)
+    ax.set_xlim(0, 1.08 * xmax * 100)
+    ax.set_ylim(0, 1.12 * ymax)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(title)
+    for pts, color in labelled:
+        label_points(ax, pts, color=color, fontsize=8)
     return fig
