@@ -13,6 +13,8 @@ def reference_dir():
 
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# a test never compiles the kernels on first use (make install has built them; tests/test_aot.py tests the build)
+os.environ.setdefault("WHEELRAIL_AOT_BUILD", "0")
 
 
 @pytest.fixture(autouse=True, scope="session")

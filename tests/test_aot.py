@@ -189,3 +189,74 @@ def test_a_sweep_task_runs_one_thread_without_loading_numba(tmp_path):
     import os
 
     assert out[5] == str((os.cpu_count() or 1) > 1)  # the other thread: a long job loads numba for its threads
+
+
+def _first_use(monkeypatch, tmp_path, builder):
+    """ensure_built as a fresh install meets it: no module beside the package, an empty cache, building allowed;
+    ``builder(folder)`` stands in for the compiler run (returns its exit status)."""
+    import importlib
+
+    real_import = importlib.import_module
+
+    def no_package_module(name, *a):
+        if name.startswith("wheelrail._aot_"):
+            raise ImportError(name)
+        return real_import(name, *a)
+
+    monkeypatch.setattr(_aot.importlib, "import_module", no_package_module)
+    monkeypatch.setenv("WHEELRAIL_CACHE", str(tmp_path))
+    monkeypatch.delenv("WHEELRAIL_AOT_BUILD", raising=False)
+    monkeypatch.setattr(_aot, "_module", _aot._UNSET)
+    monkeypatch.setattr(_aot, "_wrapped", {})
+    monkeypatch.setattr(_aot, "_build_tried", False)
+    calls = []
+
+    def fake_run(cmd, **kw):
+        calls.append(cmd)
+        folder = Path(cmd[cmd.index("--dir") + 1])
+        return subprocess.CompletedProcess(cmd, builder(folder), "", "no C compiler found")
+
+    monkeypatch.setattr(subprocess, "run", fake_run)
+    return calls
+
+
+@built
+def test_the_first_use_builds_into_the_cache_says_so_and_loads_it(monkeypatch, tmp_path):
+    import io
+    import shutil
+
+    here = Path(_aot.__file__).resolve().parent
+    module = next(here.glob(f"{_aot.module_name()}.*"))
+
+    def builder(folder):  # the real module, as the compiler would have written it
+        shutil.copyfile(module, folder / module.name)
+        return 0
+
+    calls = _first_use(monkeypatch, tmp_path, builder)
+    assert _aot._find() is None  # nothing beside the package, nothing in the cache yet
+    err = io.StringIO()
+    assert _aot.ensure_built(err)
+    lines = err.getvalue().splitlines()
+    assert lines[0].startswith("wheelrail: compiling the fast kernels") and str(tmp_path / "kernels") in lines[0]
+    assert lines[1].startswith("wheelrail: fast kernels ready (")
+    assert len(calls) == 1 and calls[0][-2:] == ["--dir", str(tmp_path / "kernels")]
+    assert _aot.load().__file__ == str(tmp_path / "kernels" / module.name)  # loaded from the cache
+    m = np.linspace(0.0, 0.9, 8)
+    assert _aot.kernel("complete_elliptic")(m, np.empty(8), np.empty(8)) == 0
+
+
+def test_a_failed_first_use_build_says_why_once_and_the_jit_kernels_run(monkeypatch, tmp_path):
+    import io
+
+    calls = _first_use(monkeypatch, tmp_path, lambda folder: 1)
+    err = io.StringIO()
+    assert not _aot.ensure_built(err)
+    assert "could not be built (no C compiler found)" in err.getvalue()
+    marker = tmp_path / "kernels" / f"{_aot.module_name()}.failed"
+    assert marker.read_text().strip() == "no C compiler found"
+    monkeypatch.setattr(_aot, "_build_tried", False)  # the next process: the marker stops a retry
+    assert not _aot.ensure_built(io.StringIO()) and len(calls) == 1
+    m = np.linspace(0.0, 0.9, 8)
+    k, e = np.empty(8), np.empty(8)
+    _aot.run("complete_elliptic", (m, k, e))  # the JIT kernel answers
+    assert np.all(np.isfinite(k)) and k[0] == pytest.approx(np.pi / 2)

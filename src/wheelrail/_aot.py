@@ -8,9 +8,11 @@ the complete elliptic integrals) into one extension module with numba's ahead-of
 millisecond and needs only numpy. The module's name carries a fingerprint of the sources that decide the compiled
 code (:data:`SOURCES`) and of the processor (:func:`cpu_tag`): after an edit, or on another machine sharing the
 directory, the module is simply not found, and the JIT kernels run until it is rebuilt
-(``python -m wheelrail._build_kernels``). Without a C compiler the build is skipped and everything runs
-on the JIT kernels; ``WHEELRAIL_AOT=0`` in the environment turns the module off. The results are the JIT kernels'
-to the last bit (tested).
+(``python -m wheelrail._build_kernels``). After a plain ``pip install`` there is no module beside the package: the
+first kernel call builds it into :func:`cache_dir` (:func:`ensure_built`, said on stderr) and :func:`load` finds it
+there. Without a C compiler the build is skipped and everything runs on the JIT kernels; ``WHEELRAIL_AOT=0`` in the
+environment turns the module off, ``WHEELRAIL_AOT_BUILD=0`` the build on first use. The results are the JIT
+kernels' to the last bit (tested).
 """
 
 from __future__ import annotations
@@ -89,17 +91,115 @@ def module_name() -> str:
     return PREFIX + fingerprint()
 
 
+def cache_dir() -> Path:
+    """Where a module built on first use goes (an installed package's folder may not be writable):
+    ``$WHEELRAIL_CACHE/kernels``, else the user's cache folder of the platform (platformdirs), ``kernels``."""
+    base = os.environ.get("WHEELRAIL_CACHE")
+    if not base:
+        from platformdirs import user_cache_dir
+
+        base = user_cache_dir("wheelrail", appauthor=False)
+    return Path(base) / "kernels"
+
+
+def _from_file(name: str, folder: Path):
+    """The extension module ``name`` from ``folder``, or None."""
+    import importlib.machinery
+    import importlib.util
+
+    for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+        path = folder / f"{name}{suffix}"
+        if path.is_file():
+            spec = importlib.util.spec_from_file_location(f"{__package__}.{name}", path)
+            mod = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(mod)
+            return mod
+    return None
+
+
+def _find():
+    """The module of the current sources from the package's folder or :func:`cache_dir`, or None."""
+    name = module_name()
+    try:
+        return importlib.import_module(f"{__package__}.{name}")
+    except ImportError:
+        try:
+            return _from_file(name, cache_dir())
+        except (ImportError, OSError):
+            return None
+
+
 def load():
-    """The compiled-ahead module for the current sources, or None (not built, stale, or ``WHEELRAIL_AOT=0``)."""
+    """The compiled-ahead module for the current sources, or None (not built, stale, or ``WHEELRAIL_AOT=0``):
+    from the package's folder (``make install``) or from :func:`cache_dir`; when neither has it, built there
+    once (:func:`ensure_built`, unless ``WHEELRAIL_AOT_BUILD=0``)."""
     global _module
     if _module is _UNSET:
         _module = None
         if os.environ.get("WHEELRAIL_AOT", "1") != "0":
-            try:
-                _module = importlib.import_module(f"{__package__}.{module_name()}")
-            except ImportError:
-                pass
+            _module = _find()
+            if _module is None:
+                ensure_built()
     return _module
+
+
+_build_tried = False
+
+
+def ensure_built(stream=None) -> bool:
+    """Build the module into :func:`cache_dir` the first time a kernel is wanted and none is found, saying so on
+    stderr (one line when it starts, one when it is ready, with its time); True if a module is loaded then.
+
+    Not with ``WHEELRAIL_AOT=0`` or ``WHEELRAIL_AOT_BUILD=0``; once per process; a failed build leaves
+    ``<module>.failed`` with its reason in the cache folder, and the JIT kernels run until that file is removed.
+    Two processes starting together build once (a file lock)."""
+    global _module, _build_tried
+    if _build_tried or os.environ.get("WHEELRAIL_AOT", "1") == "0" or os.environ.get("WHEELRAIL_AOT_BUILD") == "0":
+        return False
+    _build_tried = True
+    import subprocess
+    import sys
+    import time
+
+    stream = stream or sys.stderr
+    folder, name = cache_dir(), module_name()
+    failed = folder / f"{name}.failed"
+    if failed.exists():
+        return False
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        from filelock import FileLock
+
+        lock = FileLock(str(folder / ".build.lock"))
+        lock.acquire(timeout=900)
+    except Exception:  # no writable cache, or another build holds it for too long: the JIT kernels run
+        return False
+    try:
+        _module = _find()
+        if _module is not None:  # another process built it meanwhile
+            return True
+        stream.write(f"wheelrail: compiling the fast kernels for this machine, once (about 2 minutes; kept in "
+                     f"{folder}) ...\n")  # fmt: skip
+        stream.flush()
+        t0 = time.perf_counter()
+        env = {**os.environ, "WHEELRAIL_AOT_BUILD": "0"}  # (the builder's own kernel calls must not build again)
+        run = subprocess.run([sys.executable, "-m", f"{__package__}._build_kernels", "--dir", str(folder)],
+                             capture_output=True, text=True, env=env)  # fmt: skip
+        _wrapped.clear()
+        _module = _find() if run.returncode == 0 else None
+        if _module is not None:
+            stream.write(f"wheelrail: fast kernels ready ({time.perf_counter() - t0:.0f} s)\n")
+            stream.flush()
+            return True
+        lines = (run.stdout + run.stderr).strip().splitlines()
+        why = lines[-1] if lines else f"exit status {run.returncode}"
+        failed.write_text(why + "\n", encoding="utf-8")
+        stream.write(f"wheelrail: the fast kernels could not be built ({why}); the JIT kernels run (a slower start; "
+                     f"remove {failed} to try again)\n")  # fmt: skip
+        stream.flush()
+        return False
+    finally:
+        lock.release()
 
 
 def kernel(name: str):

@@ -118,16 +118,23 @@ def _forward(dispatcher, n):
     raise ValueError(f"no forwarding function of {n} arguments")
 
 
-def main() -> int:
-    """``python -m wheelrail._build_kernels``: build the module; on failure say why (the JIT kernels remain)."""
+def main(argv=None) -> int:
+    """``python -m wheelrail._build_kernels [--dir DIR]``: build the module (into the package's folder, or DIR);
+    on failure say why (the JIT kernels remain). With ``--dir`` a failure exits 1 (the first-use build, which
+    records it)."""
+    import argparse
     import time
 
+    ap = argparse.ArgumentParser(prog="python -m wheelrail._build_kernels")
+    ap.add_argument("--dir", default=None, help="where to write the module (default: the package's folder)")
+    args = ap.parse_args(argv)
+    print("compiling the fast kernels ahead of time (about 2 minutes on 2 cores) ...", flush=True)
     t0 = time.perf_counter()
     try:
-        path = build()
+        path = build(args.dir)
     except Exception as exc:  # no compiler, no Python headers, ...: the package still works on the JIT kernels
         print(f"compiled-ahead kernels not built ({type(exc).__name__}: {exc}); the JIT kernels will be used")
-        return 0
+        return 1 if args.dir else 0
     print(f"compiled-ahead kernels: {path.name} ({time.perf_counter() - t0:.0f} s)")
     t0 = time.perf_counter()
     try:

@@ -1500,6 +1500,10 @@ def _run(args) -> int:
     _BARS["on"] = sys.stderr.isatty() and not getattr(args, "json", False)  # --json: quiet but for long stages
     _OPEN.clear()  # (stages an earlier call in this process left open: theirs, not this run's)
     try:
+        if args.func is not _cmd_profiles:  # the fast kernels found (or, once after pip install, built) before the
+            from wheelrail import _aot  # command's own progress starts
+
+            _aot.load()
         code = args.func(args)
         _close_stages()
         if args.cite:
