@@ -234,14 +234,14 @@ def _add_model_options(p, models=True):
 def _add_stop_options(p, user_controllers=False):
     """The options a closed-loop stop and a WSP test share: controller, brake, sensors, vehicle, contact, model,
     numerics."""
-    from wheelrail.inputs import CONTROLLERS
+    from wheelrail.dynamics.controllers import CONTROLLERS
     from wheelrail.normal import NORMAL_METHODS
 
     g = p.add_argument_group("controller and brake")
     extra = " or FILE.py:CLASS (your controller)" if user_controllers else ""
     g.add_argument(
         "--controller",
-        choices=None if user_controllers else list(CONTROLLERS),
+        choices=None if user_controllers else CONTROLLERS.names(),
         default=None,
         help=f"wheel-slide protection: {', '.join(CONTROLLERS)}{extra} (default wsp)",
     )
@@ -788,8 +788,9 @@ def _user_controller(spec: str):
 
 def _cmd_wsp_test(args):
     from wheelrail.dynamics import StopSimulation
+    from wheelrail.dynamics.controllers import CONTROLLERS
     from wheelrail.dynamics.wsp_test import WSPTestSpec, run_wsp_test
-    from wheelrail.inputs import CONTROLLERS, stop_from_fields
+    from wheelrail.inputs import stop_from_fields
 
     fields = _stop_fields(args)
     user = None

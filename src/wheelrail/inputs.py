@@ -351,7 +351,11 @@ def model_from_fields(fields: dict, params: Any = None, options: Any = None) -> 
     return ModelSetup(params=params, options=opts or None, **kw)
 
 
-CONTROLLERS = {"none": "no wheel-slide protection", "wsp": "reference WSP (EN 15595 style)", "ideal": "ideal creepage"}
+def controllers() -> dict[str, str]:
+    """The controllers' names and descriptions (:data:`wheelrail.dynamics.controllers.CONTROLLERS`)."""
+    from wheelrail.dynamics.controllers import CONTROLLERS
+
+    return CONTROLLERS.describe()
 
 
 def settings(text: str, cls, what: str) -> dict:
@@ -405,15 +409,12 @@ def stop_from_fields(fields: dict) -> dict:
     from wheelrail.dynamics import (
         BrakeActuator,
         BrakeDemand,
-        IdealCreepageController,
         MapAxes,
-        NoController,
         RailState,
         SpeedSensors,
         StopScenario,
         TrackConditions,
         Vehicle,
-        WSPController,
     )
 
     f = check_fields(fields, ("scenario", "contact", "model", "stop"))
@@ -447,23 +448,7 @@ def stop_from_fields(fields: dict) -> dict:
     if "actuator" in f:
         skw["actuator"] = BrakeActuator(**settings(f["actuator"], BrakeActuator, "actuator"))
     scenario = StopScenario(**skw)
-    name = f.get("controller", "wsp")
-    if name not in CONTROLLERS:
-        raise InputError(f"unknown controller {name!r}; valid: {', '.join(CONTROLLERS)}")
-    for key, only in (("target_creepage_pct", "ideal"), ("ideal_actuator", "ideal"), ("wsp", "wsp"),
-                      ("ground_speed", "wsp")):  # fmt: skip
-        if key in f and name != only and f[key] not in (None, False, _NEUTRAL.get(key)):  # (a sweep fills defaults)
-            raise InputError(f"{key} applies to the {only} controller only (controller {name!r})")
-    period = {"period": f["period_ms"] / 1000} if "period_ms" in f else {}
-    if name == "none":
-        controller = NoController(**period)
-    elif name == "wsp":
-        wkw = settings(f.get("wsp", ""), WSPController, "WSP")
-        controller = WSPController(ground_speed=f.get("ground_speed", False), **wkw, **period)
-    else:
-        target = f.get("target_creepage_pct")
-        controller = IdealCreepageController(None if target is None else target / 100,
-                                             f.get("ideal_actuator", "same"), **period)  # fmt: skip
+    controller = _controller(f)
     track = TrackConditions.from_toml(f["track"]) if "track" in f else None
     radar = f.get("radar", False) or f.get("ground_speed", False)
     if f.get("radar_noise_mps") and not radar:
@@ -491,6 +476,29 @@ def stop_from_fields(fields: dict) -> dict:
         "sensors": sensors,
         "direct": f.get("direct", False),
     }
+
+
+def _controller(f: dict):
+    """The controller the fields name, built by its registry entry from the fields it declares (no name is asked
+    here): the period for every controller, the entry's own fields, and a refusal of another entry's fields."""
+    from wheelrail.dynamics.controllers import CONTROLLERS
+
+    entry = CONTROLLERS[f.get("controller", "wsp")]
+    for other in CONTROLLERS:
+        if other == entry.name:
+            continue
+        for key in CONTROLLERS[other].info.get("fields", {}):
+            if key in f and key not in entry.info.get("fields", {}) and f[key] not in (None, False, _NEUTRAL.get(key)):
+                raise InputError(f"{key} applies to the {other} controller only (controller {entry.name!r})")
+    kw = {"period": f["period_ms"] / 1000} if "period_ms" in f else {}
+    for key, (arg, factor) in entry.info.get("fields", {}).items():
+        if key not in f or f[key] is None:
+            continue
+        if arg == "**":
+            kw.update(settings(f[key], entry.function, entry.name))
+        else:
+            kw[arg] = f[key] * factor if factor is not None else f[key]
+    return entry.function(**kw)
 
 
 def setup_from_fields(fields: dict) -> tuple[BrakingScenario, ContactSetup, ModelSetup]:

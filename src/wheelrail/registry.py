@@ -41,6 +41,10 @@ class Registry:
         self._entries[name] = e
         return e
 
+    def unregister(self, name: str) -> None:
+        """Remove an entry (a plug-in's, a test's toy)."""
+        self._entries.pop(self[name].name)
+
     def __getitem__(self, name: str) -> Entry:
         key = name.lower() if isinstance(name, str) else name
         try:

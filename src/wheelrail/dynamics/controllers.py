@@ -18,6 +18,7 @@ import wheelrail.dynamics._records as rec
 from wheelrail import _validate as check
 from wheelrail.dynamics.brake import Valve
 from wheelrail.errors import InputError
+from wheelrail.registry import Registry
 
 __all__ = [
     "Controller",
@@ -315,3 +316,20 @@ class IdealCreepageController:
 
     def __call__(self, m: Measurement) -> Command:
         raise InputError("the ideal controller sets torques, not valves: it runs inside the stop's compiled loop only")
+
+
+#: the controllers chosen by name (``--controller``, a sweep's ``controller``, ``stop_from_fields``): each entry's
+#: function builds the controller from keyword arguments in SI units; ``fields`` says which input fields (user
+#: units, wheelrail.inputs) set which argument — ``(keyword, factor to SI)``, or ``("**", None)`` for a field of
+#: ``key=value`` settings of the class — and no other controller may be given them
+CONTROLLERS = Registry("controller")
+CONTROLLERS.register("none", NoController, "no wheel-slide protection", (), fields={})
+CONTROLLERS.register("wsp", WSPController, "reference WSP (EN 15595 style)", (),
+                     fields={"wsp": ("**", None), "ground_speed": ("ground_speed", None)})  # fmt: skip
+CONTROLLERS.register(
+    "ideal",
+    IdealCreepageController,
+    "ideal creepage",
+    (),
+    fields={"target_creepage_pct": ("target", 0.01), "ideal_actuator": ("actuator", None)},
+)

@@ -22,6 +22,7 @@ from wheelrail.normal.patch import ContactGrid, Patch
 from wheelrail.registry import Registry
 
 __all__ = [
+    "NormalProblem",
     "NORMAL_METHODS",
     "solve_normal",
     "ellipse_contact",
@@ -37,19 +38,19 @@ __all__ = [
 NORMAL_METHODS = Registry("normal-contact method")
 NORMAL_METHODS.register(
     "hertz",
-    "hertz",
+    lambda pb: _hertz_method(pb),
     "Hertz ellipse from the curvatures at the contact point (exact elliptic integrals)",
     ("Johnson1985",),
 )
 NORMAL_METHODS.register(
     "kp",
-    "kp",
+    lambda pb: _kp_method(pb),
     "Kik–Piotrowski virtual penetration with ε = 0.55 (the reference paper's method)",
     ("PiotrowskiKik2008",),
 )
 NORMAL_METHODS.register(
     "kpec",
-    "kpec",
+    lambda pb: _kpec_method(pb),
     "Kik–Piotrowski with ellipse correction ε(y), region by region (CONTACT's KPEC on one region; gives Hertz on "
     "elliptic gaps; CONTACT's own beside it in docs/normal-contact.md)",
     ("PiotrowskiKik2008", "CONTACT"),
@@ -57,7 +58,7 @@ NORMAL_METHODS.register(
 
 NORMAL_METHODS.register(
     "exact",
-    "exact",
+    lambda pb: _exact_method(pb),
     "Kalker's half-space theory on a grid (FFT-accelerated conjugate gradients, Polonsky & Keer 1999)",
     ("Kalker1990", "PolonskyKeer1999"),
 )
@@ -402,71 +403,106 @@ def solve_normal(
                    neglected_yaw=0.0 if nc.method == "exact" else yaw)  # fmt: skip
 
 
-def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance, separate_angle,
-                  coupled, element_size, approach_direction="vertical", vertical_load=None,
-                  yaw=0.0, patch_separation=None, patch_combination=None) -> NormalContact:  # fmt: skip
-    load = _check_load(load)
-    key = NORMAL_METHODS[method].name
-    check.in_range("epsilon", epsilon, 0.0, 1.0, "-", low_open=True)
-    el = combined_elastic(wheel, rail)
-    s, f, R = geometry.s, geometry.separation, geometry.rolling_radius
-    Rx = _normal_section_radius(geometry)
-    A = 0.5 / Rx
-    # the Hertz reference needs a convex separation at the contact point; where it is not (flange root, a
-    # concave worn tread) there is no Hertz reference (``hertz is None``), and method "hertz" is refused
-    B = _curvature_or_none(s, f, curvature_window)
-    if B is None and key == "hertz":
+@dataclass(frozen=True)
+class NormalProblem:
+    """What a normal-contact method is given (its registry entry's function takes this one argument): the
+    wheel's geometry at the contact, the load [N], the combined elastic constants, the Hertz reference (None
+    where the separation is not convex), the contact-plane constants and the methods' options (``epsilon``,
+    ``combine_distance``, ``separate_angle``, ``coupled``, ``element_size``, ``approach_direction``,
+    ``vertical_load``, ``yaw``, ``patch_separation``, ``patch_combination``)."""
+
+    geometry: Any
+    load: float
+    elastic: Any
+    hertz: Any
+    kw: dict
+    options: dict
+
+
+def _hertz_method(pb: NormalProblem) -> NormalContact:
+    """The Hertz ellipse at the contact point (method ``hertz``)."""
+    g, hz = pb.geometry, pb.hertz
+    if hz is None:
         raise InputError("the separation is not convex at the contact point: Hertz cannot be applied (use method='kp')")
-    hz = None if B is None else hertz_solution(A, B, load, el.contact_modulus)
-    kw = dict(contact_angle=geometry.contact_angle, poisson_ratio=el.poisson_ratio, shear_modulus=el.shear_modulus)
-    if key == "hertz":
-        return NormalContact(
-            method=key,
-            load=float(load),
-            approach=hz.approach,
-            patches=[hertz_patch(hz, el, geometry.contact_angle, R)],
-            contact_angle=geometry.contact_angle,
-            rolling_radius=R,
-            elastic=el,
-            hertz=hz,
-            geometry=geometry,
-        )
-    if key == "exact":
-        check.in_range("element_size", element_size, 1e-5, 2e-3, "m")
-        return _solve_exact(geometry, float(load), el, hz, element_size, kw, approach_direction, vertical_load, yaw,
-                            patch_separation, patch_combination)  # fmt: skip
-    eps_fn = kpec_epsilon(s, f, Rx, el.contact_modulus) if key == "kpec" else None
+    return NormalContact(method="hertz", load=float(pb.load), approach=hz.approach,
+                         patches=[hertz_patch(hz, pb.elastic, g.contact_angle, g.rolling_radius)],
+                         contact_angle=g.contact_angle, rolling_radius=g.rolling_radius, elastic=pb.elastic, hertz=hz,
+                         geometry=g)  # fmt: skip
+
+
+def _exact_method(pb: NormalProblem) -> NormalContact:
+    """Kalker's half-space theory on a grid (method ``exact``)."""
+    o = pb.options
+    check.in_range("element_size", o["element_size"], 1e-5, 2e-3, "m")
+    return _solve_exact(pb.geometry, float(pb.load), pb.elastic, pb.hertz, o["element_size"], pb.kw,
+                        o["approach_direction"], o["vertical_load"], o["yaw"], o["patch_separation"],
+                        o["patch_combination"])  # fmt: skip
+
+
+def _kp_method(pb: NormalProblem, method: str = "kp") -> NormalContact:
+    """Kik–Piotrowski's virtual penetration (method ``kp``; ``kpec`` with the ellipse correction)."""
+    g, o, el = pb.geometry, pb.options, pb.elastic
+    s, f, R = g.s, g.separation, g.rolling_radius
+    Rx = _normal_section_radius(g)
+    eps_fn = kpec_epsilon(s, f, Rx, el.contact_modulus) if method == "kpec" else None
     delta, patches = kp_for_load(
         s,
         f,
         Rx,
-        float(load),
+        float(pb.load),
         el.contact_modulus,
-        epsilon=epsilon,
-        method=key,
+        epsilon=o["epsilon"],
+        method=method,
         epsilon_of_approach=eps_fn,
-        combine_distance=combine_distance,
-        separate_angle=separate_angle,
-        coupled=coupled,
-        slope=geometry.rail_slope,
-        approach_guess=None if hz is None else 0.97 * hz.approach,
-        **kw,
+        combine_distance=o["combine_distance"],
+        separate_angle=o["separate_angle"],
+        coupled=o["coupled"],
+        slope=g.rail_slope,
+        approach_guess=None if pb.hertz is None else 0.97 * pb.hertz.approach,
+        **pb.kw,
     )
-    _check_window(patches, s, geometry)
+    _check_window(patches, s, g)
     patches = [replace(p, rolling_radius=R) for p in patches]  # (KP was given R/cos γ for the gap)
     carried = float(sum(p.load for p in patches))
+    load = float(pb.load)
     return NormalContact(
-        method=key,
+        method=method,
         load=carried,
-        requested_load=float(load) if abs(carried / load - 1) > 1e-3 else None,
+        requested_load=load if abs(carried / load - 1) > 1e-3 else None,
         approach=delta,
         patches=patches,
-        contact_angle=geometry.contact_angle,
+        contact_angle=g.contact_angle,
         rolling_radius=R,
         elastic=el,
-        hertz=hz,
-        geometry=geometry,
+        hertz=pb.hertz,
+        geometry=g,
     )
+
+
+def _kpec_method(pb: NormalProblem) -> NormalContact:
+    return _kp_method(pb, "kpec")
+
+
+def _solve_normal(geometry, load, method, wheel, rail, epsilon, curvature_window, combine_distance, separate_angle,
+                  coupled, element_size, approach_direction="vertical", vertical_load=None,
+                  yaw=0.0, patch_separation=None, patch_combination=None) -> NormalContact:  # fmt: skip
+    """The common part of every method (the load, the elastic constants, the Hertz reference), then the method's
+    own function from its registry entry."""
+    load = _check_load(load)
+    entry = NORMAL_METHODS[method]
+    check.in_range("epsilon", epsilon, 0.0, 1.0, "-", low_open=True)
+    el = combined_elastic(wheel, rail)
+    A = 0.5 / _normal_section_radius(geometry)
+    # the Hertz reference needs a convex separation at the contact point; where it is not (flange root, a
+    # concave worn tread) there is no Hertz reference (``hertz is None``), and method "hertz" is refused
+    B = _curvature_or_none(geometry.s, geometry.separation, curvature_window)
+    hz = None if B is None else hertz_solution(A, B, load, el.contact_modulus)
+    kw = dict(contact_angle=geometry.contact_angle, poisson_ratio=el.poisson_ratio, shear_modulus=el.shear_modulus)
+    options = dict(epsilon=epsilon, combine_distance=combine_distance, separate_angle=separate_angle,
+                   coupled=coupled, element_size=element_size, approach_direction=approach_direction,
+                   vertical_load=vertical_load, yaw=yaw, patch_separation=patch_separation,
+                   patch_combination=patch_combination)  # fmt: skip
+    return entry.function(NormalProblem(geometry, float(load), el, hz, kw, options))
 
 
 def _normal_section_radius(geometry) -> float:

@@ -661,3 +661,24 @@ def _ecf_numpy(u, uy, p, dx, L, opts, K, T_start, V, law, L2=None):
         theta = np.where(active, Tl, theta)
         E = E + np.where(active, q[:, k] * h / V, 0.0)
     return tau, tauy, T, up, q, el, its, nonconv, energy
+
+
+def ecf_parameters(params, default: str = "wet", kind: str | None = None, name: str = "ecf") -> tuple:
+    """An ECF-family model's parameter choice as (law, options stored with the set, set name, provenance): a set
+    name or ``.toml`` file (None: ``default``), a :class:`~wheelrail.parameters.ParameterSet`, a
+    :class:`~wheelrail.parameters.laws.ThirdBodyLaw` or (ECF only) a callable ``(p, T) -> law values``; ``kind``
+    requires the law's kind (``"mixed"``)."""
+    from wheelrail.parameters import ParameterSet
+    from wheelrail.parameters.laws import ThirdBodyLaw
+
+    if params is None or isinstance(params, (str, ParameterSet)):
+        ps = params if isinstance(params, ParameterSet) else ParameterSet(params or default, "ecf")
+        out = ps.law(), ps.options, ps.name, ps.provenance
+    elif isinstance(params, ThirdBodyLaw) or (callable(params) and kind is None):
+        out = params, {}, None, {}
+    else:
+        raise InputError(f"{name} parameters: a set name, a ParameterSet, a ThirdBodyLaw or a callable (p, T)")
+    got = getattr(out[0], "kind", None)
+    if kind is not None and got != kind:
+        raise InputError(f'the {name} model takes a set with law = "{kind}" (e.g. wet-{kind}), not a {got} law')
+    return out

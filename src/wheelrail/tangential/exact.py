@@ -691,3 +691,19 @@ def _exact_layer(grid, flexibilities, state, law, opts, entry_temperature, water
     }
     # the surface's flash temperature (the layer's lags it)
     return pb.result(sol, temperature=surface[0], unsettled=unsettled, extra=extra)
+
+
+def exact_parameters(params) -> tuple:
+    """The exact theory's parameter choice: an ECF set name, :class:`~wheelrail.parameters.ParameterSet` or
+    third-body law (the ECF layer on the exact theory), else a friction law as FASTSIM takes it
+    (:func:`~wheelrail.tangential.friction.friction_parameters`)."""
+    from wheelrail.parameters import ParameterSet
+    from wheelrail.parameters.laws import ThirdBodyLaw
+    from wheelrail.tangential.friction import friction_parameters
+
+    if isinstance(params, ThirdBodyLaw):
+        return params, {}, None, {}
+    if isinstance(params, ParameterSet) or (isinstance(params, str) and not params.lower().endswith(".toml")):
+        ps = params if isinstance(params, ParameterSet) else ParameterSet(params, "ecf")
+        return ps.law(), {}, ps.name, ps.provenance
+    return friction_parameters(params)

@@ -84,3 +84,30 @@ class FrictionLaw:
         if unknown:
             raise InputError(f"unknown friction coefficient(s) {', '.join(sorted(unknown))}; valid: mu0, A, B")
         return cls(**values)
+
+
+def friction_parameters(params) -> tuple:
+    """A friction-law model's parameter choice (FASTSIM; the exact theory with friction) as (law, options stored
+    with it, set name, provenance): None (μ0 = 0.3, no falling), a :class:`FrictionLaw`, a dict ``{mu0, A, B}`` or a
+    ``.toml`` file with a ``[coefficients]`` table (as ``wheelrail calibrate`` writes). It has no named sets."""
+    if params is None:
+        return FrictionLaw(), {}, None, {}
+    if isinstance(params, str) and params.lower().endswith(".toml"):
+        import tomllib
+
+        from wheelrail._io import read_text
+
+        try:
+            data = tomllib.loads(read_text(params, "parameter file"))
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError(f"parameter set {params}: not valid TOML ({exc})") from None
+        coeffs = data.get("coefficients")
+        if not isinstance(coeffs, dict):
+            raise InputError(f"parameter set {params}: no [coefficients] table (mu0, A, B)")
+        prov = {k: data[k] for k in ("description", "status", "source") if k in data}
+        return FrictionLaw.from_values(coeffs), {}, params, prov
+    if isinstance(params, FrictionLaw):
+        return params, {}, None, {}
+    if isinstance(params, dict):
+        return FrictionLaw.from_values(params), {}, None, {}
+    raise InputError("FASTSIM parameters: a FrictionLaw, a dict {mu0, A, B} or a .toml file (it has no named sets)")

@@ -20,15 +20,14 @@ from typing import Any
 import numpy as np
 
 from wheelrail.errors import InputError
-from wheelrail.parameters import ParameterSet
 from wheelrail.parameters.laws import ThirdBodyLaw
 from wheelrail.registry import Registry
-from wheelrail.tangential.ecf import ECFOptions, ecf
-from wheelrail.tangential.exact import ExactTangentialOptions, exact_tangential
+from wheelrail.tangential.ecf import ECFOptions, ecf, ecf_parameters
+from wheelrail.tangential.exact import ExactTangentialOptions, exact_parameters, exact_tangential
 from wheelrail.tangential.fastsim import FastsimOptions, fastsim
-from wheelrail.tangential.friction import FrictionLaw
+from wheelrail.tangential.friction import friction_parameters
 from wheelrail.tangential.mixed import mixed_lubrication
-from wheelrail.tangential.polach import PolachParameters, polach
+from wheelrail.tangential.polach import polach, polach_parameters
 from wheelrail.tangential.result import TangentialResult
 from wheelrail.tangential.state import RollingState
 
@@ -42,6 +41,7 @@ TANGENTIAL_MODELS.register(
     ("Meierhofer2015", "ReferencePaper", "ErtzKnothe2002"),
     options=ECFOptions,
     default_params="wet",
+    parameters=lambda params: ecf_parameters(params, "wet"),
     temperature=True,
     transient=True,
 )
@@ -52,6 +52,7 @@ TANGENTIAL_MODELS.register(
     ("HamrockDowson1978", "GreenwoodTripp1970", "Chen2005", "Meierhofer2015"),
     options=ECFOptions,
     default_params="wet-mixed",
+    parameters=lambda params: ecf_parameters(params, "wet-mixed", kind="mixed", name="mixed"),
     temperature=True,
     transient=True,
 )
@@ -62,6 +63,7 @@ TANGENTIAL_MODELS.register(
     ("Kalker1982",),
     options=FastsimOptions,
     default_params=None,
+    parameters=friction_parameters,
     temperature=False,
     transient=False,
     friction_law=True,
@@ -73,6 +75,7 @@ TANGENTIAL_MODELS.register(
     ("Kalker1990",),
     options=ExactTangentialOptions,
     default_params=None,
+    parameters=exact_parameters,
     # temperature with an ECF third-body law (a set such as wet), none with a friction law
     temperature=lambda params: isinstance(params, ThirdBodyLaw),
     transient=False,
@@ -85,6 +88,7 @@ TANGENTIAL_MODELS.register(
     ("Polach2005",),
     options=None,
     default_params="wet",
+    parameters=polach_parameters,
     temperature=False,
     transient=False,
 )
@@ -177,56 +181,14 @@ class Model:
 
 
 def _parameters(name: str, params):
-    """(parameters, options stored with the set, set name, provenance)."""
-    if name in ("ecf", "mixed"):
-        default = TANGENTIAL_MODELS[name].info["default_params"]
-        if params is None or isinstance(params, (str, ParameterSet)):
-            ps = params if isinstance(params, ParameterSet) else ParameterSet(params or default, "ecf")
-            out = ps.law(), ps.options, ps.name, ps.provenance
-        elif isinstance(params, ThirdBodyLaw) or (callable(params) and name == "ecf"):
-            out = params, {}, None, {}
-        else:
-            raise InputError(f"{name} parameters: a set name, a ParameterSet, a ThirdBodyLaw or a callable (p, T)")
-        kind = getattr(out[0], "kind", None)
-        if name == "mixed" and kind != "mixed":
-            raise InputError(f'the mixed model takes a set with law = "mixed" (e.g. wet-mixed), not a {kind} law')
-        return out
-    if name == "polach":
-        if params is None or isinstance(params, (str, ParameterSet)):
-            ps = params if isinstance(params, ParameterSet) else ParameterSet(params or "wet", "polach")
-            return PolachParameters.from_values(ps.coefficients), {}, ps.name, ps.provenance
-        if isinstance(params, PolachParameters):
-            return params, {}, None, {}
-        if isinstance(params, dict):
-            return PolachParameters.from_values(params), {}, None, {}
-        raise InputError("Polach parameters: a set name, a ParameterSet, PolachParameters or a dict")
-    if name == "exact" and (isinstance(params, (ParameterSet, ThirdBodyLaw))
-                            or (isinstance(params, str) and not params.lower().endswith(".toml"))):  # fmt: skip
-        if isinstance(params, ThirdBodyLaw):  # the ECF third-body layer on the exact theory
-            return params, {}, None, {}
-        ps = params if isinstance(params, ParameterSet) else ParameterSet(params, "ecf")
-        return ps.law(), {}, ps.name, ps.provenance
-    if params is None:
-        return FrictionLaw(), {}, None, {}
-    if isinstance(params, str) and params.lower().endswith(".toml"):  # a set written by ``wheelrail calibrate``
-        import tomllib
-
-        from wheelrail._io import read_text
-
-        try:
-            data = tomllib.loads(read_text(params, "parameter file"))
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError(f"parameter set {params}: not valid TOML ({exc})") from None
-        coeffs = data.get("coefficients")
-        if not isinstance(coeffs, dict):
-            raise InputError(f"parameter set {params}: no [coefficients] table (mu0, A, B)")
-        prov = {k: data[k] for k in ("description", "status", "source") if k in data}
-        return FrictionLaw.from_values(coeffs), {}, params, prov
-    if isinstance(params, FrictionLaw):
-        return params, {}, None, {}
-    if isinstance(params, dict):
-        return FrictionLaw.from_values(params), {}, None, {}
-    raise InputError("FASTSIM parameters: a FrictionLaw, a dict {mu0, A, B} or a .toml file (it has no named sets)")
+    """(parameters, options stored with the set, set name, provenance): what the model's entry loads from the
+    choice (its ``parameters`` loader, registered beside the model; no name is asked here)."""
+    entry = TANGENTIAL_MODELS[name]
+    load = entry.info.get("parameters")
+    if load is None:
+        raise InputError(f"the {entry.name} model registers no parameter loader (Registry.register(..., "
+                         "parameters=callable))")  # fmt: skip
+    return load(params)
 
 
 def resolve(name: str, params: Any = None, options: Any = None) -> Model:

@@ -264,3 +264,18 @@ def polach(
     return TangentialResult(
         model="polach", force_x=fx, force_y=fy, moment_z=mz, normal_load=load, dissipated_power=power, grid=grid
     )
+
+
+def polach_parameters(params, default: str = "wet") -> tuple:
+    """Polach's parameter choice as (parameters, {}, set name, provenance): a set name or ``.toml`` file (None:
+    ``default``), a :class:`~wheelrail.parameters.ParameterSet`, :class:`PolachParameters` or a dict."""
+    from wheelrail.parameters import ParameterSet
+
+    if params is None or isinstance(params, (str, ParameterSet)):
+        ps = params if isinstance(params, ParameterSet) else ParameterSet(params or default, "polach")
+        return PolachParameters.from_values(ps.coefficients), {}, ps.name, ps.provenance
+    if isinstance(params, PolachParameters):
+        return params, {}, None, {}
+    if isinstance(params, dict):
+        return PolachParameters.from_values(params), {}, None, {}
+    raise InputError("Polach parameters: a set name, a ParameterSet, PolachParameters or a dict")
