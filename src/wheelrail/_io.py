@@ -206,22 +206,26 @@ def write_csv(path, columns, fmt: str = ".8g", comment=None) -> None:
     comment : list of str, optional
         Lines written first, each starting with ``#`` (the provenance; every CSV reader of wheelrail skips them).
     """
+    import numpy as np
+
     header = ",".join(f"{name} [{unit}]" for name, unit, _ in columns)
-    arrays = [list(values) for _, _, values in columns]
-    n = len(arrays[0]) if arrays else 0
 
-    def cell(v):
-        if isinstance(v, (bool,)) or type(v).__name__ == "bool_":
-            return str(int(v))
-        v = float(v)
-        return "" if math.isnan(v) else format(v, fmt)
+    def texts(values) -> list[str]:  # one column's cells, formatted column by column
+        a = np.asarray(values)
+        if a.dtype == bool:
+            return ["1" if v else "0" for v in a.tolist()]
+        if a.dtype == object:
+            return [str(int(v)) if isinstance(v, (bool, np.bool_)) else "" if math.isnan(float(v))
+                    else format(float(v), fmt) for v in a.tolist()]  # fmt: skip
+        return ["" if v != v else format(v, fmt) for v in a.astype(float).tolist()]
 
+    cols = [texts(values) for _, _, values in columns]
     with open(path, "w") as fh:
         for line in comment or ():
             fh.write((line if line.startswith("#") else "# " + line) + "\n")
         fh.write(header + "\n")
-        for i in range(n):
-            fh.write(",".join(cell(a[i]) for a in arrays) + "\n")
+        if cols:
+            fh.write("".join(",".join(row) + "\n" for row in zip(*cols)))
 
 
 def is_number(text: str) -> bool:

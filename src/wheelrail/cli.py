@@ -234,16 +234,15 @@ def _add_model_options(p, models=True):
 def _add_stop_options(p, user_controllers=False):
     """The options a closed-loop stop and a WSP test share: controller, brake, sensors, vehicle, contact, model,
     numerics."""
-    from wheelrail.dynamics.controllers import CONTROLLERS
     from wheelrail.normal import NORMAL_METHODS
 
     g = p.add_argument_group("controller and brake")
     extra = " or FILE.py:CLASS (your controller)" if user_controllers else ""
-    g.add_argument(
+    g.add_argument(  # (the name is checked against the registry when the stop is built: the parser need not load it)
         "--controller",
-        choices=None if user_controllers else CONTROLLERS.names(),
         default=None,
-        help=f"wheel-slide protection: {', '.join(CONTROLLERS)}{extra} (default wsp)",
+        help=f"wheel-slide protection: a name of wheelrail.dynamics.controllers.CONTROLLERS (none, wsp, ideal, "
+        f"and any registered){extra} (default wsp)",
     )
     g.add_argument("--period", type=_num("period"), default=None, help="controller period [ms] (default 10)")
     g.add_argument(

@@ -13,9 +13,7 @@ a run from its record.
 from __future__ import annotations
 
 import contextlib
-import datetime as _dt
 import os
-import platform
 import shlex
 import sys
 from pathlib import Path
@@ -111,6 +109,9 @@ def record(inputs=(), parameter_set=None, call: str | None = None, title: str | 
         ``python``, ``platform``, ``inputs`` (list of ``{path, sha256}``) and, where given, ``title`` and
         ``parameter_set``.
     """
+    import datetime
+    import platform
+
     from wheelrail._io import file_sha256
 
     cmd = current_command()
@@ -124,12 +125,12 @@ def record(inputs=(), parameter_set=None, call: str | None = None, title: str | 
     rec = {
         "software": "wheelrail",
         "version": _version(),
-        "created_utc": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+        "created_utc": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
         "command": call if (call and cmd["argv"] is None) else cmd["text"],
         "argv": cmd["argv"],
         "cwd": cmd["cwd"],
         "python": platform.python_version(),
-        "platform": platform.platform(terse=True),
+        "platform": f"{platform.system()}-{platform.release()}-{platform.machine()}",  # (without a subprocess)
         "inputs": files,
     }
     if title:
