@@ -179,12 +179,13 @@ class DirectModel:
         xi = min(xi, LOCKED_CREEPAGE)
         state = RollingState.from_creepage(v, xi)
         Tw = self.water_temperature
-        res = [self.model.evaluate(g, f, state, entry_temperature=T, water_temperature=Tw)
-               for g, f in zip(self.grids, self.flex)]  # fmt: skip
+        from wheelrail.tangential.result import combine
+
+        tot = combine(self.model.evaluate(g, f, state, entry_temperature=T, water_temperature=Tw)
+                      for g, f in zip(self.grids, self.flex))  # fmt: skip
         self.evaluations += 1
-        load = sum(r.normal_load for r in res)
-        tmax = max(r.temperature_max for r in res)
-        return sign * sum(r.force_x for r in res) / load, (T if not math.isfinite(tmax) else tmax)
+        tmax = tot.temperature_max
+        return sign * tot.mu, (T if not math.isfinite(tmax) else tmax)
 
     def lookup(self, xi: float, v: float, T: float, step: float = 2e-4) -> tuple[float, float, float]:
         """(μ, ∂μ/∂ξ, T_max) as :func:`wheelrail.dynamics._kernels.map_lookup` gives them (the slope by a

@@ -119,15 +119,13 @@ class ContactElement:
         if normal_load <= 0:
             return out
         state = RollingState.from_creepage(v, xi, float(lateral_creepage), float(spin))
-        res = [self.model.evaluate(g, f, state, entry_temperature=T) for g, f in self._contact_at(float(normal_load))]
-        load = sum(r.normal_load for r in res)
-        out["Fx"] = sum(r.force_x for r in res)
-        out["Fy"] = sum(r.force_y for r in res)
-        mz = sum(r.moment_z for r in res)
-        out["Mz"] = mz if math.isfinite(mz) else 0.0
-        out["mu"] = out["Fx"] / load
-        tmax = max(r.temperature_max for r in res)
-        out["T_max"] = tmax if math.isfinite(tmax) else T
+        from wheelrail.tangential.result import combine
+
+        tot = combine(self.model.evaluate(g, f, state, entry_temperature=T)
+                      for g, f in self._contact_at(float(normal_load)))  # fmt: skip
+        out["Fx"], out["Fy"], out["mu"] = tot.force_x, tot.force_y, tot.mu
+        out["Mz"] = tot.moment_z if math.isfinite(tot.moment_z) else 0.0
+        out["T_max"] = tot.temperature_max if math.isfinite(tot.temperature_max) else T
         return out
 
 

@@ -411,20 +411,20 @@ class _Recorder:
         self.series = {k: np.zeros(n) for k in SERIES}
 
     def record(self, i, state, results: Any, T_entry, T_tread):
-        s = self.series
-        load = sum(r.normal_load for r in results)
-        force = sum(r.force_x for r in results)
+        from wheelrail.tangential.result import combine
+
+        s, tot = self.series, combine(results)
         s["vehicle_speed"][i] = state.vehicle_speed
         s["wheel_speed"][i] = state.wheel_speed
         s["creepage"][i] = state.creepage
-        s["Fx"][i] = force
-        s["mu"][i] = force / load
-        s["T_max"][i] = max(r.temperature_max for r in results)
-        s["tau_max"][i] = max(r.tau_max for r in results)
-        s["slip_fraction"][i] = sum(r.slip_fraction * r.normal_load for r in results) / load
-        s["iterations"][i] = max(r.max_iterations for r in results)
-        s["n_unconverged"][i] = sum(r.n_unconverged for r in results)
-        s["converged"][i] = float(all(r.converged for r in results))
+        s["Fx"][i] = tot.force_x
+        s["mu"][i] = tot.mu
+        s["T_max"][i] = tot.temperature_max
+        s["tau_max"][i] = tot.tau_max
+        s["slip_fraction"][i] = tot.slip_fraction
+        s["iterations"][i] = tot.max_iterations
+        s["n_unconverged"][i] = tot.n_unconverged
+        s["converged"][i] = float(tot.converged)
         s["T_entry"][i] = T_entry
         s["T_tread"][i] = T_tread
-        s["dissipated_power"][i] = sum(r.dissipated_power for r in results)
+        s["dissipated_power"][i] = tot.dissipated_power

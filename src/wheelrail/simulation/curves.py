@@ -23,6 +23,7 @@ from wheelrail.constants import warn_if_molten
 from wheelrail.errors import InputError
 from wheelrail.normal import NormalContact
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
+from wheelrail.tangential.result import combine
 from wheelrail.tangential.state import RollingState
 
 __all__ = ["creep_curve", "creep_table", "CurveTable", "curve_to_csv", "curve_to_json", "CURVE_VARIABLES"]
@@ -224,21 +225,17 @@ def creep_table(
     out = {k: np.zeros(n) for k in CURVE_VARIABLES}
     for i, x in enumerate(xi):
         state = RollingState.from_creepage(v, x, inputs["lateral_creepage"][i], inputs["spin"][i])
-        res = [m.evaluate(g, fl, state, entry_temperature=T_entry) for g, fl in zip(grids, flex)]
-        load = sum(r.normal_load for r in res)
-        out["Fx"][i] = sum(r.force_x for r in res)
-        out["Fy"][i] = sum(r.force_y for r in res)
-        out["Mz"][i] = sum(r.moment_z for r in res)
-        out["mu"][i] = out["Fx"][i] / load
-        out["T_max"][i] = max(r.temperature_max for r in res)
-        out["tau_max"][i] = max(r.tau_max for r in res)
-        sf = [r.slip_fraction for r in res]
-        out["slip_fraction"][i] = (
-            math.nan if any(math.isnan(f) for f in sf) else sum(f * r.normal_load for f, r in zip(sf, res)) / load
-        )
-        out["iterations"][i] = max(r.max_iterations for r in res)
-        out["n_unconverged"][i] = sum(r.n_unconverged for r in res)
-        out["converged"][i] = float(all(r.converged for r in res))
+        tot = combine(m.evaluate(g, fl, state, entry_temperature=T_entry) for g, fl in zip(grids, flex))
+        out["Fx"][i] = tot.force_x
+        out["Fy"][i] = tot.force_y
+        out["Mz"][i] = tot.moment_z
+        out["mu"][i] = tot.mu
+        out["T_max"][i] = tot.temperature_max
+        out["tau_max"][i] = tot.tau_max
+        out["slip_fraction"][i] = tot.slip_fraction
+        out["iterations"][i] = tot.max_iterations
+        out["n_unconverged"][i] = tot.n_unconverged
+        out["converged"][i] = float(tot.converged)
         if progress:
             progress(i + 1, n)
     warn_if_molten(out["T_max"], "creep curve")

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["TangentialResult"]
+__all__ = ["TangentialResult", "ContactTotals", "combine"]
 
 
 @dataclass(frozen=True)
@@ -112,3 +112,65 @@ class TangentialResult:
         if self.summary is not None:
             return min(self.summary["slip_area"] / tot, 1.0)  # (the kernel's sum in another order)
         return float(np.sum(g.area * (g.loaded & ~self.elastic)) / tot)
+
+
+@dataclass(frozen=True)
+class ContactTotals:
+    """One wheel's contact summed over its patches (:func:`combine`): the one place the patches are added up.
+
+    ``normal_load``, ``force_x``, ``force_y`` [N], ``moment_z`` [N m] and ``dissipated_power`` [W] are sums;
+    ``mu`` = ΣF_x/ΣN; ``temperature_max`` [°C] and ``tau_max`` [Pa] the largest of the patches (NaN where no
+    patch has a map); ``slip_fraction`` the load-weighted mean (NaN if any patch has none); ``max_iterations`` the
+    largest, ``n_unconverged`` the sum, ``converged`` all."""
+
+    normal_load: float
+    force_x: float
+    force_y: float
+    moment_z: float
+    mu: float
+    temperature_max: float
+    tau_max: float
+    slip_fraction: float
+    max_iterations: int
+    n_unconverged: int
+    converged: bool
+    dissipated_power: float
+
+
+def _largest(values) -> float:
+    finite = [v for v in values if not math.isnan(v)]
+    return max(finite) if finite else math.nan
+
+
+def combine(results) -> ContactTotals:
+    """The patches' results of one wheel as :class:`ContactTotals`.
+
+    Examples
+    --------
+    >>> a = TangentialResult("x", force_x=30.0, normal_load=100.0)
+    >>> b = TangentialResult("x", force_x=10.0, normal_load=100.0)
+    >>> combine([a, b]).mu
+    0.2
+    """
+    results = list(results)
+    load = sum(r.normal_load for r in results)
+    fx = sum(r.force_x for r in results)
+    sf = [r.slip_fraction for r in results]
+    return ContactTotals(
+        normal_load=load,
+        force_x=fx,
+        force_y=sum(r.force_y for r in results),
+        moment_z=sum(r.moment_z for r in results),
+        mu=fx / load if load > 0 else 0.0,
+        temperature_max=_largest(r.temperature_max for r in results),
+        tau_max=_largest(r.tau_max for r in results),
+        slip_fraction=(
+            math.nan
+            if any(math.isnan(f) for f in sf) or load <= 0
+            else sum(f * r.normal_load for f, r in zip(sf, results)) / load
+        ),  # fmt: skip
+        max_iterations=max((r.max_iterations for r in results), default=0),
+        n_unconverged=sum(r.n_unconverged for r in results),
+        converged=all(r.converged for r in results),
+        dissipated_power=sum(r.dissipated_power for r in results),
+    )
