@@ -25,6 +25,12 @@ def kp_contact():
     return solve_contact(68670.0)
 
 
+def _jit_elliptic():
+    from wheelrail.normal._elliptic_kernel import complete_elliptic
+
+    return complete_elliptic
+
+
 built = pytest.mark.skipif(_aot.load() is None, reason="compiled-ahead module not built (make install builds it)")
 
 
@@ -58,10 +64,10 @@ def _captured(monkeypatch, name, call):
     seen = []
     real = _aot.run
 
-    def spy(kname, args):
+    def spy(kname, args, jit):
         if kname == name:
             seen.append(args)
-        return real(kname, args)
+        return real(kname, args, jit)
 
     monkeypatch.setattr(_aot, "run", spy)
     call()
@@ -126,7 +132,7 @@ def test_another_layout_runs_the_jit_kernel():
     assert not strided.flags.c_contiguous
     assert _aot.kernel("complete_elliptic")(strided, np.empty(40), np.empty(40)) is None
     k2, e2 = np.empty(40), np.empty(40)
-    _aot.run("complete_elliptic", (strided, k2, e2))
+    _aot.run("complete_elliptic", (strided, k2, e2), _jit_elliptic)
     assert np.array_equal(k2, k) and np.array_equal(e2, e)
 
 
@@ -258,5 +264,5 @@ def test_a_failed_first_use_build_says_why_once_and_the_jit_kernels_run(monkeypa
     assert not _aot.ensure_built(io.StringIO()) and len(calls) == 1
     m = np.linspace(0.0, 0.9, 8)
     k, e = np.empty(8), np.empty(8)
-    _aot.run("complete_elliptic", (m, k, e))  # the JIT kernel answers
+    _aot.run("complete_elliptic", (m, k, e), _jit_elliptic)  # the JIT kernel answers
     assert np.all(np.isfinite(k)) and k[0] == pytest.approx(np.pi / 2)

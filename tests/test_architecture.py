@@ -37,21 +37,22 @@ LAYERS = [
 LAYER = {c: i for i, layer in enumerate(LAYERS) for c in layer}
 
 
-def _module_name(path: Path) -> str:
-    rel = path.relative_to(SRC.parent).with_suffix("")
+def _module_name(path: Path, src: Path = SRC) -> str:
+    rel = path.relative_to(src.parent).with_suffix("")
     parts = list(rel.parts)
     if parts[-1] == "__init__":
         parts.pop()
     return ".".join(parts)
 
 
-def _imports():
-    """module -> set of wheelrail modules it imports (module level and inside functions)."""
+def _imports(src: Path = SRC):
+    """module -> set of wheelrail modules it imports (module level and inside functions; ``importlib.import_module``
+    with a literal name too)."""
     graph = {}
-    for path in SRC.rglob("*.py"):
+    for path in src.rglob("*.py"):
         if "__pycache__" in path.parts:
             continue
-        mod = _module_name(path)
+        mod = _module_name(path, src)
         deps = set()
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Import):
@@ -59,8 +60,17 @@ def _imports():
             elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("wheelrail"):
                 deps.add(node.module)
                 for a in node.names:  # `from wheelrail.x import y` where y is a submodule
-                    if (SRC.parent / (node.module + "." + a.name).replace(".", "/")).with_suffix(".py").exists():
+                    if (src.parent / (node.module + "." + a.name).replace(".", "/")).with_suffix(".py").exists():
                         deps.add(f"{node.module}.{a.name}")
+            elif (  # importlib.import_module("wheelrail.…") is an import too (the test would not see it otherwise)
+                isinstance(node, ast.Call)
+                and getattr(node.func, "attr", getattr(node.func, "id", None)) == "import_module"
+                and node.args
+                and isinstance(node.args[0], ast.Constant)
+                and isinstance(node.args[0].value, str)
+                and node.args[0].value.startswith("wheelrail")
+            ):
+                deps.add(node.args[0].value)
         graph[mod] = deps - {mod}
     return graph
 
@@ -68,6 +78,23 @@ def _imports():
 def _component(mod: str) -> str:
     parts = mod.split(".")
     return parts[1] if len(parts) > 1 else ""
+
+
+def test_an_importlib_import_is_seen(tmp_path):
+    # the review's blind spot: importlib.import_module("wheelrail.simulation.setup") in normal/hertz.py passed the
+    # test; read from a scratch package, it is an arrow up
+    pkg = tmp_path / "wheelrail"
+    (pkg / "normal").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "normal" / "__init__.py").write_text("")
+    (pkg / "normal" / "hertz.py").write_text(
+        "import importlib\n\n\ndef f():\n    return importlib.import_module('wheelrail.simulation.setup')\n"
+    )
+    graph = _imports(pkg)
+    assert "wheelrail.simulation.setup" in graph["wheelrail.normal.hertz"]
+    assert LAYER["simulation"] > LAYER["normal"]  # ... which test_no_arrow_points_up refuses
+    # and the kernels' loader on the ground floor names no module above it
+    assert not [d for d in _imports()["wheelrail._aot"] if d.split(".")[1] not in LAYERS[0] | {"_aot"}]
 
 
 def test_every_component_has_a_layer():

@@ -2,7 +2,7 @@
 
 Loading numba and its first cached kernel costs about half a second per process (numba's import, then its
 registries of typing and lowering, which in turn import ``scipy.linalg``), more than a short ``wheelrail curve``
-computes. ``make install`` therefore also compiles the kernels of :data:`KERNELS` (the ECF and FASTSIM kernels,
+computes. ``make install`` therefore also compiles the kernels of :data:`LAYOUTS` (the ECF and FASTSIM kernels,
 the complete elliptic integrals) into one extension module with numba's ahead-of-time compiler
 (``numba.pycc``; the same source, the same compiler flags, the build machine's processor), which imports in a
 millisecond and needs only numpy. The module's name carries a fingerprint of the sources that decide the compiled
@@ -39,16 +39,16 @@ SOURCES = tuple(
     )
 )
 PREFIX = "_aot_"
-_TANGENTIAL = "wheelrail.tangential._kernels"
-#: the exported kernels: their module, the dimensions of their arguments (0: the scalars record, named with the
-#: Python types of its fields in that module). Every array argument must be C-contiguous float64 of that
-#: dimension, else the JIT kernel runs (the compiled module cannot check layouts)
-KERNELS = {
-    "ecf_kernel": (_TANGENTIAL, (2, 2, 2, 1, 1, 0), "EcfScalars", "ECF_SCALAR_TYPES"),
-    "fastsim_kernel": (_TANGENTIAL, (2, 1, 1, 1, 2, 0), "FastsimScalars", "FASTSIM_SCALAR_TYPES"),
-    "complete_elliptic": ("wheelrail.normal._elliptic_kernel", (1, 1, 1), None, None),
-    "exact_march": ("wheelrail.tangential._exact_kernels", (2, 2, 2, 2, 2, 2, 2, 2), None, None),
-    "exact_start": ("wheelrail.tangential._exact_kernels", (2, 2, 2, 1, 2, 2), None, None),
+#: the exported kernels and the dimensions of their arguments (0: the scalars record). Every array argument must
+#: be C-contiguous float64 of that dimension, else the JIT kernel runs (the compiled module cannot check layouts).
+#: Which module holds each kernel, and its record type, is the build's business (wheelrail._build_kernels.EXPORTS):
+#: this loader imports no module above it
+LAYOUTS = {
+    "ecf_kernel": (2, 2, 2, 1, 1, 0),
+    "fastsim_kernel": (2, 1, 1, 1, 2, 0),
+    "complete_elliptic": (1, 1, 1),
+    "exact_march": (2, 2, 2, 2, 2, 2, 2, 2),
+    "exact_start": (2, 2, 2, 1, 2, 2),
 }
 _UNSET = object()
 _module = _UNSET
@@ -209,9 +209,9 @@ def kernel(name: str):
         return _wrapped[name]
     mod = load()
     call = None
-    fn = getattr(mod, name, None)  # None also for a module built before ``name`` joined KERNELS
+    fn = getattr(mod, name, None)  # None also for a module built before ``name`` joined LAYOUTS
     if fn is not None:
-        dims = KERNELS[name][1]
+        dims = LAYOUTS[name]
 
         def call(*args):
             for a, nd in zip(args, dims):
@@ -225,11 +225,11 @@ def kernel(name: str):
     return call
 
 
-def run(name: str, args: tuple):
-    """Kernel ``name`` of :data:`KERNELS` on ``args``: compiled ahead when that module is built and takes the
-    arguments, else the JIT kernel (the same results)."""
+def run(name: str, args: tuple, jit):
+    """Kernel ``name`` of :data:`LAYOUTS` on ``args``: compiled ahead when that module is built and takes the
+    arguments, else ``jit()`` (the caller's JIT kernel, imported only then; the same results)."""
     fn = kernel(name)
     out = fn(*args) if fn is not None else None
     if out is None:
-        out = getattr(importlib.import_module(KERNELS[name][0]), name)(*args)
+        out = jit()(*args)
     return out

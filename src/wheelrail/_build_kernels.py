@@ -10,6 +10,17 @@ from pathlib import Path
 
 from wheelrail import _aot
 
+_TANGENTIAL = "wheelrail.tangential._kernels"
+#: what the build exports: kernel -> (its module, the scalars record's class and field types in that module, or
+#: None); the argument layouts are :data:`wheelrail._aot.LAYOUTS`
+EXPORTS = {
+    "ecf_kernel": (_TANGENTIAL, "EcfScalars", "ECF_SCALAR_TYPES"),
+    "fastsim_kernel": (_TANGENTIAL, "FastsimScalars", "FASTSIM_SCALAR_TYPES"),
+    "complete_elliptic": ("wheelrail.normal._elliptic_kernel", None, None),
+    "exact_march": ("wheelrail.tangential._exact_kernels", None, None),
+    "exact_start": ("wheelrail.tangential._exact_kernels", None, None),
+}
+
 
 def _export_signature(dispatcher, dims, record_type):
     """The kernel's signature for the given argument dimensions and scalars record, its return type as the JIT
@@ -22,7 +33,7 @@ def _export_signature(dispatcher, dims, record_type):
 
 
 def build(directory: str | os.PathLike | None = None) -> Path:
-    """Compile :data:`wheelrail._aot.KERNELS` into ``_aot_<fingerprint>`` in ``directory`` (default: the
+    """Compile :data:`EXPORTS` into ``_aot_<fingerprint>`` in ``directory`` (default: the
     package's directory, where :func:`wheelrail._aot.load` looks), removing the modules of earlier sources there.
     Needs numba and a C compiler; returns the extension's path."""
     import warnings
@@ -36,7 +47,8 @@ def build(directory: str | os.PathLike | None = None) -> Path:
     cc.output_dir = str(out)
     cc.target_cpu = "host"  # the JIT kernels' target: the same instructions, the same results
     cc.verbose = False
-    for kname, (modname, dims, record, field_types) in _aot.KERNELS.items():
+    for kname, (modname, record, field_types) in EXPORTS.items():
+        dims = _aot.LAYOUTS[kname]
         mod = importlib.import_module(modname)
         rec_type = None
         if record is not None:

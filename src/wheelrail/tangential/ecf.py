@@ -301,7 +301,7 @@ def ecf(
 
             out = ecf_kernel_threads(*args, chunks)
         else:
-            out = _aot.run("ecf_kernel", args)
+            out = _aot.run("ecf_kernel", args, _jit_ecf)
         tau, tauy, T, up, q, el, its, nonconv, force, force_y, power, energy, stats = out
         summary = {"temperature_max": float(stats[0]), "tau_max": float(stats[1]),
                    "slip_area": float(stats[2]), "max_iterations": int(stats[3])}  # fmt: skip
@@ -661,6 +661,12 @@ def _ecf_numpy(u, uy, p, dx, L, opts, K, T_start, V, law, L2=None):
         theta = np.where(active, Tl, theta)
         E = E + np.where(active, q[:, k] * h / V, 0.0)
     return tau, tauy, T, up, q, el, its, nonconv, energy
+
+
+def _jit_ecf():
+    from wheelrail.tangential._kernels import ecf_kernel
+
+    return ecf_kernel
 
 
 def ecf_parameters(params, default: str = "wet", kind: str | None = None, name: str = "ecf") -> tuple:

@@ -245,10 +245,10 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
     if initial is not None:
         tx, ty, _ = project(*(np.array(a, float) for a in initial))
     elif start is None:
-        _aot.run("exact_start", (wx, wy, g, np.array([np.mean(cx), np.mean(cy)]), tx, ty))
+        _aot.run("exact_start", (wx, wy, g, np.array([np.mean(cx), np.mean(cy)]), tx, ty), _jit_start)
     else:
         sx0, sy0 = (np.ascontiguousarray(a, float) for a in start)
-        _aot.run("exact_start", (sx0, sy0, g, np.array([1.0, 1.0]), tx, ty))
+        _aot.run("exact_start", (sx0, sy0, g, np.array([1.0, 1.0]), tx, ty), _jit_start)
     history = []
     for _ in range(max_iterations):
         sx, sy = slip(tx, ty)
@@ -292,7 +292,7 @@ def solve_tangential(x, y, bound, rigid_x, rigid_y, shear_modulus, poisson_ratio
             x, the simplified theory's structure), solved by marching from the leading edge."""
             rx, ry = np.ascontiguousarray(r[:n].reshape(nx, ny)), np.ascontiguousarray(r[n:].reshape(nx, ny))
             vx, vy = np.empty((nx, ny)), np.empty((nx, ny))
-            _aot.run("exact_march", (rx, ry, ex, ey, k, outside_f, vx, vy))
+            _aot.run("exact_march", (rx, ry, ex, ey, k, outside_f, vx, vy), _jit_march)
             return np.concatenate((vx.ravel(), vy.ravel()))
 
         J = LinearOperator((2 * n, 2 * n), matvec=jv, dtype=float)
@@ -707,3 +707,15 @@ def exact_parameters(params) -> tuple:
         ps = params if isinstance(params, ParameterSet) else ParameterSet(params, "ecf")
         return ps.law(), {}, ps.name, ps.provenance
     return friction_parameters(params)
+
+
+def _jit_start():
+    from wheelrail.tangential._exact_kernels import exact_start
+
+    return exact_start
+
+
+def _jit_march():
+    from wheelrail.tangential._exact_kernels import exact_march
+
+    return exact_march

@@ -185,7 +185,7 @@ def fastsim(
     if opts.engine == "numba":
         from wheelrail.tangential._scalars import FastsimScalars
 
-        px, py, sx, sy, fx, fy, mz, power = _aot.run("fastsim_kernel", (*args, FastsimScalars(*scal)))
+        px, py, sx, sy, fx, fy, mz, power = _aot.run("fastsim_kernel", (*args, FastsimScalars(*scal)), _jit_fastsim)
     else:
         px, py, sx, sy, fx, fy, mz, power = _fastsim_numpy(*args, *scal)
     px, py, sx, sy = (a[rev] for a in (px, py, sx, sy))
@@ -249,3 +249,9 @@ def _fastsim_numpy(x, xlead, y, dx, p, xi, eta, phi, L1, L2, L3, mu0, A, B, V, f
     mz = float(np.sum((x * py - y[:, None] * px) * area))
     power = float(np.sum((px * sx + py * sy) * area))
     return px, py, sx, sy, fx, fy, mz, power
+
+
+def _jit_fastsim():
+    from wheelrail.tangential._kernels import fastsim_kernel
+
+    return fastsim_kernel
