@@ -77,3 +77,17 @@ def test_effusivity_partition_uses_the_rolling_speed_as_contact():
     assert K == pytest.approx(2 * alpha / (math.sqrt(math.pi) * STEEL.effusivity * math.sqrt(0.5 * (vw + v0))))
     # within a few per cent of the equal-temperature partition (the default) at 22.5 % creepage
     assert K / kernel_constant(vw, v0) == pytest.approx(1.0, abs=0.02)
+
+
+def test_the_heat_partition_registry_and_the_loop_kernel_share_the_codes():
+    # the closed loop's compiled kernel numbers the rules; the registry entry carries the number it means
+    import wheelrail.dynamics._records as rec
+    from wheelrail.thermal.flash import HEAT_PARTITIONS, heat_partition
+
+    codes = {name: HEAT_PARTITIONS[name].info["code"] for name in HEAT_PARTITIONS}
+    assert codes == {"speed": rec.HP_SPEED, "effusivity": rec.HP_EFFUSIVITY, "half": rec.HP_HALF}
+    assert float(heat_partition(10.0, 10.0, mode="half")) == 0.5
+    from wheelrail.errors import InputError
+
+    with pytest.raises(InputError, match="valid: speed, effusivity, half"):
+        heat_partition(10.0, 10.0, mode="quarter")

@@ -374,13 +374,16 @@ class StopSimulation:
             slide_creepage=sc.slide_creepage,
         )  # fmt: skip
         opts = m.options
-        modes = {"speed": rec.HP_SPEED, "effusivity": rec.HP_EFFUSIVITY, "half": rec.HP_HALF}
+        from wheelrail.thermal.flash import HEAT_PARTITIONS
+
+        partition = HEAT_PARTITIONS[getattr(opts, "heat_partition", "speed")].info["code"]
+
         wheel = getattr(opts, "wheel_material", STEEL)
         rail = getattr(opts, "rail_material", STEEL)
         TH = rec.typed(
             rec.ThermalScalars,
             ambient=sc.ambient_temperature, tread_memory=bool(self.model.thermal_memory),
-            thermal_period=sc.thermal_period, partition=modes[getattr(opts, "heat_partition", "speed")],
+            thermal_period=sc.thermal_period, partition=partition,
             beta_w=wheel.effusivity, beta_r=rail.effusivity,
             band_area=2 * math.pi * veh.wheel_radius * nc.main.width, rail_heating=self.rail.heating,
             cell=self.rail.cell, width=nc.main.width, length=nc.main.length,

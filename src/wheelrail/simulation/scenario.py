@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike
 from wheelrail import _validate as check
 from wheelrail._io import Column, read_columns
 from wheelrail.errors import InputError
+from wheelrail.registry import Registry
 
 __all__ = [
     "Programme",
@@ -217,11 +218,25 @@ _PROGRAMME_COLUMNS = [
     Column(("creepage", "xi", "slip"), {"%": 0.01, "pct": 0.01, "percent": 0.01, "-": 1.0, "1": 1.0, "fraction": 1.0}),
 ]
 
-PROGRAMMES = {
-    "sine": "xi_max sin(pi t/T) (default for Eq. 22)",
-    "cosine": "xi_max (1 - cos(2 pi t/T))/2",
-    "eq23": "rise-hold-fall stand-in for Eq. 23 (Fig. 13a)",
-}
+
+def _trigonometric(form):
+    def make(max_creepage, duration, limit, limit_mode):
+        if limit is not None:
+            raise InputError("a limit applies to the eq23 programme only")
+        return SineProgramme(max_creepage, duration, form)
+
+    return make
+
+
+def _eq23(max_creepage, duration, limit, limit_mode):
+    return RiseHoldFallProgramme(max_creepage, duration, limit=limit, limit_mode=limit_mode)
+
+
+#: the programmes chosen by name: name -> programme(max_creepage, duration, limit, limit_mode), description
+PROGRAMMES = Registry("creepage programme")
+PROGRAMMES.register("sine", _trigonometric("sine"), "xi_max sin(pi t/T) (default for Eq. 22)")
+PROGRAMMES.register("cosine", _trigonometric("cosine"), "xi_max (1 - cos(2 pi t/T))/2")
+PROGRAMMES.register("eq23", _eq23, "rise-hold-fall stand-in for Eq. 23 (Fig. 13a)")
 LIMIT_MODES = {"cap": "clip the programme at the limit (it dwells there)", "scale": "rescale it to peak there"}
 
 
@@ -229,13 +244,8 @@ def programme_from_name(
     name: str, max_creepage: float = 0.30, duration: float = 10.0, limit=None, limit_mode: str = "cap"
 ) -> Programme:
     """``sine``, ``cosine``, ``eq23`` or a CSV file path."""
-    key = str(name).lower()
-    if key in ("sine", "cosine"):
-        if limit is not None:
-            raise InputError("a limit applies to the eq23 programme only")
-        return SineProgramme(max_creepage, duration, key)
-    if key == "eq23":
-        return RiseHoldFallProgramme(max_creepage, duration, limit=limit, limit_mode=limit_mode)
+    if name in PROGRAMMES:
+        return PROGRAMMES[name].function(max_creepage, duration, limit, limit_mode)
     if Path(name).exists() and not Path(name).is_dir():
         return TabulatedProgramme.from_csv(name)
     if Path(name).suffix or "/" in str(name) or "\\" in str(name):

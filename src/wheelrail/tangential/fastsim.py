@@ -28,6 +28,7 @@ from wheelrail import _aot
 from wheelrail import _validate as check
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
+from wheelrail.registry import Registry
 from wheelrail.tangential.friction import FrictionLaw
 from wheelrail.tangential.result import TangentialResult
 from wheelrail.tangential.state import RollingState
@@ -65,10 +66,23 @@ def parabolic_bound(grid: ContactGrid, ellipse: tuple[float, float] | None = Non
     return amp[:, None] * np.where(xl[:, None] > 0, shape, 0.0)
 
 
-FASTSIM_BOUNDS = {
-    "parabolic": "Kalker's parabolic traction bound (standard FASTSIM, as CONTACT's; default)",
-    "pressure": "traction bound mu p with the grid's own pressure (semi-elliptic, KP or exact)",
-}
+def _bound_parabolic(grid, opts):
+    ellipse = opts.ellipse or getattr(getattr(grid, "patch", None), "ellipse", None)
+    return _parabolic_cached(grid, ellipse)
+
+
+def _bound_pressure(grid, opts):
+    return grid.pressure
+
+
+#: FASTSIM's traction bounds: name -> the bound's pressure on the grid ``bound(grid, options)``, description
+FASTSIM_BOUNDS = Registry("FASTSIM traction bound")
+FASTSIM_BOUNDS.register(
+    "parabolic", _bound_parabolic, "Kalker's parabolic traction bound (standard FASTSIM, as CONTACT's; default)"
+)
+FASTSIM_BOUNDS.register(
+    "pressure", _bound_pressure, "traction bound mu p with the grid's own pressure (semi-elliptic, KP or exact)"
+)
 
 
 @dataclass(frozen=True)
@@ -158,11 +172,7 @@ def fastsim(
     cite("Kalker1982")
     if law.falling:
         cite("Polach2005")
-    if opts.bound == "pressure":
-        p = grid.pressure
-    else:
-        ellipse = opts.ellipse or getattr(getattr(grid, "patch", None), "ellipse", None)
-        p = _parabolic_cached(grid, ellipse)
+    p = FASTSIM_BOUNDS[opts.bound].function(grid, opts)
     rev = (slice(None), slice(None, None, -1))
     xf = np.ascontiguousarray(grid.x[rev])
     pf = np.ascontiguousarray(p[rev])

@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike
 
 from wheelrail.errors import InputError
 from wheelrail.materials import STEEL, Material
+from wheelrail.registry import Registry
 
 __all__ = [
     "HEAT_PARTITIONS",
@@ -44,12 +45,30 @@ __all__ = [
     "constant_flux_temperature",
 ]
 
-#: heat-partition rules, name -> description
-HEAT_PARTITIONS = {
-    "speed": "equal surface temperatures: alpha = b_w sqrt(v_w) / (b_w sqrt(v_w) + b_r sqrt(v)) (default)",
-    "effusivity": "alpha = b_w / (b_w + b_r) (CONTACT's choice)",
-    "half": "alpha = 1/2",
-}
+
+def _alpha_speed(vw, vr, bw, br):
+    return bw * np.sqrt(vw) / (bw * np.sqrt(vw) + br * np.sqrt(vr))
+
+
+def _alpha_effusivity(vw, vr, bw, br):
+    return np.full(np.broadcast(vw, vr).shape, bw / (bw + br))
+
+
+def _alpha_half(vw, vr, bw, br):
+    return np.full(np.broadcast(vw, vr).shape, 0.5)
+
+
+#: heat-partition rules: name -> alpha(v_w, v_r, b_w, b_r), description, ``code`` (the closed loop's compiled
+#: kernel's number for the rule, wheelrail.dynamics._records.HP_*)
+HEAT_PARTITIONS = Registry("heat-partition rule")
+HEAT_PARTITIONS.register(
+    "speed",
+    _alpha_speed,
+    "equal surface temperatures: alpha = b_w sqrt(v_w) / (b_w sqrt(v_w) + b_r sqrt(v)) (default)",
+    code=0,
+)
+HEAT_PARTITIONS.register("effusivity", _alpha_effusivity, "alpha = b_w / (b_w + b_r) (CONTACT's choice)", code=1)
+HEAT_PARTITIONS.register("half", _alpha_half, "alpha = 1/2", code=2)
 
 
 def _speeds(wheel_speed, rail_speed):
@@ -93,15 +112,9 @@ def heat_partition(
             # one pair of speeds (a time step): the same formula without numpy's per-call cost
             sw = bw * math.sqrt(wheel_speed)
             return sw / (sw + br * math.sqrt(rail_speed))
+    rule = HEAT_PARTITIONS[mode]  # (an unknown name: one line listing the rules)
     vw, vr = _speeds(wheel_speed, rail_speed)
-    if mode == "speed":
-        a = bw * np.sqrt(vw) / (bw * np.sqrt(vw) + br * np.sqrt(vr))
-    elif mode == "effusivity":
-        a = np.full(np.broadcast(vw, vr).shape, bw / (bw + br))
-    elif mode == "half":
-        a = np.full(np.broadcast(vw, vr).shape, 0.5)
-    else:
-        raise InputError(f"unknown heat-partition mode {mode!r}; valid: speed, effusivity, half")
+    a = rule.function(vw, vr, bw, br)
     return a[()] if np.ndim(a) == 0 else a
 
 
