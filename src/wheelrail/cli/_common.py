@@ -365,13 +365,26 @@ def _warn_unconverged(n_bad, n, where):
         )
 
 
+def _old_temperature_option(p):
+    """``--temperature`` is the ambient in ``braking``, ``stop`` and ``wsp-test``; where the quantity is the entry
+    temperature the option is ``--entry-temperature``, and the old spelling is refused with the new one."""
+    import argparse
+
+    p.add_argument("--temperature", dest="old_temperature", default=None, help=argparse.SUPPRESS)
+
+
 def _entry_temperature_needs_ecf(args, model: str) -> None:
-    """Only the ECF has an entry temperature: ``--temperature`` for another model would be ignored."""
+    """Only a model with temperature has an entry temperature: ``--entry-temperature`` for another would be
+    ignored."""
     from wheelrail.tangential.models import TANGENTIAL_MODELS
 
-    if args.temperature is not None and not TANGENTIAL_MODELS[model].info["temperature"]:
+    if getattr(args, "old_temperature", None) is not None:
+        raise WheelRailError("--temperature is the ambient of braking and stop runs; the entry temperature of a "
+                             "creep curve or a calibration is --entry-temperature")  # fmt: skip
+    info = TANGENTIAL_MODELS[model].info["temperature"]
+    if args.entry_temperature is not None and not info:
         raise WheelRailError(
-            f"--temperature sets the entry temperature of a model with one; the {model} model has none"
+            f"--entry-temperature sets the entry temperature of a model with one; the {model} model has none"
         )
 
 

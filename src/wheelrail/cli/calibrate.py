@@ -11,6 +11,7 @@ from wheelrail.cli._common import (
     _fields,
     _int,
     _num,
+    _old_temperature_option,
     _writable,
 )
 from wheelrail.errors import WheelRailError
@@ -29,7 +30,9 @@ def add_parser(sub, name: str, help: str) -> None:
         help="CSV: creepage [%%], mu [-]; optional speed [km/h], load [kN], temperature [°C], weight [-]",
     )
     p.add_argument("--speed", type=_num("speed"), default=None, help="speed of points without one [km/h]")
-    p.add_argument("--temperature", type=_num("temperature"), default=None, help="entry temperature [°C] (25)")
+    p.add_argument("--entry-temperature", type=_num("entry-temperature"), default=None,
+                   help="entry temperature [°C] of rows that give none (25)")  # fmt: skip
+    _old_temperature_option(p)
     p.add_argument("--semi-axes", default=None, help="explicit Hertz ellipse a,b [mm] instead of profiles")
     _add_profile_options(p)
     p.add_argument("--fit", default=None, help="parameters to fit, e.g. mu0,A,B (default all not fixed)")
@@ -116,7 +119,7 @@ def _cmd_calibrate(args):
         data,
         contact,
         speed=speed,
-        temperature=25.0 if args.temperature is None else args.temperature,
+        temperature=25.0 if args.entry_temperature is None else args.entry_temperature,
         fit=tuple(cfg["fit"]) if cfg.get("fit") else None,
         fixed=cfg.get("fixed"),
         bounds={k: tuple(v) for k, v in cfg.get("bounds", {}).items()},

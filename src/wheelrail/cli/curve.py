@@ -13,6 +13,7 @@ from wheelrail.cli._common import (
     _friction,
     _num,
     _nums,
+    _old_temperature_option,
     _progress,
     _warn_unconverged,
     _writable,
@@ -35,12 +36,13 @@ def add_parser(sub, name: str, help: str) -> None:
     p.add_argument("--lateral", default="0", help="lateral creepage eta [%%]: one value or a range (default 0)")
     p.add_argument("--spin", default="0", help="spin creepage phi [1/m]: one value or a range (default 0)")
     p.add_argument(
-        "--temperature",
-        type=_nums("temperature"),
+        "--entry-temperature",
+        type=_nums("entry-temperature"),
         default=None,
         help="temperature of the surfaces (and of the water) entering the contact [°C], one or a comma list "
         "(default 25; models with a temperature only)",
     )
+    _old_temperature_option(p)
     p.add_argument("--mu", type=_num("mu"), default=None, help="FASTSIM friction coefficient mu0 [-] (default 0.3)")
     p.add_argument("--falling", default=None, help="FASTSIM falling friction A,B (B in s/m), Polach's form")
     from wheelrail.tangential.fastsim import FASTSIM_BOUNDS
@@ -86,7 +88,7 @@ def _cmd_curve(args):
     model = model_from_fields(_fields(args, "model"), params=params, options=options)
     _entry_temperature_needs_ecf(args, model.model)
     contact = contact_from_fields(_fields(args, "contact"))
-    temperatures = [25.0] if args.temperature is None else args.temperature
+    temperatures = [25.0] if args.entry_temperature is None else args.entry_temperature
     speeds = args.speed
     for v in speeds:
         for t in temperatures:
