@@ -8,7 +8,7 @@ KERNELS := $(VENV)/.kernels
 KERNEL_SOURCES := $(addprefix src/wheelrail/,tangential/_kernels.py tangential/_scalars.py tangential/_codes.py \
 	parameters/layout.py lubrication.py normal/_elliptic_kernel.py tangential/_exact_kernels.py)
 
-.PHONY: demo test bench lint format install kernels clean figures
+.PHONY: demo test bench lint format install kernels clean figures api
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -36,6 +36,10 @@ demo: $(STAMP) $(KERNELS)
 
 test: $(STAMP) $(KERNELS)
 	$(BIN)/python -m pytest -q
+
+# the API reference (Sphinx + numpydoc, every warning an error) into docs/api/_build
+api: $(STAMP)
+	$(BIN)/python docs/api/build.py
 
 # every figure of the README and docs, and the numbers they print (docs/img/figures.json, checked by the tests)
 figures: $(STAMP) $(KERNELS)
