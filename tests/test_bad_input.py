@@ -192,3 +192,28 @@ def test_bad_input(files, tmp_path, capsys, argv, needle):
     out = tmp_path / "out"
     for marker in ("summary.json", "report.md", "index.csv", "braking_summary.json"):
         assert not (out / marker).exists()
+
+
+def _one_line(capsys, argv):
+    code = main(argv)
+    err = capsys.readouterr().err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert code == 2 and len(lines) == 1 and lines[0].startswith("wheelrail: error:"), err
+    return lines[0]
+
+
+def test_bounded_reads_refuse_fifos_devices_and_oversized_files(tmp_path, capsys, monkeypatch):
+    import os
+
+    fifo = tmp_path / "wheel.fifo"
+    os.mkfifo(fifo)  # nobody writes to it: a reader that opened it would wait for ever
+    assert "not a regular file" in _one_line(capsys, ["contact", "--wheel", str(fifo)])
+    line = _one_line(capsys, ["calibrate", "--model", "polach", "--data", "/dev/zero", "--speed", "36"])
+    assert "not a regular file" in line
+    big = tmp_path / "big.csv"
+    with open(big, "wb") as fh:  # 3 MiB (sparse) against a limit of 1 MiB
+        fh.truncate(3 * 1024 * 1024)
+    monkeypatch.setenv("WHEELRAIL_MAX_INPUT_MB", "1")
+    line = _one_line(capsys, ["calibrate", "--model", "polach", "--data", str(big), "--speed", "36"])
+    assert "3.0 MiB, over the 1 MiB" in line and "WHEELRAIL_MAX_INPUT_MB" in line
+    assert "is a directory" in _one_line(capsys, ["braking", "--programme", str(tmp_path) + "/"])

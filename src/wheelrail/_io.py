@@ -16,6 +16,7 @@ __all__ = [
     "directory_lock",
     "ensure_directory",
     "write_atomic",
+    "read_bytes",
     "read_text",
     "read_columns",
     "Column",
@@ -68,19 +69,58 @@ def write_atomic(path, content) -> Path:
     return path
 
 
-def read_text(path, what: str = "file") -> str:
-    """Read a text file; one readable error (naming ``what`` and the path) when it cannot be read.
+#: the largest input file wheelrail reads (profiles, CSVs, TOML, summaries) [MiB]; ``WHEELRAIL_MAX_INPUT_MB``
+#: in the environment changes it
+MAX_INPUT_MB = 64.0
 
-    A byte-order mark is honoured and removed (UTF-8, UTF-16); undecodable bytes become U+FFFD, so that a
-    binary file fails on its content with the reader's own message.
-    """
-    path = Path(path)
+
+def input_limit() -> int:
+    """The input-file size limit in bytes (:data:`MAX_INPUT_MB`, or ``$WHEELRAIL_MAX_INPUT_MB``)."""
+    text = os.environ.get("WHEELRAIL_MAX_INPUT_MB")
     try:
-        raw = path.read_bytes()
+        mb = float(text) if text else MAX_INPUT_MB
+    except ValueError:
+        raise InputError(f"WHEELRAIL_MAX_INPUT_MB={text!r} must be a number of MiB") from None
+    return int(max(mb, 0.0) * 1024 * 1024)
+
+
+def read_bytes(path, what: str = "file") -> bytes:
+    """The bytes of an input file, read bounded: only a regular file (a FIFO, a device or a socket could block or
+    never end), at most :func:`input_limit` bytes (a file that grows while it is read cannot run away); one
+    readable error naming ``what`` and the path otherwise."""
+    import stat
+
+    path = Path(path)
+    limit = input_limit()
+    try:
+        st = path.stat()
+        if stat.S_ISDIR(st.st_mode):
+            raise InputError(f"{what} {path} is a directory: give a file")
+        if not stat.S_ISREG(st.st_mode):
+            raise InputError(f"{what} {path} is not a regular file (a device, FIFO or socket): give a file")
+        if st.st_size > limit:
+            raise InputError(f"{what} {path} is {st.st_size / 1048576:.1f} MiB, over the {limit / 1048576:g} MiB "
+                             "wheelrail reads from an input file (WHEELRAIL_MAX_INPUT_MB raises it)")  # fmt: skip
+        with open(path, "rb") as fh:
+            raw = fh.read(limit + 1)
     except FileNotFoundError:
         raise InputError(f"{what} {path} not found") from None
     except OSError as exc:
         raise InputError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
+    if len(raw) > limit:
+        raise InputError(f"{what} {path} grew past the {limit / 1048576:g} MiB wheelrail reads from an input file "
+                         "while it was read")  # fmt: skip
+    return raw
+
+
+def read_text(path, what: str = "file") -> str:
+    """Read a text file (:func:`read_bytes`: bounded, regular files only); one readable error (naming ``what`` and
+    the path) when it cannot be read.
+
+    A byte-order mark is honoured and removed (UTF-8, UTF-16); undecodable bytes become U+FFFD, so that a
+    binary file fails on its content with the reader's own message.
+    """
+    raw = read_bytes(path, what)
     if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
         return raw.decode("utf-16", errors="replace")
     return raw.decode("utf-8-sig", errors="replace")
@@ -301,9 +341,12 @@ def file_sha256(path) -> str:
     """SHA-256 of a file's content, remembered per (path, modification time, size) so that a file read again in
     the same process (a sweep's status, index and dataset, every case naming one profile) is hashed once."""
     import hashlib
+    import stat
 
     p = Path(path)
     st = p.stat()
+    if not stat.S_ISREG(st.st_mode):  # a FIFO or a device named on a command line: not read (it could block)
+        raise OSError(f"{p} is not a regular file")
     key = (str(p.resolve()), st.st_mtime_ns, st.st_size)
     digest = _SHA256.get(key)
     if digest is None:

@@ -682,10 +682,9 @@ def _read_cached(path: Path, kind, kwargs) -> Profile:
     object (hashing costs microseconds, parsing milliseconds); a changed file is read anew."""
     import hashlib
 
-    try:
-        digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    except OSError as exc:
-        raise InputError(f"profile {path}: cannot be read ({exc.strerror or exc})") from None
+    from wheelrail._io import read_bytes
+
+    digest = hashlib.sha256(read_bytes(path, "profile file")).hexdigest()
     key = (digest, str(path), kind, tuple(sorted((k, repr(v)) for k, v in kwargs.items())))
     prof = _FILE_CACHE.get(key)
     if prof is None:

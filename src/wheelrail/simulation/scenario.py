@@ -246,7 +246,7 @@ def programme_from_name(
     """``sine``, ``cosine``, ``eq23`` or a CSV file path."""
     if name in PROGRAMMES:
         return PROGRAMMES[name].function(max_creepage, duration, limit, limit_mode)
-    if Path(name).exists() and not Path(name).is_dir():
+    if Path(name).exists():  # (a folder or a device: the reader says what it is)
         return TabulatedProgramme.from_csv(name)
     if Path(name).suffix or "/" in str(name) or "\\" in str(name):
         raise InputError(f"creepage programme file {name!r} not found")
