@@ -37,6 +37,12 @@ SCHEMAS = {
 }
 _STATUS = {"calibration", "literature", "published"}
 _TABLES = ("coefficients", "options", "provenance")
+#: the top-level keys a parameter set may hold (tables and values); anything else is refused with the nearest one
+SET_KEYS = (
+    "description", "status", "source", "calibrated_to", "calibration_script", "checked", "citations", "law",
+    "extends", "extends_description", "model", "fitted_on", "T_range_C", "p_range_MPa",
+    "coefficients", "options", "provenance", "validity",
+)  # fmt: skip
 
 
 def _sets_dir(model):
@@ -222,6 +228,15 @@ def validity_notes(validity: dict, name: str, speed_kmh=None, entry_temperature_
 
 def _validate(data, model, name):
     where = f"parameter set {model}/{name}"
+    stray = [k for k in data if k not in SET_KEYS]
+    if stray:
+        import difflib
+
+        hints = []
+        for k in stray:
+            near = difflib.get_close_matches(k, SET_KEYS, n=1)
+            hints.append(f"{k!r}" + (f" (did you mean {near[0]!r}?)" if near else ""))
+        raise InputError(f"{where}: unknown key(s) {', '.join(hints)}; valid: {', '.join(SET_KEYS)}")
     for key, band in data.get("validity", {}).items():
         if key == "basis":
             if not isinstance(band, str):
