@@ -19,6 +19,7 @@ def files(tmp_path_factory):
     (d / "zip.toml").write_text("[zip]\nspeed_kmh = [1.0, 2.0]\nparams = ['wet']\n")
     (d / "ok.toml").write_text("[base]\nduration_s = 1.0\ntime_step_s = 0.1\n[vary]\nspeed_kmh = [300]\n")
     (d / "notasweep").mkdir()
+    (d / "late_demand.csv").write_text("time [s],deceleration [m/s^2]\n2,1.0\n5,1.0\n")  # starts at 2 s
     (d / "typo_set.toml").write_text('extends = "wet"\n[coefficents]\nLe = 0.9\n')  # a table misspelt
     gap = '[[section]]\nstart_m = 0\nend_m = 300\nparams = "wet"\n[[section]]\nstart_m = 400\nparams = "dry"\n'
     (d / "gap.toml").write_text(gap)
@@ -150,6 +151,7 @@ CATALOGUE = [
     (["sweep", "{ok.toml}", "--out", "{out}", "--scheduler", "http://127.0.0.1:8787"], "scheduler address"),
     (["curve", "--model", "fastsim", "--entry-temperature", "100"], "the fastsim model has none"),
     (["curve", "--temperature", "40"], "is --entry-temperature"),
+    (["stop", "--speed", "50", "--model", "polach", "--demand-file", "{late_demand.csv}"], "its times start at 2 s"),
     (["curve", "--params", "{typo_set.toml}"], "unknown key(s) 'coefficents' (did you mean 'coefficients'?)"),
     (["calibrate", "--model", "polach", "--data", "{nomu.csv}", "--speed", "36"], "no 'mu [-]' column"),
     (["calibrate", "--model", "polach", "--data", "{meas.csv}"], "give the speed"),

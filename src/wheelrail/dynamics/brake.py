@@ -78,9 +78,14 @@ class BrakeDemand:
         """Read ``time [s], deceleration [m/s^2]`` rows.
 
         With a header the columns are found by name (``time``/``t``, ``deceleration``/``demand``/``a``) and must
-        state their units (``[s]``/``[ms]``; ``[m/s^2]``); without one, two columns in s and m/s².
+        state their units (``[s]``/``[ms]``; ``[m/s^2]``); without one, two columns in s and m/s². The file must
+        start at 0 s (a series that begins later would leave the demand before it to a guess); after its last
+        row the last demand is held, to the stop.
         """
         (t, a), _ = read_columns(path, "demand file", _DEMAND_COLUMNS)
+        if t and t[0] != 0.0:
+            raise InputError(f"demand file {path}: its times start at {t[0]:g} s; give the demand from 0 s (a row at "
+                             "0 s, e.g. 0 m/s^2 before the brake is applied)")  # fmt: skip
         return cls(deceleration=max(a) if a else 1.0, times=tuple(t), decelerations=tuple(a))
 
 
