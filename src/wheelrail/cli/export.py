@@ -79,13 +79,10 @@ def _cmd_export_table(args) -> int:
     from pathlib import Path
 
     from wheelrail.dynamics import MapAxes, build_map
-    from wheelrail.dynamics.table_export import write_table
+    from wheelrail.dynamics.table_export import check_formats, write_table
     from wheelrail.inputs import check_fields, contact_from_fields, model_from_fields
 
-    formats = tuple(f.strip() for f in args.format.split(",") if f.strip())
-    bad = [f for f in formats if f not in ("nc", "csv")]
-    if bad or not formats:
-        raise InputError(f"--format {args.format!r}: give nc, csv or both (comma-separated)")
+    formats = check_formats(f.strip() for f in args.format.split(",") if f.strip())  # before the map is built
     params = _friction(args) if (args.mu is not None or args.falling is not None) else None
     model = model_from_fields(_fields(args, "model"), params=params)
     contact = contact_from_fields(_fields(args, "contact"))

@@ -32,6 +32,28 @@ TABLE_RULES = (
 )
 
 
+#: the formats a table is written in
+TABLE_FORMATS = ("nc", "csv")
+
+
+def check_formats(formats) -> tuple:
+    """The formats, refused in one line unless each is one of :data:`TABLE_FORMATS` (and there is one)."""
+    from wheelrail.errors import InputError
+
+    formats = tuple(formats)
+    bad = [f for f in formats if f not in TABLE_FORMATS]
+    if bad or not formats:
+        raise InputError(f"table formats {', '.join(map(repr, bad)) or '(none)'}: give nc, csv or both")
+    return formats
+
+
+def _stem(stem) -> Path:
+    """The tables' path without extension, its folder made."""
+    stem = Path(stem)
+    ensure_directory(stem.parent if str(stem.parent) else Path("."))
+    return stem
+
+
 def map_dataset(amap, record: dict | None = None):
     """The map as an xarray Dataset: ``mu`` [1] and ``T_max`` [°C] over ``creepage`` [1], ``speed`` [m/s] and
     ``entry_temperature`` [°C], with the map's model, contact, tolerance and measured error in the attributes (and
@@ -93,16 +115,12 @@ def write_table(amap, stem, formats=("nc", "csv"), record: dict | None = None) -
     record : dict, optional
         The provenance (:func:`wheelrail.provenance.record`); default a new record.
     """
-    from wheelrail.errors import InputError
     from wheelrail.provenance import comment_lines
     from wheelrail.provenance import record as new_record
 
-    bad = [f for f in formats if f not in ("nc", "csv")]
-    if bad or not formats:
-        raise InputError(f"table formats {', '.join(bad) or '(none)'}: give nc, csv or both")
+    check_formats(formats)
     rec = record or new_record(title="wheelrail adhesion table")
-    stem = Path(stem)
-    ensure_directory(stem.parent if str(stem.parent) else Path("."))
+    stem = _stem(stem)
     paths = {}
     if "nc" in formats:
         ds = map_dataset(amap, rec)
@@ -204,7 +222,7 @@ def combined_table(model, contact, creepage, lateral, spin, speeds, entry_temper
     vals = {k: np.empty(shape) for k, _, _ in _COMBINED}
     converged = True
     done, total = 0, shape[1] * shape[2] * shape[3]
-    curves = {}
+    first = None
     for j, eta in enumerate(axes[1]):
         for k, phi in enumerate(axes[2]):
             for m, v in enumerate(axes[3]):
@@ -216,11 +234,10 @@ def combined_table(model, contact, creepage, lateral, spin, speeds, entry_temper
                 vals["mz"][:, j, k, m] = t["Mz"] / load
                 vals["T_max"][:, j, k, m] = t["T_max"]
                 converged &= bool(np.all(t["converged"]))
-                curves[(j, k, m)] = t
+                first = first or t.attrs
                 done += 1
                 if progress is not None:
                     progress(done, total)
-    first = next(iter(curves.values())).attrs
     table = CombinedTable(tuple(axes), vals, {"model": {"model": first["model"], "parameter_set":
                           first["parameter_set"]}, "contact": first["contact"], "entry_temperature":
                           float(entry_temperature), "converged": converged})  # fmt: skip
@@ -241,16 +258,12 @@ def combined_table(model, contact, creepage, lateral, spin, speeds, entry_temper
 def write_combined_table(table: CombinedTable, stem, formats=("nc", "csv"), record: dict | None = None) -> dict:
     """Write a :class:`CombinedTable` as ``<stem>.nc`` (dimensions creepage, lateral_creepage, spin, speed) and/or
     ``<stem>.csv`` (one row per node, the creepage fastest, then lateral creepage, spin, speed). Returns the paths."""
-    from wheelrail.errors import InputError
     from wheelrail.provenance import comment_lines, netcdf_attributes
     from wheelrail.provenance import record as new_record
 
-    bad = [f for f in formats if f not in ("nc", "csv")]
-    if bad or not formats:
-        raise InputError(f"table formats {', '.join(bad) or '(none)'}: give nc, csv or both")
+    check_formats(formats)
     rec = record or new_record(title="wheelrail combined creep-force table")
-    stem = Path(stem)
-    ensure_directory(stem.parent if str(stem.parent) else Path("."))
+    stem = _stem(stem)
     rules = ("F/N at the nodes; interpolate multilinearly in each axis; clamp to the axes; signs as wheelrail "
              "curve gives them (Fx opposes the sliding at positive creepage)")  # fmt: skip
     err = table.meta.get("max_error")
