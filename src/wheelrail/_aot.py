@@ -93,13 +93,10 @@ def module_name() -> str:
 
 def cache_dir() -> Path:
     """Where a module built on first use goes (an installed package's folder may not be writable):
-    ``$WHEELRAIL_CACHE/kernels``, else the user's cache folder of the platform (platformdirs), ``kernels``."""
-    base = os.environ.get("WHEELRAIL_CACHE")
-    if not base:
-        from platformdirs import user_cache_dir
+    wheelrail's cache folder ``kernels`` (:func:`wheelrail._io.cache_folder`)."""
+    from wheelrail._io import cache_folder
 
-        base = user_cache_dir("wheelrail", appauthor=False)
-    return Path(base) / "kernels"
+    return cache_folder("kernels")
 
 
 def _from_file(name: str, folder: Path):

@@ -13,6 +13,7 @@ from pathlib import Path
 from wheelrail.errors import InputError
 
 __all__ = [
+    "cache_folder",
     "directory_lock",
     "ensure_directory",
     "write_atomic",
@@ -25,6 +26,18 @@ __all__ = [
     "to_json",
     "file_sha256",
 ]
+
+
+def cache_folder(sub: str) -> Path:
+    """wheelrail's cache folder ``sub`` (``maps``, ``kernels``): under ``$WHEELRAIL_CACHE``, else under the user's
+    cache folder of the platform (platformdirs: ``~/.cache/wheelrail`` on Linux, ``~/Library/Caches/wheelrail`` on
+    macOS, ``%LOCALAPPDATA%\\wheelrail\\Cache`` on Windows). Not created here."""
+    base = os.environ.get("WHEELRAIL_CACHE")
+    if not base:
+        from platformdirs import user_cache_dir
+
+        base = user_cache_dir("wheelrail", appauthor=False)
+    return Path(base) / sub
 
 
 def ensure_directory(path) -> Path:

@@ -18,7 +18,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -26,9 +25,10 @@ from pathlib import Path
 import numpy as np
 
 from wheelrail import __version__
-from wheelrail._io import ensure_directory, write_atomic
+from wheelrail._io import cache_folder, ensure_directory, write_atomic
 from wheelrail.errors import ConvergenceError, InputError
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
+from wheelrail.tangential.result import combine
 from wheelrail.tangential.state import RollingState
 
 __all__ = ["AdhesionMap", "MapAxes", "DirectModel", "build_map", "cache_directory", "error_along", "STRATA"]
@@ -126,15 +126,8 @@ class MapAxes:
 
 
 def cache_directory() -> Path:
-    """Where maps are cached: ``$WHEELRAIL_CACHE`` or the user's cache folder of the platform (platformdirs:
-    ``~/.cache/wheelrail`` on Linux, ``~/Library/Caches/wheelrail`` on macOS, ``%LOCALAPPDATA%\\wheelrail\\Cache``
-    on Windows), sub-folder ``maps``."""
-    base = os.environ.get("WHEELRAIL_CACHE")
-    if not base:
-        from platformdirs import user_cache_dir
-
-        base = user_cache_dir("wheelrail", appauthor=False)
-    return Path(base) / "maps"
+    """Where maps are cached: wheelrail's cache folder ``maps`` (:func:`wheelrail._io.cache_folder`)."""
+    return cache_folder("maps")
 
 
 def _read_cached(path: Path, key: str):
@@ -179,8 +172,6 @@ class DirectModel:
         xi = min(xi, LOCKED_CREEPAGE)
         state = RollingState.from_creepage(v, xi)
         Tw = self.water_temperature
-        from wheelrail.tangential.result import combine
-
         tot = combine(self.model.evaluate(g, f, state, entry_temperature=T, water_temperature=Tw)
                       for g, f in zip(self.grids, self.flex))  # fmt: skip
         self.evaluations += 1

@@ -106,6 +106,7 @@ class ContactElement:
         """The outputs (:data:`CONTACT_OUTPUTS`, SI and °C) at vehicle speed and wheel circumferential speed [m/s],
         normal load [N], lateral creepage [-], spin [1/m] and entry temperature [°C]. A load ≤ 0 (the wheel lifted)
         gives no force; the creepage is (v − v_w)/max(v, 0.1 m/s), limited to ±0.99."""
+        from wheelrail.tangential.result import combine
         from wheelrail.tangential.state import RollingState
 
         vals = (vehicle_speed, wheel_speed, normal_load, lateral_creepage, spin, entry_temperature)
@@ -119,8 +120,6 @@ class ContactElement:
         if normal_load <= 0:
             return out
         state = RollingState.from_creepage(v, xi, float(lateral_creepage), float(spin))
-        from wheelrail.tangential.result import combine
-
         tot = combine(self.model.evaluate(g, f, state, entry_temperature=T)
                       for g, f in self._contact_at(float(normal_load)))  # fmt: skip
         out["Fx"], out["Fy"], out["mu"] = tot.force_x, tot.force_y, tot.mu

@@ -25,6 +25,7 @@ from wheelrail.simulation.scenario import BrakingScenario
 from wheelrail.simulation.setup import ContactSetup, ModelSetup
 from wheelrail.tangential.ecf import prefer_threads
 from wheelrail.tangential.kinematics import SlidingHistory
+from wheelrail.tangential.result import combine
 from wheelrail.tangential.state import RollingState
 from wheelrail.thermal.flash import entry_temperature, heat_partition
 from wheelrail.thermal.wheel_memory import WheelThermalMemory
@@ -411,8 +412,6 @@ class _Recorder:
         self.series = {k: np.zeros(n) for k in SERIES}
 
     def record(self, i, state, results: Any, T_entry, T_tread):
-        from wheelrail.tangential.result import combine
-
         s, tot = self.series, combine(results)
         s["vehicle_speed"][i] = state.vehicle_speed
         s["wheel_speed"][i] = state.wheel_speed
