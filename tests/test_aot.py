@@ -200,16 +200,7 @@ def test_a_sweep_task_runs_one_thread_without_loading_numba(tmp_path):
 def _first_use(monkeypatch, tmp_path, builder):
     """ensure_built as a fresh install meets it: no module beside the package, an empty cache, building allowed;
     ``builder(folder)`` stands in for the compiler run (returns its exit status)."""
-    import importlib
-
-    real_import = importlib.import_module
-
-    def no_package_module(name, *a):
-        if name.startswith("wheelrail._aot_"):
-            raise ImportError(name)
-        return real_import(name, *a)
-
-    monkeypatch.setattr(_aot.importlib, "import_module", no_package_module)
+    monkeypatch.setattr(_aot, "_HERE", tmp_path / "package")  # no module beside the package
     monkeypatch.setenv("WHEELRAIL_CACHE", str(tmp_path))
     monkeypatch.delenv("WHEELRAIL_AOT_BUILD", raising=False)
     monkeypatch.setattr(_aot, "_module", _aot._UNSET)
@@ -266,3 +257,34 @@ def test_a_failed_first_use_build_says_why_once_and_the_jit_kernels_run(monkeypa
     k, e = np.empty(8), np.empty(8)
     _aot.run("complete_elliptic", (m, k, e), _jit_elliptic)  # the JIT kernel answers
     assert np.all(np.isfinite(k)) and k[0] == pytest.approx(np.pi / 2)
+
+
+@built
+@pytest.mark.parametrize("keep", [1000, 5000, 100_000])
+def test_a_truncated_module_is_refused_before_loading_and_built_again(monkeypatch, tmp_path, keep):
+    """A module cut short (a copy or build interrupted) made the dynamic loader fault (SIGBUS, no message): it is
+    found damaged from its ELF header, said once, removed from the cache and built again (bad-input class 1)."""
+    import io
+    import shutil
+
+    here = Path(_aot.__file__).resolve().parent
+    module = next(here.glob(f"{_aot.module_name()}.*"))
+    assert _aot.damaged(module) is None
+    built_again = []
+
+    def builder(folder):
+        built_again.append(folder)
+        shutil.copyfile(module, folder / module.name)
+        return 0
+
+    _first_use(monkeypatch, tmp_path, builder)
+    cached = tmp_path / "kernels" / module.name
+    cached.parent.mkdir(parents=True)
+    cached.write_bytes(module.read_bytes()[:keep])
+    assert "is truncated" in _aot.damaged(cached)
+    err = io.StringIO()
+    monkeypatch.setattr("sys.stderr", err)
+    assert _aot._find() is None and not cached.exists()  # refused without loading, removed
+    assert err.getvalue().count("is truncated") == 1
+    assert _aot.load() is not None and built_again  # built again on first use
+    assert _aot.damaged(cached) is None

@@ -122,7 +122,7 @@ CATALOGUE = [
     (["wsp-test", "--controller", "{ctl.py}:NoPeriod"], "needs a period"),
     (["wsp-test", "--controller", "{broken.py}:Broken"], "failed to import: SyntaxError"),
     (["wsp-test", "--speeds", "300,fast"], "comma list"),
-    (["contact", "--method", "exact", "--element", "0"], "element_size"),
+    (["contact", "--method", "exact", "--element", "0"], "= 0 mm is outside [0.01, 2] mm"),
     (["curve", "--bound", "pressure"], "--model fastsim"),
     (["contact", "--roll-axis", "axle"], "invalid choice"),
     # issue 11: nothing silently wrong
@@ -153,7 +153,7 @@ CATALOGUE = [
     (["curve", "--temperature", "40"], "is --entry-temperature"),
     (["stop", "--speed", "50", "--model", "polach", "--demand-file", "{late_demand.csv}"], "its times start at 2 s"),
     (["curve", "--params", "{typo_set.toml}"], "unknown key(s) 'coefficents' (did you mean 'coefficients'?)"),
-    (["calibrate", "--model", "polach", "--data", "{nomu.csv}", "--speed", "36"], "no 'mu [-]' column"),
+    (["calibrate", "--model", "polach", "--data", "{nomu.csv}", "--speed", "36"], "no column named 'mu'"),
     (["calibrate", "--model", "polach", "--data", "{meas.csv}"], "give the speed"),
     (["calibrate", "--model", "ecf", "--data", "{meas.csv}", "--speed", "36"], "which ECF coefficients"),
     (
@@ -164,7 +164,7 @@ CATALOGUE = [
     (["contact", "--method", "hertz", "--epsilon", "0.2"], "method 'hertz' does not use it"),
     (["contact", "--element", "0.1"], "method 'kp' does not use it"),
     (["contact", "--patch-combination", "3"], "D_COMB: method 'kp' does not use it"),
-    (["contact", "--method", "exact", "--patch-combination", "9"], "must lie in [0, 0.008]"),
+    (["contact", "--method", "exact", "--patch-combination", "9"], "must lie in [0, 8] mm"),
     (["curve", "--semi-axes", "6,4", "--wheel", "worn-wheel", "--dy", "5"], "wheel, dy_mm would be ignored"),
     (["curve", "--out", "{notasweep}/c.csv", "--speed=-300"], "outside (0, 1000) km/h"),
 ]

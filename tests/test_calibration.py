@@ -90,11 +90,11 @@ def test_several_curves_are_fitted_together_and_reported_apart():
 @pytest.mark.parametrize(
     "text,needle",
     [
-        ("creepage [%],mu [-]\n150,0.1\n2,0.2\n3,0.2\n", "must lie in (-100, 100) %"),
+        ("creepage [%],mu [-]\n150,0.1\n2,0.2\n3,0.2\n", "= 150 % is outside (-100, 100) %"),
         ("creepage [%],mu [-]\n1,0.1\n", "at least two points"),
         ("creepage [%],mu [-]\n1,nan\n2,0.2\n3,0.2\n", "not finite"),
-        ("creepage [%],speed [km/h]\n1,30\n2,30\n", "no 'mu [-]' column"),
-        ("creepage,mu\n1,0.1\n2,0.2\n", "no 'creepage [%]' column"),
+        ("creepage [%],speed [km/h]\n1,30\n2,30\n", "no column named 'mu'"),
+        ("creepage,mu\n1,0.1\n2,0.2\n", "column 'creepage' states no unit"),
         ("creepage [%],mu [-]\n1,abc\n2,0.2\n", "m.csv:2"),
     ],
 )

@@ -96,3 +96,50 @@ def test_a_spec_that_names_one_case_twice_is_refused():
         SweepSpec({"vary": {"speed_kmh": [300, 300.0, 300]}})
     with pytest.raises(InputError, match="zip"):
         SweepSpec({"zip": {"speed_kmh": [300, 300], "params": ["wet", "wet"]}})
+
+
+#: fields that need a companion to mean anything (the combination is otherwise refused)
+_COMPANION = {
+    "element_mm": {"method": "exact"},
+    "patch_separation_mm": {"method": "exact"},
+    "target_creepage_pct": {"controller": "ideal"},
+    "radar_noise_mps": {"radar": True},
+    "epsilon": {"method": "kp"},
+    "speed_kmh": {"deceleration_mps2": 0.0},  # (a slow train must not stop before the run ends)
+}
+
+
+def _build(name, value):
+    from wheelrail.inputs import stop_from_fields
+
+    f = {name: value, **_COMPANION.get(name, {})}
+    if name == "duration_s":
+        f.update(time_step_s=value / 400, deceleration_mps2=0.0)  # (the step must divide the duration)
+    if FIELDS[name].group == "scenario":
+        return setup_from_fields({**f, "programme": "eq23"} if name == "limit_pct" else f)
+    return stop_from_fields(f)
+
+
+_RANGED = [k for k, f in FIELDS.items() if f.low is not None and f.type in (int, float)]
+
+
+@pytest.mark.parametrize("name", _RANGED)
+def test_a_fields_range_is_the_one_the_setups_accept(name):
+    """Probe M1/M3 (bad-input round 3): the fields' ranges and the dataclasses' disagreed, so a user told "(0, 20)"
+    was refused at 6 with an SI message. Every value inside a field's range is accepted by the set-up objects, and
+    every value outside it is refused by the field check, in the field's own unit."""
+    f = FIELDS[name]
+    br = f.brackets()
+    span = f.high - f.low
+    if f.type is int:
+        inside, outside = (f.low, f.high), (f.low - 1, f.high + 1)
+    else:
+        eps = 1e-9 * span
+        inside = (f.low + (eps if br[0] == "(" else 0.0), f.high - (eps if br[1] == ")" else 0.0))
+        outside = (f.low - (0.0 if br[0] == "(" else eps), f.high + (0.0 if br[1] == ")" else eps))
+    for v in inside:
+        _build(name, v)  # raises if a set-up object refuses a value the field allows
+    for v in outside:
+        with pytest.raises(InputError) as err:
+            _build(name, v)
+        assert str(err.value).startswith(f"{name} ("), str(err.value)  # the field check, in the field's unit

@@ -18,7 +18,6 @@ kernels' to the last bit (tested).
 from __future__ import annotations
 
 import hashlib
-import importlib
 import os
 from pathlib import Path
 
@@ -99,14 +98,56 @@ def cache_dir() -> Path:
     return cache_folder("kernels")
 
 
+def damaged(path: Path) -> str | None:
+    """Why the extension module file ``path`` must not be loaded (None: it looks whole). An ELF file shorter than
+    its own section-header table ends (a copy or a build cut short) is refused before the dynamic loader maps it:
+    the loader faults on a short ELF with SIGBUS instead of raising ``ImportError``. Other formats pass."""
+    import struct
+
+    try:
+        size = path.stat().st_size
+        with open(path, "rb") as fh:
+            head = fh.read(64)
+    except OSError as exc:
+        return f"cannot be read ({exc.strerror or exc})"
+    if head[:4] != b"\x7fELF":
+        return None if size else "is empty"
+    if len(head) < 64 or head[4] != 2:  # 64-bit ELF only (the 32-bit header is laid out otherwise)
+        return None if head[4:5] == b"\x01" else "has a truncated ELF header"
+    order = "<" if head[5] == 1 else ">"
+    (shoff,) = struct.unpack_from(order + "Q", head, 0x28)
+    shentsize, shnum = struct.unpack_from(order + "HH", head, 0x3A)
+    end = shoff + shentsize * shnum
+    if size < end:
+        return f"is truncated ({size} of {end} bytes)"
+    return None
+
+
+_told: set = set()
+
+
 def _from_file(name: str, folder: Path):
-    """The extension module ``name`` from ``folder``, or None."""
+    """The extension module ``name`` from ``folder``, or None (none there, or a damaged file: said once on stderr
+    and, in the cache folder, removed so that it is built again)."""
     import importlib.machinery
     import importlib.util
+    import sys
 
     for suffix in importlib.machinery.EXTENSION_SUFFIXES:
         path = folder / f"{name}{suffix}"
         if path.is_file():
+            why = damaged(path)
+            if why is not None:
+                if path not in _told:
+                    _told.add(path)
+                    again = "it is built again" if folder == cache_dir() else "the cache folder's is used or built"
+                    sys.stderr.write(f"wheelrail: the compiled kernels {path} {why}; {again}\n")
+                if folder == cache_dir():
+                    try:
+                        path.unlink()
+                    except OSError:
+                        pass
+                return None
             spec = importlib.util.spec_from_file_location(f"{__package__}.{name}", path)
             mod = importlib.util.module_from_spec(spec)
             spec.loader.exec_module(mod)
@@ -117,13 +158,14 @@ def _from_file(name: str, folder: Path):
 def _find():
     """The module of the current sources from the package's folder or :func:`cache_dir`, or None."""
     name = module_name()
-    try:
-        return importlib.import_module(f"{__package__}.{name}")
-    except ImportError:
+    for folder in (_HERE, cache_dir()):
         try:
-            return _from_file(name, cache_dir())
+            mod = _from_file(name, folder)
         except (ImportError, OSError):
-            return None
+            mod = None
+        if mod is not None:
+            return mod
+    return None
 
 
 def load():

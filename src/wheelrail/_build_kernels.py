@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import shutil
 from pathlib import Path
 
 from wheelrail import _aot
@@ -36,6 +37,7 @@ def build(directory: str | os.PathLike | None = None) -> Path:
     """Compile :data:`EXPORTS` into ``_aot_<fingerprint>`` in ``directory`` (default: the
     package's directory, where :func:`wheelrail._aot.load` looks), removing the modules of earlier sources there.
     Needs numba and a C compiler; returns the extension's path."""
+    import tempfile
     import warnings
 
     import numba
@@ -44,7 +46,10 @@ def build(directory: str | os.PathLike | None = None) -> Path:
     out = Path(directory) if directory is not None else Path(_aot.__file__).resolve().parent
     name = _aot.module_name()
     cc = CC(name)
-    cc.output_dir = str(out)
+    # compiled into a scratch folder beside the target and moved in whole (os.replace): a build cut short never
+    # leaves a truncated module where the loader looks
+    scratch = Path(tempfile.mkdtemp(prefix=".build-", dir=out))
+    cc.output_dir = str(scratch)
     cc.target_cpu = "host"  # the JIT kernels' target: the same instructions, the same results
     cc.verbose = False
     for kname, (modname, record, field_types) in EXPORTS.items():
@@ -55,13 +60,19 @@ def build(directory: str | os.PathLike | None = None) -> Path:
             rec_type = numba.typeof(getattr(mod, record)(*(t(1) for t in getattr(mod, field_types))))
         sig = _export_signature(getattr(mod, kname), dims, rec_type)
         cc.export(kname, sig)(_forward(getattr(mod, kname), len(dims)))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        cc.compile()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            cc.compile()
+        made = sorted(scratch.glob(f"{name}.*"))
+        if not made:
+            raise RuntimeError(f"numba.pycc wrote no {name} module into {out}")
+        for f in made:
+            os.replace(f, out / f.name)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
     _warm_jit_cache(numba)
     built = sorted(out.glob(f"{name}.*"))
-    if not built:
-        raise RuntimeError(f"numba.pycc wrote no {name} module into {out}")
     for old in out.glob(f"{_aot.PREFIX}*"):
         if not old.name.startswith(name + "."):
             old.unlink()

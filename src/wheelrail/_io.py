@@ -144,27 +144,49 @@ class Column:
     """A column a numeric CSV must hold: header names that identify it, and its units with factors to SI.
 
     ``units`` maps a unit as written in the header (``time [s]``, ``t_s``, ``creepage (%)``) to the factor
-    into the value the caller wants; the first unit is the one assumed for a file without a header.
+    into the value the caller wants; the first unit is the one assumed for a file without a header; a unit ``""``
+    lets a dimensionless column's header state none (``mu``). An ``optional`` column may be missing from the
+    header (its values are then ``default``); ``low``/``high`` bound the values (in SI, after conversion; ``open``
+    excludes the ends), refused with the file, line and column.
     """
 
     names: tuple
     units: dict
+    optional: bool = False
+    default: float = math.nan
+    low: float | None = None
+    high: float | None = None
+    open: bool = False
+
+    def bad(self, v: float) -> bool:
+        """``v`` (SI) lies outside the column's bounds."""
+        if self.low is not None and (v <= self.low if self.open else v < self.low):
+            return True
+        return self.high is not None and (v >= self.high if self.open else v > self.high)
+
+    def bounds(self, factor: float) -> str:
+        """The bounds in the unit of ``factor``, e.g. ``"(0, 1000]"``."""
+        lo = "-inf" if self.low is None else f"{self.low / factor:g}"
+        hi = "inf" if self.high is None else f"{self.high / factor:g}"
+        return f"{'(' if self.open else '['}{lo}, {hi}{')' if self.open else ']'}"
 
 
 def _header_unit(header: str, units: dict):
     """The unit a header cell states: ``name [u]``, ``name (u)``, ``name_u`` or ``name u``; None if none."""
     h = header.strip().lower()
+    lowered = {u.lower(): u for u in units}  # matched without case, returned as the caller spells it
     m = re.search(r"[\[(]\s*([^\])]*?)\s*[\])]\s*$", h)
     if m:
-        return m.group(1) if m.group(1) in units else "?" + m.group(1)
-    for u in sorted(units, key=len, reverse=True):
-        if h.endswith(("_" + u, " " + u)):
-            return u
+        return lowered.get(m.group(1), "?" + m.group(1))
+    for u in sorted(lowered, key=len, reverse=True):
+        if u and h.endswith(("_" + u, " " + u)):
+            return lowered[u]
     return None
 
 
-def read_columns(path, what: str, columns: list) -> tuple[list, str]:
-    """Read a numeric CSV (``,``, ``;`` or tab separated; ``#`` comments; a byte-order mark is skipped).
+def read_columns(path, what: str, columns: list, *, header: bool | None = None) -> tuple[list, str]:
+    """Read a numeric CSV (``,``, ``;`` or tab separated; ``#`` comments; a byte-order mark is skipped): the one
+    reader of every CSV wheelrail reads (programmes, demands, measured creep curves).
 
     Parameters
     ----------
@@ -175,6 +197,8 @@ def read_columns(path, what: str, columns: list) -> tuple[list, str]:
         The columns to read. With a header they are found by name and their units must be stated (an
         ambiguous unit is refused, never guessed); without a header the file must have exactly these columns,
         in these units (the first of each).
+    header : bool, optional
+        True: the file must have a header (columns found by name only); default: either.
 
     Returns
     -------
@@ -196,33 +220,44 @@ def read_columns(path, what: str, columns: list) -> tuple[list, str]:
     delimiter = ";" if sample.count(";") > sample.count(",") else "\t" if "\t" in sample and "," not in sample else ","
     rows = [(no, [c.strip() for c in next(csv.reader([line], delimiter=delimiter))]) for no, line in lines]
     first_no, first = rows[0]
-    picks, factors, said = [], [], []
+    picks, factors, said, units = [], [], [], []
     if not all(is_number(c) for c in first if c):
-        header = first
+        names = first
         rows = rows[1:]
-        low = [h.strip().lower() for h in header]
+        low = [h.strip().lower() for h in names]
         for col in columns:
             hits = [
                 i
                 for i, h in enumerate(low)
                 if any(h == n or h.startswith((n + " ", n + "_", n + "[", n + "(")) for n in col.names)
             ]
+            if not hits and col.optional:
+                picks.append(None)
+                factors.append(1.0)
+                units.append("")
+                continue
             if len(hits) != 1:
                 found = "no" if not hits else f"{len(hits)}"
                 raise InputError(
-                    f"{path}:{first_no}: {found} column named {col.names[0]!r} in the header {', '.join(header)!r}"
+                    f"{path}:{first_no}: {found} column named {col.names[0]!r} in the header {', '.join(names)!r}"
+                    + _needed(columns)
                 )
             i = hits[0]
-            unit = _header_unit(header[i], col.units)
+            unit = _header_unit(names[i], col.units)
+            if unit is None and "" in col.units:
+                unit = ""
             if unit is None or unit.startswith("?"):
                 shown = "no unit" if unit is None else f"unit {unit[1:]!r}"
                 raise InputError(
-                    f"{path}:{first_no}: column {header[i]!r} states {shown}; write it as "
-                    f"{' or '.join(repr(f'{col.names[0]} [{u}]') for u in col.units)}"
+                    f"{path}:{first_no}: column {names[i]!r} states {shown}; write it as "
+                    f"{' or '.join(repr(f'{col.names[0]} [{u}]') for u in col.units if u)}"
                 )
             picks.append(i)
             factors.append(col.units[unit])
-            said.append(f"{header[i]!r} as {unit}")
+            units.append(unit)
+            said.append(f"{names[i]!r} as {unit or 'a number'}")
+    elif header:
+        raise InputError(f"{path}:{first_no}: the {what} needs a header naming its columns{_needed(columns)}")
     else:
         if len(first) != len(columns):
             raise InputError(
@@ -233,19 +268,39 @@ def read_columns(path, what: str, columns: list) -> tuple[list, str]:
             unit = next(iter(col.units))
             picks.append(i)
             factors.append(col.units[unit])
+            units.append(unit)
             said.append(f"column {i + 1} as {col.names[0]} [{unit}]")
     out = [[] for _ in columns]
+    shown = [None if i is None else (names[i] if "names" in locals() else f"column {i + 1}") for i in picks]
     for no, r in rows:
         try:
-            vals = [float(r[i]) for i in picks]
+            vals = [col.default if i is None else float(r[i]) for i, col in zip(picks, columns)]
         except (ValueError, IndexError):
             expected = ", ".join(s.split(" as ")[0] for s in said)
             raise InputError(f"{path}:{no}: expected numbers ({expected}), got {','.join(r)!r}") from None
-        if not all(math.isfinite(v) for v in vals):
-            raise InputError(f"{path}:{no}: non-finite value in {','.join(r)!r}")
-        for k, (v, f) in enumerate(zip(vals, factors)):
+        for k, (v, f, col) in enumerate(zip(vals, factors, columns)):
+            if picks[k] is None:
+                out[k].append(v)
+                continue
+            if not math.isfinite(v):
+                raise InputError(f"{path}:{no}: {shown[k]!r} is not finite in {','.join(r)!r}")
+            if col.bad(v * f):
+                u = f" {units[k]}" if units[k] not in ("", "-", "1") else ""
+                raise InputError(f"{path}:{no}: {shown[k]!r} = {v:g}{u} is outside {col.bounds(f)}{u}")
             out[k].append(v * f)
     return out, ", ".join(said)
+
+
+def _needed(columns) -> str:
+    """`` (needed: …; optional: …)`` for a message about a header."""
+
+    def name(c):
+        u = next((u for u in c.units if u), "")
+        return f"{c.names[0]} [{u}]" if u else c.names[0]
+
+    need = ", ".join(name(c) for c in columns if not c.optional)
+    opt = ", ".join(name(c) for c in columns if c.optional)
+    return f" (needed: {need}" + (f"; optional: {opt})" if opt else ")")
 
 
 def write_csv(path, columns, fmt: str = ".8g", comment=None) -> None:

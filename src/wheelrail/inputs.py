@@ -18,7 +18,7 @@ from wheelrail.constants import GRAVITY, axle_load_to_wheel_load
 from wheelrail.errors import InputError
 from wheelrail.geometry import TrackGeometry
 from wheelrail.simulation.scenario import LIMIT_MODES, BrakingScenario, SineProgramme, programme_from_name
-from wheelrail.simulation.setup import ContactSetup, ModelSetup
+from wheelrail.simulation.setup import SEMI_AXIS_RANGE, ContactSetup, ModelSetup
 from wheelrail.units import parse_length, parse_load, parse_slope
 
 __all__ = [
@@ -41,10 +41,18 @@ class Field:
     type: type
     unit: str
     description: str
-    #: allowed range in the field's unit (``None``: unbounded); ``open`` excludes the ends
+    #: allowed range in the field's unit (``None``: unbounded), the same the set-up dataclasses apply in SI (a test
+    #: holds them to it), so that a value out of range is refused in the unit it was given in; ``open`` excludes
+    #: both ends (True) or one ("low", "high")
     low: float | None = None
     high: float | None = None
-    open: bool = False
+    open: bool | str = False
+
+    def brackets(self) -> str:
+        """The range's brackets, e.g. ``"(]"``."""
+        lo = self.open is True or self.open == "low"
+        hi = self.open is True or self.open == "high"
+        return ("(" if lo else "[") + (")" if hi else "]")
 
 
 FIELDS = {
@@ -56,7 +64,7 @@ FIELDS = {
     "programme": Field("scenario", str, "", "creepage programme: sine, cosine, eq23 or a CSV file"),
     "max_creepage_pct": Field("scenario", float, "%", "maximum creepage of the programme", 0, 100, True),
     "duration_s": Field("scenario", float, "s", "programme duration", 0, 3600, True),
-    "limit_pct": Field("scenario", float, "%", "cap of the eq23 programme (0: none)", 0, 100),
+    "limit_pct": Field("scenario", float, "%", "cap of the eq23 programme (0: none)", 0, 100, "high"),
     "limit_mode": Field("scenario", str, "", "cap (dwell at the limit) or scale"),
     "name": Field("scenario", str, "", "label of the run"),
     # the contact
@@ -70,12 +78,23 @@ FIELDS = {
     "roll_mrad": Field("contact", float, "mrad", "wheelset roll relative to the rail"),
     "roll_axis": Field("contact", str, "", "roll about the wheelset centre (wheelset) or the tread datum (datum)"),
     "yaw_mrad": Field(
-        "contact", float, "mrad", "wheelset yaw angle (in the exact method's gap; the other methods neglect it)"
+        "contact",
+        float,
+        "mrad",
+        "wheelset yaw angle (in the exact method's gap; the other methods neglect it)",
+        -100,
+        100,
     ),
     "load_direction": Field("contact", str, "", "the load is vertical (default) or normal to the contact plane"),
-    "element_mm": Field("contact", float, "mm", "element size of the exact normal contact"),
+    "element_mm": Field("contact", float, "mm", "element size of the exact normal contact", 0.01, 2),
     "patch_separation_mm": Field(
-        "contact", float, "mm", "regions closer than this form one patch in one plane (exact method; CONTACT's D_SEP)"
+        "contact",
+        float,
+        "mm",
+        "regions closer than this form one patch in one plane (exact method; CONTACT's D_SEP)",
+        0,
+        100,
+        "low",
     ),
     "patch_combination_mm": Field(
         "contact",
@@ -84,7 +103,7 @@ FIELDS = {
         "regions closer than this are combined fully, farther up to D_SEP they are sub-patches (exact; D_COMB)",
     ),  # fmt: skip
     "method": Field("contact", str, "", "normal-contact method"),
-    "epsilon": Field("contact", float, "1", "KP virtual-penetration factor"),
+    "epsilon": Field("contact", float, "1", "KP virtual-penetration factor", 0, 1, "low"),
     "smooth_m3": Field("contact", float, "m^3", "lambda of the smoothing spline along the profiles' arc length"),
     "interpolation": Field("contact", str, "", "profiles joined by an arc-length spline (spline, default) or lines"),
     "semi_axes_mm": Field("contact", str, "mm", "explicit Hertz ellipse a,b instead of profiles"),
@@ -102,7 +121,7 @@ FIELDS = {
     "thermal_memory": Field("model", bool, "", "the wheel's slow tread temperature"),
     "max_iterations": Field("model", int, "1", "ECF temperature iteration cap per cell", 1, 100000),
     # a closed-loop stop (with speed_kmh, ambient_C, the contact and the model fields)
-    "demand_mps2": Field("stop", float, "m/s^2", "demanded deceleration", 0, 20, True),
+    "demand_mps2": Field("stop", float, "m/s^2", "demanded deceleration", 0, 5, "low"),
     "demand_file": Field("stop", str, "", "CSV of the demand over time: time [s], deceleration [m/s^2]"),
     "controller": Field("stop", str, "", "wheel-slide protection: none, wsp or ideal"),
     "target_creepage_pct": Field(
@@ -111,7 +130,7 @@ FIELDS = {
     "track": Field("stop", str, "", "TOML file of rail conditions along the track"),
     "axles": Field("stop", int, "1", "axles per car", 1, 16),
     "cars": Field("stop", int, "1", "cars in the train", 1, 40),
-    "inertia_kgm2": Field("stop", float, "kg m^2", "rotational inertia of a wheelset", 0, 1e4, True),
+    "inertia_kgm2": Field("stop", float, "kg m^2", "rotational inertia of a wheelset", 10, 1e4),
     "gradient_permille": Field("stop", float, "permille", "track gradient (positive uphill)", -100, 100),
     "ground_speed": Field("stop", bool, "", "a ground-speed sensor (radar), and the WSP takes it as its reference"),
     "radar": Field("stop", bool, "", "a ground-speed sensor is fitted (user controllers see the vehicle speed)"),
@@ -136,10 +155,10 @@ def _typed(name, value):
     v = _typed_only(name, value)
     f = FIELDS[name]
     if f.low is not None and v is not None:
-        lo_ok = v > f.low if f.open else v >= f.low
-        hi_ok = v < f.high if f.open else v <= f.high
+        brackets = f.brackets()
+        lo_ok = v > f.low if brackets[0] == "(" else v >= f.low
+        hi_ok = v < f.high if brackets[1] == ")" else v <= f.high
         if not (lo_ok and hi_ok):
-            brackets = "()" if f.open else "[]"
             unit = "" if f.unit == "1" else f" {f.unit}"
             shown = v if isinstance(v, int) else f"{v:g}"
             raise InputError(
@@ -275,6 +294,13 @@ def contact_from_fields(fields: dict) -> ContactSetup:
         )
     )
     _refuse_ignored(f)
+    if "patch_combination_mm" in f:
+        sep = f.get("patch_separation_mm", ContactSetup().patch_separation * 1e3)
+        if not 0 <= f["patch_combination_mm"] <= sep:
+            raise InputError(
+                f"patch_combination_mm (CONTACT's D_COMB) = {f['patch_combination_mm']:g} mm must lie in [0, {sep:g}] "
+                "mm (at most patch_separation_mm, D_SEP)"
+            )
     for side in ("wheel", "rail"):
         if f"{side}_columns" in f:
             kw[side] = _profile_with_columns(f.get(side), side, f[f"{side}_columns"])
@@ -283,6 +309,13 @@ def contact_from_fields(fields: dict) -> ContactSetup:
             a, b = (float(v) * 1e-3 for v in str(f["semi_axes_mm"]).split(","))
         except ValueError:
             raise InputError(f"semi-axes {f['semi_axes_mm']!r}: give a,b in mm, e.g. 6.304,12.607") from None
+        lo, hi = (1e3 * v for v in SEMI_AXIS_RANGE)
+        for v in (a * 1e3, b * 1e3):
+            if not lo <= v <= hi:
+                raise InputError(
+                    f"semi-axes {f['semi_axes_mm']!r}: {v:g} mm is outside [{lo:g}, {hi:g}] mm, the size of a "
+                    "wheel-rail contact ellipse (the option is in mm: did you give metres?)"
+                )
         kw["semi_axes"] = (a, b)
     kw["track"] = _track(f)
     return ContactSetup(**kw)

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wheelrail._io import Column
 from wheelrail.errors import InputError
 from wheelrail.parameters.laws import ThirdBodyLaw
 from wheelrail.simulation.curves import creep_curve
@@ -28,6 +29,19 @@ FIT_SPACES = {
         "B": (0.0, 10.0, 0.2, "s/m"),
     },
 }
+
+
+#: the columns of a measurement file (:meth:`Measurements.from_csv`): names, units with their factors to SI, and
+#: the bounds of the values (refused with the file and line)
+MEASUREMENT_COLUMNS = [
+    Column(("creepage", "xi"), {"%": 0.01, "pct": 0.01, "-": 1.0, "1": 1.0}, low=-1.0, high=1.0, open=True),
+    Column(("mu",), {"-": 1.0, "1": 1.0, "": 1.0}, low=-2.0, high=2.0),
+    Column(("speed", "v"), {"km/h": 1 / 3.6, "kmh": 1 / 3.6, "m/s": 1.0, "mps": 1.0}, True, low=0.0, high=300.0,
+           open=True),  # fmt: skip
+    Column(("load", "n"), {"kN": 1e3, "N": 1.0, "MN": 1e6}, True, low=0.0, high=1e7, open=True),
+    Column(("temperature", "t"), {"°C": 1.0, "degC": 1.0, "C": 1.0}, True, low=-273.15, high=2000.0),
+    Column(("weight", "w"), {"-": 1.0, "1": 1.0, "": 1.0}, True, 1.0, low=0.0),
+]
 
 
 @dataclass(frozen=True)
@@ -84,59 +98,16 @@ class Measurements:
     @classmethod
     def from_csv(cls, path) -> Measurements:
         """Read ``creepage [%]``, ``mu [-]`` and optionally ``speed [km/h]``, ``load [kN]``, ``temperature [°C]``,
-        ``weight [-]`` columns (found by name; the units must be stated as here)."""
-        import csv
-        import hashlib
+        ``weight [-]`` columns (:data:`MEASUREMENT_COLUMNS`: found by name, every unit stated and converted: creepage
+        in % or as a fraction, speed in km/h or m/s, load in N, kN or MN; ``,``/``;``/tab separated)."""
         from pathlib import Path
 
-        from wheelrail._io import read_text
+        from wheelrail._io import file_sha256, read_columns
 
         path = Path(path)
-        text = read_text(path, "measurement file")
-        digest = hashlib.sha256(text.encode()).hexdigest()
-        lines = [
-            (no, ln) for no, ln in enumerate(text.splitlines(), 1) if ln.strip() and not ln.lstrip().startswith("#")
-        ]
-        if not lines:
-            raise InputError(f"{path}: the measurement file holds no rows")
-        delim = ";" if lines[0][1].count(";") > lines[0][1].count(",") else ","
-        header = [h.strip() for h in next(csv.reader([lines[0][1]], delimiter=delim))]
-        wanted = {  # column -> (accepted headers, factor to SI)
-            "creepage": (("creepage [%]", "creepage_pct"), 0.01),
-            "mu": (("mu [-]", "mu [1]", "mu"), 1.0),
-            "speed": (("speed [km/h]", "speed_kmh"), 1 / 3.6),
-            "load": (("load [kn]", "load_kn"), 1e3),
-            "temperature": (("temperature [°c]", "temperature [degc]", "temperature_c"), 1.0),
-            "weight": (("weight [-]", "weight [1]", "weight"), 1.0),
-        }
-        low = [h.lower() for h in header]
-        where = {}
-        for key, (names, _) in wanted.items():
-            hits = [i for i, h in enumerate(low) if h in names]
-            if len(hits) > 1:
-                raise InputError(f"{path}:{lines[0][0]}: two {key} columns in the header")
-            if hits:
-                where[key] = hits[0]
-        for key in ("creepage", "mu"):
-            if key not in where:
-                raise InputError(
-                    f"{path}:{lines[0][0]}: no {wanted[key][0][0]!r} column in the header {', '.join(header)!r} "
-                    "(needed: creepage [%], mu [-]; optional: speed [km/h], load [kN], temperature [°C], weight [-])"
-                )
-        cols = {k: [] for k in wanted}
-        for no, ln in lines[1:]:
-            row = [c.strip() for c in next(csv.reader([ln], delimiter=delim))]
-            for key, (_, factor) in wanted.items():
-                if key not in where:
-                    cols[key].append(1.0 if key == "weight" else math.nan)
-                    continue
-                try:
-                    v = float(row[where[key]])
-                except (ValueError, IndexError):
-                    raise InputError(f"{path}:{no}: {header[where[key]]!r} is not a number in {ln.strip()!r}") from None
-                if not math.isfinite(v):
-                    raise InputError(f"{path}:{no}: {header[where[key]]!r} is not finite in {ln.strip()!r}")
-                cols[key].append(v * factor)
+        values, _ = read_columns(path, "measurement file", MEASUREMENT_COLUMNS, header=True)
+        digest = file_sha256(path)  # of the bytes on disk (a byte-order mark and all), as sha256sum gives it
+        cols = dict(zip(("creepage", "mu", "speed", "load", "temperature", "weight"), values))
         order = ("creepage", "mu", "weight", "speed", "load", "temperature")
         return cls(*(np.asarray(cols[k], float) for k in order), source=str(path), sha256=digest)
 

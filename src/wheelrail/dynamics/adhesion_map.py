@@ -345,7 +345,7 @@ def _key(model: ModelSetup, contact: ContactSetup, axes: MapAxes, ambient: float
         "model": model.describe() | {"thermal_memory": None},  # the tread memory is the loop's, not the map's
         "parameters": repr(m.parameters),
         "options": m.options_dict(),
-        "contact": contact.describe(),
+        "contact": contact.identity(),  # profile files by their content, not their names
         "axes": [list(axes.creepage), list(axes.speed), list(axes.temperature), axes.tolerance, axes.refine],
         "water_temperature": ambient,
     }

@@ -17,6 +17,10 @@ from wheelrail.errors import InputError
 __all__ = ["Vehicle"]
 
 
+#: the rotational inertia a wheelset may have [kg m^2]
+AXLE_INERTIA_RANGE = (10.0, 1e4)
+
+
 @dataclass(frozen=True)
 class Vehicle:
     """A vehicle (or a train of ``cars`` identical cars) of braked axles.
@@ -71,7 +75,9 @@ class Vehicle:
         check.whole("cars", self.cars, 1, 40)
         check.positive("axle_mass", self.axle_mass, "kg")
         check.positive("wheel_radius", self.wheel_radius, "m")
-        check.positive("axle_inertia", self.axle_inertia, "kg m^2")
+        # 10 kg m^2 (a light wheelset is ~100) to 10^4: outside, the creepage-step limit needs sub-microsecond steps
+        # or the wheel hardly responds (AXLE_INERTIA_RANGE)
+        check.in_range("axle_inertia", self.axle_inertia, *AXLE_INERTIA_RANGE, "kg m^2")
         check.in_range("rotating_mass_allowance", self.rotating_mass_allowance, 0.0, 1.0, "-")
         check.non_negative("bogie_wheelbase", self.bogie_wheelbase, "m")
         check.non_negative("bogie_distance", self.bogie_distance, "m")

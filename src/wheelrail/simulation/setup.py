@@ -13,6 +13,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from wheelrail import _validate as check
 from wheelrail.constants import PAPER_WHEEL_LOAD
 from wheelrail.errors import InputError
@@ -114,8 +116,12 @@ class ContactSetup:
             check.non_negative("smooth", self.smooth, "m^3")
         if self.semi_axes is not None:
             a, b = self.semi_axes
+            # a wheel-rail contact ellipse is tenths of a millimetre to centimetres across (SEMI_AXIS_RANGE)
+            lo, hi = SEMI_AXIS_RANGE
             object.__setattr__(
-                self, "semi_axes", (check.positive("semi-axis a", a, "m"), check.positive("semi-axis b", b, "m"))
+                self,
+                "semi_axes",
+                (check.in_range("semi-axis a", a, lo, hi, "m"), check.in_range("semi-axis b", b, lo, hi, "m")),
             )
 
     def solve(self) -> NormalContact:
@@ -180,8 +186,27 @@ class ContactSetup:
             yaw_rad=self.yaw,
             track={k: getattr(self.track, k) for k in self.track.__dataclass_fields__},
         )
+        if self.method == "exact":
+            out.update(
+                element_size_m=self.element_size,
+                patch_separation_m=self.patch_separation,
+                patch_combination_m=self.patch_combination,
+            )
         return out
 
+    def identity(self) -> dict:
+        """:meth:`describe` with the content of each profile (SHA-256 of a file's bytes or of a profile's points;
+        a built-in profile by its name): what a cached result of this contact depends on."""
+        out = self.describe()
+        if self.semi_axes is None:
+            out["wheel_content"] = _content(self.wheel)
+            out["rail_content"] = _content(self.rail)
+        return out
+
+
+#: the semi-axes a given Hertz ellipse may have: 0.1 mm to 100 mm [m] (a wheel-rail patch is millimetres across;
+#: metres given where millimetres are meant fall below, millimetres given as micrometres above)
+SEMI_AXIS_RANGE = (1e-4, 0.1)
 
 #: normal contacts kept by :meth:`ContactSetup.solve` (set-ups on built-in profiles)
 CONTACT_CACHE_SIZE = 32
@@ -196,6 +221,23 @@ def _builtin(spec) -> bool:
 @functools.lru_cache(maxsize=CONTACT_CACHE_SIZE)
 def _solve_cached(setup: ContactSetup) -> NormalContact:
     return setup._solve()
+
+
+def _content(profile) -> str:
+    """What identifies a profile's shape: a built-in's name, a file's SHA-256, a profile object's points'."""
+    import hashlib
+
+    if _builtin(profile):
+        return str(profile).lower()
+    if isinstance(profile, (str, Path)):
+        from wheelrail._io import file_sha256
+
+        try:
+            return file_sha256(profile)
+        except (OSError, InputError):
+            return f"unreadable {profile}"
+    y, z = (np.ascontiguousarray(getattr(profile, k), dtype=float) for k in ("y", "z"))
+    return hashlib.sha256(y.tobytes() + z.tobytes() + str(getattr(profile, "kind", "")).encode()).hexdigest()
 
 
 def _name(profile) -> str:

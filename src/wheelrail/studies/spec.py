@@ -177,6 +177,21 @@ class SweepSpec:
         both = set(self.vary) & set(self.zipped)
         if both:
             raise InputError(f"{source}: field(s) {', '.join(sorted(both))} appear in both [vary] and [zip]")
+        self._check_cases()
+
+    def _check_cases(self) -> None:
+        """Build every case's set-up objects now (no model is run), so that a combination the CLI refuses, or a
+        file that is missing, is refused when the spec is loaded, not case by case at run time."""
+        from wheelrail.inputs import setup_from_fields, stop_from_fields
+
+        for n, f in enumerate(self.cases(), 1):
+            given = {k: v for k, v in f.items() if v is not None}
+            try:
+                stop_from_fields(given) if self.kind == "stop" else setup_from_fields({**given, "name": "check"})
+            except InputError as exc:
+                changed = {k: v for k, v in f.items() if k in self.vary or k in self.zipped}
+                which = ", ".join(f"{k}={v!r}" for k, v in changed.items())
+                raise InputError(f"{self.source}: case {n}{f' ({which})' if which else ''}: {exc}") from None
 
     @classmethod
     def load(cls, path: str | Path) -> SweepSpec:
