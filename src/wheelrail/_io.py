@@ -22,6 +22,7 @@ __all__ = [
     "read_columns",
     "Column",
     "write_csv",
+    "resolve_from",
     "is_number",
     "to_json",
     "file_sha256",
@@ -328,12 +329,21 @@ def write_csv(path, columns, fmt: str = ".8g", comment=None) -> None:
         return ["" if v != v else format(v, fmt) for v in a.astype(float).tolist()]
 
     cols = [texts(values) for _, _, values in columns]
-    with open(path, "w") as fh:
-        for line in comment or ():
-            fh.write((line if line.startswith("#") else "# " + line) + "\n")
-        fh.write(header + "\n")
-        if cols:
-            fh.write("".join(",".join(row) + "\n" for row in zip(*cols)))
+    lines = [(line if line.startswith("#") else "# " + line) + "\n" for line in comment or ()]
+    lines.append(header + "\n")
+    if cols:
+        lines.append("".join(",".join(row) + "\n" for row in zip(*cols)))
+    write_atomic(path, "".join(lines))  # whole or not at all (a full disk leaves no empty CSV); names the file
+
+
+def resolve_from(value, naming_file) -> str:
+    """A relative path written inside a file, resolved from that file's folder (not from the working directory):
+    ``extends`` of a parameter file, a track section's ``params``, a sweep spec's file fields. An absolute path, or
+    a value named by no file (``naming_file`` None), is returned as it is."""
+    p = Path(str(value))
+    if naming_file is None or p.is_absolute():
+        return str(value)
+    return str(Path(naming_file).parent / p)
 
 
 def is_number(text: str) -> bool:

@@ -457,6 +457,9 @@ def stop_from_fields(fields: dict) -> dict:
         raise InputError(f"field(s) {', '.join(stray)} do not apply to a closed-loop stop")
     contact = contact_from_fields(f)
     model = model_from_fields(f)
+    if f.get("ambient_C", 25.0) != 25.0 and not model.resolve().has_temperature:  # (25 °C: the default)
+        raise InputError(f"ambient_C (the ambient temperature) = {f['ambient_C']:g} °C: the {model.model} model has no "
+                         "temperature, so it would be ignored")  # fmt: skip
     vkw = _mapped(
         f,
         {
@@ -483,6 +486,8 @@ def stop_from_fields(fields: dict) -> dict:
     scenario = StopScenario(**skw)
     controller = _controller(f)
     track = TrackConditions.from_toml(f["track"]) if "track" in f else None
+    if track is not None:
+        _check_track_sets(track, f["track"], model)
     radar = f.get("radar", False) or f.get("ground_speed", False)
     if f.get("radar_noise_mps") and not radar:
         raise InputError("radar_noise_mps needs a ground-speed sensor (radar or ground_speed)")
@@ -509,6 +514,21 @@ def stop_from_fields(fields: dict) -> dict:
         "sensors": sensors,
         "direct": f.get("direct", False),
     }
+
+
+def _check_track_sets(track, path, model: ModelSetup) -> None:
+    """Each parameter set a track file names, read now for the run's model: a misspelt set is refused naming the
+    file and the section, not when its map is built."""
+    from dataclasses import replace
+
+    for i, sec in enumerate(track.sections, 1):
+        for key, name in (("params", sec.params), ("clean_params", sec.clean)):
+            if name is None:
+                continue
+            try:
+                replace(model, params=name).resolve()
+            except InputError as exc:
+                raise InputError(f"{path}: section {i}: {key} = {name!r}: {exc}") from None
 
 
 def _controller(f: dict):

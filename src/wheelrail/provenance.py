@@ -73,8 +73,8 @@ def current_command() -> dict:
 
 
 def input_files(argv: list[str] | None) -> list[str]:
-    """The arguments of a command line that name existing files (``--opt VALUE`` and ``--opt=VALUE``): the inputs
-    whose hashes a record keeps."""
+    """The arguments of a command line that name existing files (``--opt VALUE`` and ``--opt=VALUE``), each
+    followed by the files it names in turn (:func:`file_dependencies`): the inputs whose hashes a record keeps."""
     out = []
     for a in argv or []:
         value = a.split("=", 1)[1] if a.startswith("--") and "=" in a else a
@@ -82,9 +82,43 @@ def input_files(argv: list[str] | None) -> list[str]:
             continue
         try:
             if Path(value).is_file():
-                out.append(value)
+                out += [f for f in file_dependencies(value) if f not in out]
         except (OSError, ValueError):
             continue
+    return out
+
+
+def file_dependencies(path) -> list[str]:
+    """``path`` and every file it names, transitively, as wheelrail reads them (relative paths from the naming
+    file's folder): a parameter file's ``extends``, a track file's sections' ``params`` and ``clean_params``, a
+    sweep spec's file fields. Built-in names are no files and are left out. What a cached result of ``path``
+    depends on (the adhesion maps, a sweep's case identities, the provenance's input hashes)."""
+    import tomllib
+
+    from wheelrail._io import read_text, resolve_from
+
+    out, todo = [], [str(path)]
+    while todo:
+        f = todo.pop(0)
+        if f in out or not Path(f).is_file():
+            continue
+        out.append(f)
+        if not f.endswith(".toml"):
+            continue
+        try:
+            data = tomllib.loads(read_text(f, "file"))
+        except Exception:  # unreadable or not TOML: its reader says so, with its own message
+            continue
+        named = [data.get("extends")]
+        named += [s.get(k) for s in data.get("section", []) if isinstance(s, dict) for k in ("params", "clean_params")]
+        for table in ("base", "vary", "zip"):
+            t = data.get(table)
+            if isinstance(t, dict):
+                for v in t.values():
+                    named += v if isinstance(v, list) else [v]
+        for n in named:
+            if isinstance(n, str) and n.endswith((".toml", ".csv", ".txt", ".prw", ".prr", ".whe", ".rai", ".ban")):
+                todo.append(resolve_from(n, f))
     return out
 
 

@@ -82,10 +82,17 @@ def test_a_damaged_spec_is_reported_by_status_and_rewritten_by_a_run(finished, t
     assert sweep_status(out)["done"] == 4
 
 
-def test_a_damaged_failure_record_is_run_again(tmp_path):
-    spec = {**SMALL, "vary": {"speed_kmh": [200.0]}, "base": {**SMALL["base"], "programme": "sine", "limit_pct": 2.0}}
+def test_a_damaged_failure_record_is_run_again(tmp_path, monkeypatch):
+    from wheelrail.errors import ConvergenceError
+    from wheelrail.simulation.braking import BrakingSimulation
+
+    def fails(self, *a, **k):  # a case that fails at run time (a spec's set-ups are checked when it is loaded)
+        raise ConvergenceError("the temperature iteration did not converge")
+
+    monkeypatch.setattr(BrakingSimulation, "run", fails)
+    spec = {**SMALL, "vary": {"speed_kmh": [200.0]}}
     out = tmp_path / "f"
-    sweep(spec, out, workers=0)  # a limit on the sine programme: the case fails and is recorded
+    sweep(spec, out, workers=0)  # the case fails and is recorded
     failed = list((out / "cases").glob("*.failed.json"))
     assert len(failed) == 1 and sweep_status(out)["failed"] == 1
     _truncate(failed[0])

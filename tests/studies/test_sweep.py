@@ -73,16 +73,36 @@ def test_serial_run_resume_and_determinism(tmp_path):
     per_case.close()
 
 
-def test_failing_case_is_recorded_and_others_finish(tmp_path):
+def test_a_case_the_setups_refuse_is_refused_when_the_spec_is_loaded(tmp_path):
+    """Probe M2 (bad-input round 3): a case every run of which would fail (5 km/h at 3 m/s^2 stops before 1 s) is
+    refused when the spec is loaded, naming the case, before any case runs."""
     spec = {
         "base": {"duration_s": 1.0, "time_step_s": 0.1, "nx": 30, "ny": 8, "deceleration_mps2": 3.0},
-        "vary": {"speed_kmh": [5.0, 300.0]},
-    }  # 5 km/h at 3 m/s^2 stops the train before 1 s
+        "vary": {"speed_kmh": [300.0, 5.0]},
+    }
+    with pytest.raises(InputError, match=r"case 2 \(speed_kmh=5.0\): .*stops the train"):
+        sweep(spec, tmp_path, workers=0)
+    assert not list(tmp_path.glob("cases/*.json"))
+
+
+def test_failing_case_is_recorded_and_others_finish(tmp_path, monkeypatch):
+    from wheelrail.errors import ConvergenceError
+    from wheelrail.simulation.braking import BrakingSimulation
+
+    real = BrakingSimulation.run
+
+    def run(self, *a, **k):  # the 5 km/h case fails at run time, as a solver that does not converge would
+        if self.scenario.initial_speed < 2.0:
+            raise ConvergenceError("the temperature iteration did not converge")
+        return real(self, *a, **k)
+
+    monkeypatch.setattr(BrakingSimulation, "run", run)
+    spec = {"base": {"duration_s": 1.0, "time_step_s": 0.1, "nx": 30, "ny": 8}, "vary": {"speed_kmh": [5.0, 300.0]}}
     ds = sweep(spec, tmp_path, workers=0)
     st = sweep_status(tmp_path)
     assert st["done"] == 1 and st["failed"] == 1
     (err,) = st["errors"].values()
-    assert "stops the train" in err
+    assert "did not converge" in err
     assert ds.sizes["case"] == 1
 
 

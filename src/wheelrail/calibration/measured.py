@@ -36,8 +36,9 @@ FIT_SPACES = {
 MEASUREMENT_COLUMNS = [
     Column(("creepage", "xi"), {"%": 0.01, "pct": 0.01, "-": 1.0, "1": 1.0}, low=-1.0, high=1.0, open=True),
     Column(("mu",), {"-": 1.0, "1": 1.0, "": 1.0}, low=-2.0, high=2.0),
-    Column(("speed", "v"), {"km/h": 1 / 3.6, "kmh": 1 / 3.6, "m/s": 1.0, "mps": 1.0}, True, low=0.0, high=300.0,
-           open=True),  # fmt: skip
+    Column(
+        ("speed", "v"), {"km/h": 1 / 3.6, "kmh": 1 / 3.6, "m/s": 1.0, "mps": 1.0}, True, low=0.0, high=300.0, open=True
+    ),  # fmt: skip
     Column(("load", "n"), {"kN": 1e3, "N": 1.0, "MN": 1e6}, True, low=0.0, high=1e7, open=True),
     Column(("temperature", "t"), {"°C": 1.0, "degC": 1.0, "C": 1.0}, True, low=-273.15, high=2000.0),
     Column(("weight", "w"), {"-": 1.0, "1": 1.0, "": 1.0}, True, 1.0, low=0.0),
@@ -253,7 +254,7 @@ def _predict(model, values, data, contacts, curves, setup_kw):
     for cond, idx in curves:
         setup = ModelSetup(model, params=params, **kw)
         ds = creep_curve(setup, data.creepage[idx], cond["speed"], contacts[cond["load"]],
-                         entry_temperature=cond["temperature"])  # fmt: skip
+                         entry_temperature=cond["temperature"] if model == "ecf" else None)  # fmt: skip
         mu[idx] = ds.mu.values
     return mu
 
@@ -352,6 +353,9 @@ def calibrate(
     contact = contact or ContactSetup()
     if speed is None and np.any(np.isnan(data.speed)):
         raise InputError("calibrate: give the speed (the data have no speed column)")
+    if model != "ecf" and not np.all(np.isnan(data.temperature)):
+        raise InputError(f"{data.source or 'measurements'}: a temperature column, but {model} has no temperature: the "
+                         "curves it splits the data into are fitted alike (drop the column, or fit ecf)")  # fmt: skip
     curves = data.curves(speed if speed is not None else math.nan, contact.normal_load, temperature)
     contacts = {}
     for cond, _ in curves:

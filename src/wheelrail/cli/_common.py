@@ -421,9 +421,21 @@ def _map_progress():
     return cb
 
 
+#: a map whose measured error exceeds this share of its peak adhesion is warned of (it would decide the stop)
+MAP_ERROR_WARNING = 0.10
+
+
 def _report_maps(maps):
     _close_stages()
     for m in maps:
+        if m.meta.get("rebuilt_because"):
+            print(f"wheelrail: the cached adhesion map {m.key} could not be used ({m.meta['rebuilt_because']}); "
+                  "built again", file=sys.stderr)  # fmt: skip
+        err, peak = m.meta.get("max_error"), float(m.mu.max()) if m.mu.size else 0.0
+        if err is not None and peak > 0 and err > MAP_ERROR_WARNING * peak:
+            print(f"wheelrail: warning: the adhesion map's measured error |Δμ| {err:.4f} is {100 * err / peak:.0f} % "
+                  f"of its peak μ {peak:.3f}: the stop would follow the map's error; lower --map-tolerance (now "
+                  f"{m.meta.get('tolerance')}) or check with --direct", file=sys.stderr)  # fmt: skip
         if not m.meta.get("cached"):
             nodes = " x ".join(str(k) for k in m.meta["nodes"])
             print(

@@ -78,6 +78,7 @@ def _calibration_config(args) -> dict:
             raise WheelRailError(
                 f"{args.config}: unknown key(s) {', '.join(sorted(unknown))}; valid: fit, fixed, bounds, start, starts"
             )
+        _check_config(cfg, args.config)
     if args.fit:
         cfg["fit"] = [t.strip() for t in args.fit.split(",") if t.strip()]
     if args.fixed:
@@ -86,7 +87,43 @@ def _calibration_config(args) -> dict:
         cfg["bounds"] = _pairs(args.bounds, "bounds", lambda v: tuple(float(x) for x in v.split(":")))
     if args.starts is not None:
         cfg["starts"] = args.starts
+    if "starts" in cfg and not 1 <= cfg["starts"] <= 1000:
+        raise WheelRailError(f"starts = {cfg['starts']} must be a whole number in [1, 1000] (starts of the fit)")
     return cfg
+
+
+def _check_config(cfg: dict, where) -> None:
+    """Each key of a calibration config with the type it must have (a string where a list is meant was read
+    letter by letter)."""
+
+    def numbers(v, n=None):
+        ok = isinstance(v, list) and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+        return ok and (n is None or len(v) == n)
+
+    if isinstance(cfg.get("fit"), str):
+        cfg["fit"] = [t.strip() for t in cfg["fit"].split(",") if t.strip()]
+    checks = {
+        "fit": (lambda v: isinstance(v, list) and v and all(isinstance(x, str) for x in v), 'a list of names'),
+        "fixed": (lambda v: isinstance(v, dict) and numbers(list(v.values())), "a table of numbers, e.g. {kS = 0.4}"),
+        "bounds": (lambda v: isinstance(v, dict) and all(numbers(b, 2) for b in v.values()), "a table of [lo, hi]"),
+        "start": (lambda v: isinstance(v, dict) and numbers(list(v.values())), "a table of numbers"),
+        "starts": (lambda v: isinstance(v, int) and not isinstance(v, bool), "a whole number"),
+    }  # fmt: skip
+    for key, (ok, what) in checks.items():
+        if key in cfg and not ok(cfg[key]):
+            raise WheelRailError(f"{where}: {key} = {cfg[key]!r} must be {what}")
+
+
+def _set_name(name: str) -> str:
+    """The name of the set written into --out: a plain file stem (no folder, no '..'), so that every file lands
+    in --out."""
+    import re
+
+    if not name or name in (".", "..") or re.search(r"[/\\\x00]", name) or name.startswith("."):
+        raise WheelRailError(
+            f"--name {name!r}: give a plain name (no folders, not starting with '.'); the files go into --out"
+        )
+    return name
 
 
 def _grid(args) -> dict:
@@ -130,7 +167,7 @@ def _cmd_calibrate(args):
     )
     for note in result.warnings:
         print(f"wheelrail: warning: {note}", file=sys.stderr)
-    name = args.name or f"{Path(args.data).stem}-{args.model}"
+    name = _set_name(args.name or f"{Path(args.data).stem}-{args.model}")
     if args.out:
         from wheelrail._io import write_atomic, write_csv
         from wheelrail.provenance import comment_lines, record

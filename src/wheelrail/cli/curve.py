@@ -88,11 +88,11 @@ def _cmd_curve(args):
     model = model_from_fields(_fields(args, "model"), params=params, options=options)
     _entry_temperature_needs_ecf(args, model.model)
     contact = contact_from_fields(_fields(args, "contact"))
-    temperatures = [25.0] if args.entry_temperature is None else args.entry_temperature
+    temperatures = [None] if args.entry_temperature is None else args.entry_temperature
     speeds = args.speed
     for v in speeds:
         for t in temperatures:
-            check_fields({"speed_kmh": v, "ambient_C": t}, ("scenario",))
+            check_fields({"speed_kmh": v, **({} if t is None else {"ambient_C": t})}, ("scenario",))
     lateral = [x / 100 for x in parse_range(args.lateral, "--lateral")]
     spin = parse_range(args.spin, "--spin")
     if getattr(contact, "yaw", 0.0):

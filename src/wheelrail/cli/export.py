@@ -149,7 +149,8 @@ def _export_combined(args, model, contact, formats, out) -> int:
     speeds = parse_range(args.speeds, "--speeds") if args.speeds is not None else [args.speed_max]
     for v in speeds:
         check_fields({"speed_kmh": v}, ("scenario",))
-    table = combined_table(model, contact, xi, eta, phi, [v / 3.6 for v in speeds], entry_temperature=args.ambient,
+    t_entry = args.ambient if model.resolve().has_temperature else None
+    table = combined_table(model, contact, xi, eta, phi, [v / 3.6 for v in speeds], entry_temperature=t_entry,
                            progress=_progress("table"))  # fmt: skip
     paths = write_combined_table(table, out, formats)
     if not table.meta["converged"]:

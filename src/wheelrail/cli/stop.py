@@ -71,9 +71,10 @@ def _cmd_stop(args):
     if args.out:
         res.save(args.out)
     if args.plot:
+        from wheelrail.plotting._figure import save_figure
         from wheelrail.plotting.stopping import fig_stop
 
-        fig_stop(res).savefig(args.plot, dpi=120)
+        save_figure(fig_stop(res), args.plot)
     if args.json:
         print(to_json(s, indent=2))
     else:

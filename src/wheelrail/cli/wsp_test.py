@@ -124,9 +124,10 @@ def _cmd_wsp_test(args):
     result = run_wsp_test(spec, simulation=base, progress=prog, map_progress=_map_progress(), on_run=write)
     table = result.table()
     if args.plot:
+        from wheelrail.plotting._figure import save_figure
         from wheelrail.plotting.stopping import fig_wsp_test
 
-        fig_wsp_test(result).savefig(args.plot, dpi=120)
+        save_figure(fig_wsp_test(result), args.plot)
     if args.json:
         print(to_json(table, indent=2))
     else:

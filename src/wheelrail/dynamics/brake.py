@@ -53,6 +53,9 @@ class BrakeDemand:
                 raise InputError("a demand profile needs at least two finite (time, deceleration) samples")
             if np.any(np.diff(t) <= 0) or np.any(a < 0) or np.any(a > 5):
                 raise InputError("demand profile: times must increase and decelerations lie in [0, 5] m/s^2")
+            if t[0] != 0.0:
+                raise InputError(f"demand profile: its times start at {t[0]:g} s; give the demand from 0 s (the demand "
+                                 "before the first sample would be a guess)")  # fmt: skip
 
     def __call__(self, t: float) -> float:
         """Demanded deceleration at time t. [m/s²]"""
@@ -86,7 +89,12 @@ class BrakeDemand:
         if t and t[0] != 0.0:
             raise InputError(f"demand file {path}: its times start at {t[0]:g} s; give the demand from 0 s (a row at "
                              "0 s, e.g. 0 m/s^2 before the brake is applied)")  # fmt: skip
-        return cls(deceleration=max(a) if a else 1.0, times=tuple(t), decelerations=tuple(a))
+        if a and max(a) <= 0.0:
+            raise InputError(f"demand file {path}: every demand is 0 m/s^2 (the train would never brake)")
+        try:
+            return cls(deceleration=max(a) if a else 1.0, times=tuple(t), decelerations=tuple(a))
+        except InputError as exc:
+            raise InputError(f"demand file {path}: {exc}") from None
 
 
 _DEMAND_COLUMNS = [

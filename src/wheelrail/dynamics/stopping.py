@@ -167,7 +167,7 @@ class StopResult:
             data[k] = (("time", "axle"), self.axles[k], {"units": u, "long_name": d})
         attrs = {
             "title": "wheelrail closed-loop stop",
-            "summary": json.dumps(self.summary_data, default=float),
+            "summary": json.dumps(_without_timings(self.summary_data), default=float),
             "controller": self.controller_name,
             "setup": to_json(self.setup),
         }
@@ -222,6 +222,16 @@ def plain(obj, _depth: int = 0):
     if isinstance(obj, (list, tuple)):
         return [plain(v, _depth + 1) for v in obj]
     return repr(obj)
+
+
+def _without_timings(summary: dict) -> dict:
+    """The summary without what the clock decides (runtimes, map build times, whether a map came from the cache):
+    what the dataset keeps, so that equal inputs give equal files (the JSON summary keeps them)."""
+    out = {k: v for k, v in summary.items() if k not in ("runtime_s", "simulation_runtime_s")}
+    if "maps" in out:
+        out["maps"] = [{k: v for k, v in m.items() if k not in ("build_time_s", "cached", "rebuilt_because")}
+                       for m in out["maps"]]  # fmt: skip
+    return out
 
 
 def _top_speed(v0: float) -> float:
@@ -585,7 +595,11 @@ class StopSimulation:
             "axles": n,
             "maps": [
                 {k: mp.meta.get(k) for k in ("build_time_s", "cached", "max_error", "evaluations", "tolerance")}
-                | {"parameters": str(name), "nodes": list(mp.mu.shape)}
+                | {
+                    "parameters": str(name if name is not None else self.model.resolve().parameter_set or "values"),
+                    "nodes": list(mp.mu.shape),
+                    "rebuilt_because": mp.meta.get("rebuilt_because"),
+                }
                 for mp, name in zip(maps, self.parameter_sets)
             ],
         }

@@ -143,7 +143,7 @@ def write_table(amap, stem, formats=("nc", "csv"), record: dict | None = None) -
             f"# tolerance {amap.axes.tolerance:g}; measured max error {err if err is None else format(err, '.2g')}",
         ]
         paths["csv"] = stem.with_name(stem.name + ".csv")
-        write_atomic(paths["csv"], lambda p: write_csv(p, cols, fmt=".8g", comment=head))
+        write_csv(paths["csv"], cols, fmt=".8g", comment=head)
     return paths
 
 
@@ -192,7 +192,7 @@ class CombinedTable:
         return float(total)
 
 
-def combined_table(model, contact, creepage, lateral, spin, speeds, entry_temperature: float = 25.0,
+def combined_table(model, contact, creepage, lateral, spin, speeds, entry_temperature: float | None = None,
                    check_points: int = 12, seed: int = 20261224, progress=None) -> CombinedTable:  # fmt: skip
     """Tabulate F_x/N, F_y/N, M_z/N and T_max of a model over the full grid of creepage, lateral creepage [-],
     spin [1/m] and speed [m/s] nodes at one entry temperature [°C], and measure the multilinear interpolation's
@@ -240,7 +240,7 @@ def combined_table(model, contact, creepage, lateral, spin, speeds, entry_temper
                     progress(done, total)
     table = CombinedTable(tuple(axes), vals, {"model": {"model": first["model"], "parameter_set":
                           first["parameter_set"]}, "contact": first["contact"], "entry_temperature":
-                          float(entry_temperature), "converged": converged})  # fmt: skip
+                          first["entry_temperature"], "converged": converged})  # fmt: skip
     rng = np.random.default_rng(seed)
     worst = 0.0
     for _ in range(check_points):
@@ -304,5 +304,5 @@ def write_combined_table(table: CombinedTable, stem, formats=("nc", "csv"), reco
             f"# measured max error |d(F/N)| {'not measured' if err is None else format(err, '.2g')}",
         ]
         paths["csv"] = stem.with_name(stem.name + ".csv")
-        write_atomic(paths["csv"], lambda p: write_csv(p, cols, fmt=".8g", comment=head))
+        write_csv(paths["csv"], cols, fmt=".8g", comment=head)
     return paths

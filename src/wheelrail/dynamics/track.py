@@ -7,7 +7,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from wheelrail._io import read_text
+from wheelrail._io import read_text, resolve_from
 from wheelrail.errors import InputError
 
 __all__ = ["TrackConditions", "Section"]
@@ -119,9 +119,16 @@ class TrackConditions:
             except (TypeError, ValueError):
                 raise InputError(f"{path}: section {i}: start_m, end_m, contamination, cleaning_energy_kJ_m2 and "
                                  "recovery_time_s must be numbers") from None  # fmt: skip
+            if not (math.isfinite(start) and (math.isfinite(end) or end == math.inf)):
+                raise InputError(f"{path}: section {i}: start_m = {start:g} and end_m = {end:g} must be finite "
+                                 "positions in m (leave end_m out on the last section for an open end)")  # fmt: skip
             clean = r.get("clean_params")
+
+            def beside(name):  # a parameter file named by the track file is found beside it
+                return resolve_from(name, path) if str(name).endswith(".toml") else str(name)
+
             try:
-                secs.append(Section(start, end, str(r["params"]), None if clean is None else str(clean), level,
+                secs.append(Section(start, end, beside(r["params"]), None if clean is None else beside(clean), level,
                                     cleaning, recovery))  # fmt: skip
             except InputError as exc:
                 raise InputError(f"{path}: section {i}: {exc}") from None

@@ -17,7 +17,7 @@ from importlib import resources
 from pathlib import Path
 
 from wheelrail import _validate as check
-from wheelrail._io import read_text
+from wheelrail._io import read_text, resolve_from
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
 from wheelrail.parameters.laws import DEFAULT_P_RANGE, DEFAULT_T_RANGE, LAW_SCHEMAS, ThirdBodyLaw, check_coefficients
@@ -82,6 +82,8 @@ def _load(name, model, chain) -> dict:
     base = data.get("extends")
     if base is None:
         return data
+    if str(name).endswith(".toml") and str(base).endswith(".toml"):
+        base = resolve_from(base, name)  # a file extended by a file: found beside it, not in the working directory
     if base in chain or base == name:
         raise InputError(f"parameter set {where}: 'extends' runs in a circle ({' -> '.join((*chain, name, base))})")
     merged = dict(_load(base, model, (*chain, name)))

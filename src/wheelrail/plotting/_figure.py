@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["new_figure", "save"]
+__all__ = ["new_figure", "save", "save_figure"]
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, figsize=(7, 4.5), squeeze: bool = True):
@@ -23,6 +23,16 @@ def save(fig, directory: str | Path, stem: str, formats: tuple[str, ...] = ("png
     paths = []
     for ext in formats:
         p = d / f"{stem}.{ext}"
-        fig.savefig(p, dpi=dpi)
+        save_figure(fig, p, dpi)
         paths.append(p)
     return paths
+
+
+def save_figure(fig, path: str | Path, dpi: int = 120) -> Path:
+    """Write ``fig`` to ``path`` whole or not at all (under a temporary name, then renamed: a full disk leaves no
+    half figure), the format from the extension; a failure names the file."""
+    from wheelrail._io import write_atomic
+
+    path = Path(path)
+    fmt = path.suffix.lstrip(".").lower() or None
+    return write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))

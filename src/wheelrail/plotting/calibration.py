@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wheelrail.plotting._figure import new_figure
+from wheelrail.plotting._figure import new_figure, save_figure
 
 __all__ = ["plot_calibration", "plot_wet_sets"]
 
@@ -45,7 +45,7 @@ def plot_calibration(result, path: str | Path = None):
     axr.set_ylabel("residual μ_fit − μ [-]")
     axr.grid(alpha=0.3)
     if path is not None:
-        fig.savefig(path, dpi=120)
+        save_figure(fig, path, 120)
     return fig
 
 
@@ -84,7 +84,7 @@ def plot_wet_sets(curves, path: str | Path = None):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, ncol=2)
     if path is not None:
-        fig.savefig(path, dpi=130)
+        save_figure(fig, path, 130)
     return fig
 
 
@@ -132,5 +132,5 @@ def plot_wet_peaks(peaks, path: str | Path = None):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
     if path is not None:
-        fig.savefig(path, dpi=130)
+        save_figure(fig, path, 130)
     return fig

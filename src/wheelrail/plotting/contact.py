@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wheelrail.plotting._figure import new_figure
+from wheelrail.plotting._figure import new_figure, save_figure
 
 __all__ = ["plot_contact", "plot_strip_map"]
 
@@ -92,5 +92,5 @@ def plot_contact(result, path=None, nx: int = 60, ny: int = 25):
     if pc is not None:
         fig.colorbar(pc, ax=ax, label="pressure p [MPa]")
     if path is not None:
-        fig.savefig(path, dpi=120)
+        save_figure(fig, path, 120)
     return fig

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wheelrail.plotting._figure import new_figure
+from wheelrail.plotting._figure import new_figure, save_figure
 
 __all__ = ["plot_creep_curve", "plot_force_curve"]
 
@@ -44,7 +44,7 @@ def plot_creep_curve(curves, path: str | Path = None, title=None):
     ax.legend(loc="upper right", fontsize=8)
     ax.set_title(title or "steady creep curve (dotted: T_max)")
     if path is not None:
-        fig.savefig(path, dpi=120)
+        save_figure(fig, path, 120)
     return fig
 
 
@@ -87,5 +87,5 @@ def plot_force_curve(curves, path: str | Path = None, title=None):
     a.set_title(title or "creep forces, combined creepage")
     b.set_title("spin moment")
     if path is not None:
-        fig.savefig(path, dpi=120)
+        save_figure(fig, path, 120)
     return fig

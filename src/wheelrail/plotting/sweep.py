@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from wheelrail.errors import InputError, WheelRailWarning
-from wheelrail.plotting._figure import new_figure
+from wheelrail.plotting._figure import new_figure, save_figure
 
 __all__ = ["plot_sweep"]
 
@@ -71,5 +71,5 @@ def plot_sweep(
     ax.set_ylabel(_label(ds, y))
     ax.set_title(f"{metric} over {x} × {y} ({ds.sizes['case']} cases)")
     if path is not None:
-        fig.savefig(path, dpi=120)
+        save_figure(fig, path, 120)
     return fig

@@ -92,7 +92,7 @@ def creep_curve(
     options: Any = None,
     nx: int = 100,
     ny: int = 25,
-    entry_temperature: float = 25.0,
+    entry_temperature: float | None = None,
     progress: Callable | None = None,
     lateral_creepage: ArrayLike = 0.0,
     spin: ArrayLike = 0.0,
@@ -111,8 +111,9 @@ def creep_curve(
         Default: the paper's contact (KP on S1002/UIC60, 14 t axle).
     params, options, nx, ny :
         With a model name: see :class:`ModelSetup` (ignored — refused — with a ModelSetup).
-    entry_temperature : float
-        Temperature of the surfaces entering the contact (models with temperature). [°C]
+    entry_temperature : float, optional
+        Temperature of the surfaces entering the contact (default 25 °C); only for models with a temperature (a
+        value given to one without is refused: it would be ignored). [°C]
     progress : callable, optional
         Called with (i, n) after each creepage.
     lateral_creepage : float or array_like
@@ -192,7 +193,7 @@ def creep_table(
     options: Any = None,
     nx: int = 100,
     ny: int = 25,
-    entry_temperature: float = 25.0,
+    entry_temperature: float | None = None,
     progress: Callable | None = None,
     lateral_creepage: ArrayLike = 0.0,
     spin: ArrayLike = 0.0,
@@ -206,7 +207,7 @@ def creep_table(
     else:
         setup = ModelSetup(model, params, options, nx, ny)
     v = check.positive("vehicle_speed", vehicle_speed, "m/s")
-    T_entry = check.temperature("entry_temperature", entry_temperature)
+    T_entry = 25.0 if entry_temperature is None else check.temperature("entry_temperature", entry_temperature)
     inputs, running = _inputs(creepages, lateral_creepage, spin)
     xi = inputs["creepage"]
     if contact is None:
@@ -218,6 +219,10 @@ def creep_table(
     else:
         raise InputError("contact must be a ContactSetup or a NormalContact")
     m = setup.resolve()
+    if entry_temperature is not None and not m.has_temperature:
+        raise InputError(
+            f"entry_temperature is for a model with a temperature: {m.name} has none (it would be ignored)"
+        )
     notes = m.validity_notes(v * 3.6, T_entry)  # outside the set's stated range: said in the attributes
     grids = [p.grid(setup.nx, setup.ny) for p in nc.patches]
     flex = [p.flexibilities for p in nc.patches]

@@ -22,9 +22,10 @@ import json
 import tomllib
 from pathlib import Path
 
-from wheelrail._io import file_sha256, read_text
+from wheelrail._io import file_sha256, read_text, resolve_from
 from wheelrail.errors import InputError
 from wheelrail.inputs import FIELDS, check_fields, field_defaults
+from wheelrail.provenance import file_dependencies
 
 __all__ = ["SweepSpec", "SWEEP_FIELDS", "STOP_FIELDS", "KINDS", "case_id"]
 
@@ -201,6 +202,11 @@ class SweepSpec:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise InputError(f"{path}: not valid TOML ({exc})") from None
+        for section in ("base", "vary", "zip"):
+            table = data.get(section)
+            if isinstance(table, dict):
+                for k, v in table.items():
+                    table[k] = [_beside(k, x, path) for x in v] if isinstance(v, list) else _beside(k, v, path)
         return cls(data, str(path))
 
     def cases(self) -> list[dict]:
@@ -246,15 +252,35 @@ def _content_hash(value) -> str | None:
         return None
 
 
+def _beside(field: str, value, spec_path: Path):
+    """A file field's relative path resolved from the spec's folder (built-in names stay names)."""
+    if field not in FILE_FIELDS or not isinstance(value, str) or not value:
+        return value
+    from wheelrail.profiles.io import BUILTIN_PROFILES
+    from wheelrail.simulation.scenario import PROGRAMMES
+
+    names = {
+        "params": lambda v: not v.endswith(".toml"),
+        "programme": lambda v: v.lower() in PROGRAMMES,
+        "wheel": lambda v: v.lower() in {k.lower() for k in BUILTIN_PROFILES},
+    }
+    names["rail"] = names["wheel"]
+    if names.get(field, lambda v: False)(value):
+        return value
+    return resolve_from(value, spec_path)
+
+
 def case_id(fields: dict, kind: str = "braking") -> str:
     """Stable identifier of a case: a hash of its canonical field values, the content of the files they name
     (programme CSVs, profiles, parameter and track files: an edited file makes a new case) and its kind (but for
     braking runs)."""
     f = dict(fields) if kind == "braking" else {**fields, "__kind__": kind}
     for k in FILE_FIELDS:
-        digest = _content_hash(f.get(k))
-        if digest is not None:
-            f[f"__content_{k}__"] = digest
+        v = f.get(k)
+        deps = file_dependencies(v) if isinstance(v, str) and v else []
+        if deps:  # the content of every file the field reads, transitively (extends chains, a track's sets)
+            digests = [_content_hash(d) for d in deps]
+            f[f"__content_{k}__"] = digests[0] if len(digests) == 1 else digests
     canon = json.dumps({k: f[k] for k in sorted(f)}, sort_keys=True, separators=(",", ":"))
     return hashlib.sha1(canon.encode()).hexdigest()[:12]
 

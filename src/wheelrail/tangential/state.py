@@ -25,6 +25,10 @@ from wheelrail.errors import InputError
 __all__ = ["RollingState"]
 
 
+#: the largest spin creepage a rolling state may have [1/m] (sin γ / r is at most about 2.5 1/m on a 0.4 m wheel)
+SPIN_LIMIT = 100.0
+
+
 @dataclass(frozen=True)
 class RollingState:
     """Vehicle and wheel speeds of one wheel (and, optionally, lateral creepage and spin).
@@ -55,8 +59,10 @@ class RollingState:
     def __post_init__(self):
         object.__setattr__(self, "vehicle_speed", check.positive("vehicle_speed", self.vehicle_speed, "m/s"))
         object.__setattr__(self, "wheel_speed", check.positive("wheel_speed", self.wheel_speed, "m/s"))
-        object.__setattr__(self, "lateral_creepage", check.real("lateral_creepage", self.lateral_creepage, "-"))
-        object.__setattr__(self, "spin", check.real("spin", self.spin, "1/m"))
+        lat = check.in_range("lateral_creepage", self.lateral_creepage, -1.0, 1.0, "-", low_open=True, high_open=True)
+        object.__setattr__(self, "lateral_creepage", lat)
+        # |φ| = |sin γ| / r: a few 1/m even on a flange; SPIN_LIMIT leaves a wide margin
+        object.__setattr__(self, "spin", check.in_range("spin", self.spin, -SPIN_LIMIT, SPIN_LIMIT, "1/m"))
 
     @classmethod
     def from_creepage(
