@@ -329,3 +329,60 @@ def test_the_docs_mixed_robustness_table_is_the_run():
     assert all(by[(v, 25.0)]["B"] is not None for v in (250.0, 300.0, 350.0))
     peaks_T = [peak(by[(300.0, T)]) for T in (5.0, 15.0, 25.0, 40.0)]
     assert all(b > a for a, b in zip(peaks_T, peaks_T[1:]))
+
+
+# ---- bad-input class 6: fits that say when they fail -------------------------------------------------------------
+#: each calibratable model, the values its own synthetic curves are made with, the grid, the parameters fitted
+RECOVERY = [
+    ("polach", {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}, 60, 15, None),
+    ("fastsim", {"mu0": 0.3, "A": 0.4, "B": 0.5}, 30, 10, None),
+    ("ecf", {"a1_dry": 0.15, "theta_wet": 25.0}, 30, 8, ("a1_dry", "theta_wet")),
+]
+
+
+@pytest.mark.parametrize("model,true,nx,ny,fit", RECOVERY, ids=[r[0] for r in RECOVERY])
+def test_every_calibratable_model_recovers_its_own_curves_at_two_speeds(tmp_path, model, true, nx, ny, fit):
+    """Noise-free curves of the model itself at 36 and 120 km/h (the speeds separate the falling friction from
+    the rest), written to a CSV as a user would (8 significant digits) and fitted with the defaults: the fit
+    reaches the data's precision and the values, within what that precision allows."""
+    from wheelrail.calibration import data_precision, write_measurements
+
+    xi = np.linspace(0.002, 0.12, 14)
+    ps = ParameterSet("wet")
+    if model == "ecf":
+        params, options = ThirdBodyLaw("transition", dict(ps.coefficients, **true)), ps.options
+    else:
+        params, options = true, None
+    speeds = (10.0, 120 / 3.6)
+    mu = np.concatenate([_synthetic(model, params, xi=xi, speed=v, nx=nx, ny=ny, options=options) for v in speeds])
+    data = Measurements.from_arrays(np.tile(xi, 2), mu, speed=np.repeat(speeds, xi.size))
+    path = tmp_path / "own.csv"
+    write_measurements(data, path)
+    read = Measurements.from_csv(path)
+    prec = data_precision(read.mu)
+    assert 1e-10 < prec < 1e-6  # the 8 digits the file holds
+    kw = {"fit": fit, "starts": 1} if model == "ecf" else {}
+    r = calibrate(model, read, CONTACT, nx=nx, ny=ny, **kw)
+    assert r.converged and r.rms < 4 * prec, (r.rms, prec, r.warnings)
+    assert not [w for w in r.warnings if "local minimum" in w]
+    for k, v in true.items():
+        assert r.parameters[k] == pytest.approx(v, rel=1e-3), k
+    assert len(r.per_curve) == 2
+
+
+def test_a_fit_that_ends_in_a_local_minimum_is_fitted_again_and_says_so():
+    """One start far from the truth (mu0, A and B near their upper bounds): the least squares stop in a local
+    minimum (RMS about 0.005) well above the data's precision; the retry's further starts find the truth, and the result
+    says that the first start did not."""
+    true = {"mu0": 0.36, "A": 0.38, "B": 0.7, "kA": 0.8, "kS": 0.4}
+    speeds = (10.0, 120 / 3.6)
+    xi = np.linspace(0.002, 0.12, 14)
+    mu = np.concatenate([_synthetic("polach", true, xi=xi, speed=v, nx=60, ny=15) for v in speeds])
+    data = Measurements.from_arrays(np.tile(xi, 2), mu, speed=np.repeat(speeds, xi.size))
+    bad = {"mu0": 0.9, "A": 0.95, "B": 9.9, "kA": 0.5, "kS": 0.5}
+    first = calibrate("polach", data, CONTACT, start=bad, starts=1, nx=60, ny=15, retry=False)
+    again = calibrate("polach", data, CONTACT, start=bad, starts=1, nx=60, ny=15)
+    assert first.rms > 1e-3 and not any("local minimum" in w for w in first.warnings)  # without the retry: silent
+    assert again.rms < 1e-3 * first.rms
+    assert any("local minimum" in w for w in again.warnings), again.warnings
+    assert again.parameters["mu0"] == pytest.approx(0.36, rel=1e-3)

@@ -20,6 +20,7 @@ from wheelrail.calibration.measured import (
     CalibrationResult,
     Measurements,
     calibrate,
+    data_precision,
     synthetic_measurements,
     write_measurements,
 )
@@ -47,6 +48,7 @@ __all__ = [
     "calibrate_wet",
     "contact_features",
     "contact_markdown",
+    "data_precision",
     "planning_adhesion",
     "regularisation_markdown",
     "regularisation_study",

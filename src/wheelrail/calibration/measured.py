@@ -274,6 +274,7 @@ def calibrate(
     nx: int = 100,
     ny: int = 25,
     base_set=None,
+    retry: bool = True,
 ) -> CalibrationResult:
     """Fit a tangential model's parameters to measured creep curves by bounded least squares.
 
@@ -297,6 +298,12 @@ def calibrate(
         Start values (default the model's published wet set).
     starts : int
         Number of starts (the first from ``start``, the others spread over the bounds, seeded). [-]
+    retry : bool
+        When the best fit's RMS lies above the data's precision (:func:`data_precision`: the resolution μ is
+        written to), fit again from ``max(2 starts, 4)`` further starts: a better minimum found that way is taken and
+        said (the first starts ended in a local one), and another set that fits as well but lies outside the first's
+        95 % intervals is said too (the data do not single one out). Noise-free data from the model itself are so
+        fitted to their precision or the result says why not.
     seed : int
     nx, ny : int
         Grid of the contact patch. [-]
@@ -353,6 +360,11 @@ def calibrate(
     contact = contact or ContactSetup()
     if speed is None and np.any(np.isnan(data.speed)):
         raise InputError("calibrate: give the speed (the data have no speed column)")
+    wrong = (np.sign(data.creepage) * np.sign(data.mu) < 0) & (np.abs(data.mu) > 1e-9)
+    if wrong.any():
+        raise InputError(f"{data.source or 'measurements'}: {int(wrong.sum())} point(s) with μ of the opposite sign to "
+                         "the creepage (μ is negative in traction, where the creepage is): give braking data with "
+                         "positive creepage, or traction data with both negative")  # fmt: skip
     if model != "ecf" and not np.all(np.isnan(data.temperature)):
         raise InputError(f"{data.source or 'measurements'}: a temperature column, but {model} has no temperature: the "
                          "curves it splits the data into are fitted alike (drop the column, or fit ecf)")  # fmt: skip
@@ -382,11 +394,29 @@ def calibrate(
     x0s = [np.clip([base[k] for k in names], lo, hi)]
     for _ in range(max(0, starts - 1)):
         x0s.append(lo + (hi - lo) * rng.uniform(0.05, 0.95, len(names)))
-    best = None
-    for x0 in x0s:
-        r = least_squares(residual, x0, bounds=(lo, hi), x_scale="jac", diff_step=1e-4)
-        if best is None or r.cost < best.cost:
-            best = r
+
+    def fit_from(points):
+        out = None
+        for x0 in points:
+            r = least_squares(residual, x0, bounds=(lo, hi), x_scale="jac", diff_step=1e-4)
+            if out is None or r.cost < out.cost:
+                out = r
+        return out
+
+    best = fit_from(x0s)
+    precision = data_precision(data.mu)
+    wsum0 = float(np.sum(data.weight))
+    rms0 = math.sqrt(2 * best.cost / wsum0)
+    notes = []
+    other = None
+    if retry and rms0 > 2 * precision:
+        more = [lo + (hi - lo) * rng.uniform(0.02, 0.98, len(names)) for _ in range(max(2 * starts, 4))]
+        other = fit_from(more)
+        rms1 = math.sqrt(2 * other.cost / wsum0)
+        if other.cost < best.cost * (1 - 1e-3):
+            notes.append(f"the first {len(x0s)} start(s) ended in a local minimum (RMS {rms0:.4g}); {len(more)} more "
+                         f"found RMS {rms1:.4g}, which is taken")  # fmt: skip
+            best, other = other, best
     values = {**base, **{k: float(v) for k, v in zip(names, best.x)}}
     params = {k: float(v) for k, v in _model_params(model, values).items()}
     mu_fit = _predict(model, values, data, contacts, curves, setup_kw)
@@ -396,7 +426,7 @@ def calibrate(
     rms = float(math.sqrt(np.sum(data.weight * res**2) / wsum))
     bias = float(np.sum(data.weight * res) / wsum)
     J = best.jac
-    stderr, corr, notes = {}, np.full((p, p), np.nan), []
+    stderr, corr = {}, np.full((p, p), np.nan)
     try:
         cov = np.linalg.pinv(J.T @ J) * (2 * best.cost / max(n - p, 1))
         sd = np.sqrt(np.clip(np.diag(cov), 0, None))
@@ -406,8 +436,12 @@ def calibrate(
     except np.linalg.LinAlgError:
         notes.append("the Jacobian is singular: no uncertainty estimate")
     for i, k in enumerate(names):
-        span = hi[i] - lo[i]
-        if min(best.x[i] - lo[i], hi[i] - best.x[i]) < 1e-3 * span:
+        # on a bound: the optimiser says so (active_mask), or the value is the bound to 1e-6 of the wider of
+        # value and bound (a distance relative to the interval's span called 0.82 of [0, 1000] "on its bound")
+        gap = min(best.x[i] - lo[i], hi[i] - best.x[i])
+        near = lo[i] if best.x[i] - lo[i] <= hi[i] - best.x[i] else hi[i]
+        active = getattr(best, "active_mask", None)
+        if (active is not None and active[i] != 0) or gap <= 1e-6 * max(abs(best.x[i]), abs(near), 1e-12):
             notes.append(f"{k} = {best.x[i]:.4g} lies on its bound [{lo[i]:g}, {hi[i]:g}]")
         s = stderr.get(k)
         if s is not None and (not math.isfinite(s) or s > 0.5 * max(abs(best.x[i]), 1e-12)):
@@ -415,6 +449,12 @@ def calibrate(
         for j in range(i + 1, p):
             if abs(corr[i, j]) > 0.95:
                 notes.append(f"{k} and {names[j]} are correlated ({corr[i, j]:+.3f}): the data fix only a combination")
+    if other is not None and other.cost <= best.cost * 1.01 and stderr:
+        apart = [k for i, k in enumerate(names) if abs(other.x[i] - best.x[i]) > 1.96 * stderr.get(k, math.inf)]
+        if apart:
+            notes.append(f"another fit as good (RMS within 0.5 %) is outside the 95 % intervals of {', '.join(apart)} "
+                         f"({', '.join(f'{k} = {other.x[names.index(k)]:.4g}' for k in apart)}): the data do not "
+                         "single out one set")  # fmt: skip
     if model == "polach" and values["kS"] > values["kA"]:
         notes.append("kS was held at kA (Polach's condition kS <= kA)")
     per_curve = []
@@ -453,6 +493,19 @@ def calibrate(
         fit_mu=mu_fit,
         message=str(best.message),
     )
+
+
+def data_precision(values) -> float:
+    """Half the resolution the values are written to: 0.5e-3 for ``0.253``, ``0.31`` and ``0.4``; for values
+    at full float precision about 1e-12 of their size. [same unit]"""
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    scale = float(np.max(np.abs(v))) if v.size else 1.0
+    for d in range(0, 13):
+        q = v * 10.0**d
+        if np.all(np.abs(q - np.round(q)) <= 1e-6 * np.maximum(1.0, np.abs(q))):
+            return max(0.5 * 10.0**-d, 1e-12 * scale)
+    return 1e-12 * max(scale, 1e-300)
 
 
 #: the parameters behind :func:`synthetic_measurements` (a Polach curve with falling friction, an assumption)

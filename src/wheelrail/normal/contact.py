@@ -35,6 +35,9 @@ __all__ = [
     "profile_curvature",
 ]
 
+#: an exact patch resolved by fewer elements than this along its length is warned of (NormalContact.warnings)
+MIN_ELEMENTS_ACROSS = 10
+
 NORMAL_METHODS = Registry("normal-contact method")
 NORMAL_METHODS.register(
     "hertz",
@@ -124,6 +127,16 @@ class NormalContact:
                 "(the 2-D profile section; it gives the creepages only): in CONTACT 12 mrad moves the area by about "
                 "20 % in flange-root contact; the exact method takes yaw into its gap"
             )
+        for k, p in enumerate(self.patches, 1):
+            xn = getattr(p, "x_nodes", None)
+            if xn is not None and len(xn) > 1:
+                n = int(round(p.length / float(xn[1] - xn[0])))
+                if n < MIN_ELEMENTS_ACROSS:
+                    out.append(
+                        f"patch {k} is {p.length * 1e3:.3g} mm long and resolved by {n} elements of "
+                        f"{float(xn[1] - xn[0]) * 1e3:.3g} mm (fewer than {MIN_ELEMENTS_ACROSS}): its pressure and "
+                        "area are coarse; use smaller elements"
+                    )
         if self.requested_load is not None:
             out.append(
                 f"the load falls in a jump of N(δ) (a region appears or merges): the patches carry "

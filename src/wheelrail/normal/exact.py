@@ -120,6 +120,11 @@ class ExactSolution:
     residual: float
 
 
+#: the most elements an exact normal solve takes (its FFT grids hold 4x as many; 0.02 mm elements on the default
+#: tread contact need about 1.5 million and some seconds)
+MAX_ELEMENTS = 3_000_000
+
+
 def solve_exact(
     gap,
     x,
@@ -165,6 +170,13 @@ def solve_exact(
     h = np.asarray(gap, float)
     nx, ny = h.shape
     dx, dy = float(x[1] - x[0]), float(y[1] - y[0])
+    if h.size > MAX_ELEMENTS:
+        coarser = dx * math.sqrt(h.size / MAX_ELEMENTS)
+        raise InputError(
+            f"the exact contact's window holds {nx} x {ny} = {h.size / 1e6:.1f} million elements of {dx * 1e3:.3g} mm, "
+            f"more than the {MAX_ELEMENTS / 1e6:g} million a solve is bounded to (minutes and gigabytes beyond): use "
+            f"elements of at least {coarser * 1e3 * 1.01:.3g} mm"
+        )
     area = dx * dy
     conv = _convolver(nx, ny, dx, dy, contact_modulus)
     if blend is not None:

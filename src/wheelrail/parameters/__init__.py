@@ -121,6 +121,10 @@ class ParameterSet:
         if self.model not in SCHEMAS:
             raise InputError(f"unknown model {self.model!r} for parameter sets; valid: {', '.join(SCHEMAS)}")
         data = _load(str(self.name), self.model, ())
+        said = data.get("model")
+        if isinstance(said, str) and said != self.model and said in SCHEMAS:
+            raise InputError(f"{self.name} is a {said} parameter set (model = {said!r} in it), not an {self.model} "
+                             f"one: use it with --model {said} (ModelSetup({said!r}, ...))")  # fmt: skip
         _validate(data, self.model, str(self.name))
         object.__setattr__(self, "data", data)
         keys = data.get("citations", ())
@@ -229,7 +233,7 @@ def validity_notes(validity: dict, name: str, speed_kmh=None, entry_temperature_
 
 
 def _validate(data, model, name):
-    where = f"parameter set {model}/{name}"
+    where = f"{model} parameter file {name}" if str(name).endswith(".toml") else f"parameter set {model}/{name}"
     stray = [k for k in data if k not in SET_KEYS]
     if stray:
         import difflib
@@ -267,7 +271,14 @@ def _validate(data, model, name):
             raise InputError(f"{where}: unknown coefficient {key!r}; valid: {', '.join(schema)}")
         unit, lo, hi = schema[key]
         if isinstance(value, bool) or not (check.is_real(value) and lo <= value <= hi):
-            raise InputError(f"{where}: {key} = {value!r} {unit} outside its range [{lo}, {hi}]")
+            raise InputError(
+                f"{where}: {key} = {value!r} "
+                + (
+                    f"is text, not a number [{unit}]"
+                    if isinstance(value, str)
+                    else f"{unit} outside its range [{lo}, {hi}]"
+                )
+            )
     missing = [k for k in schema if k not in data["coefficients"]]
     if missing:
         raise InputError(f"{where}: missing coefficient(s) {', '.join(missing)}")

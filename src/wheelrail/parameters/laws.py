@@ -160,7 +160,14 @@ def check_coefficients(kind: str, coefficients: dict, where: str = "third-body l
             if not ok:
                 raise InputError(f"{where}: {key} must be a {unit} finite numbers, got {value!r}")
         elif isinstance(value, bool) or not (check.is_real(value) and lo <= value <= hi):
-            raise InputError(f"{where}: {key} = {value!r} {unit} outside its range [{lo}, {hi}]")
+            raise InputError(
+                f"{where}: {key} = {value!r} "
+                + (
+                    f"is text, not a number [{unit}]"
+                    if isinstance(value, str)
+                    else f"{unit} outside its range [{lo}, {hi}]"
+                )
+            )
     if kind == "mixed":
         if coefficients.get("gamma_limit", 0.0) > coefficients.get("mu_boundary", 1.0):
             raise InputError(f"{where}: gamma_limit (the film's shear) must not exceed mu_boundary (the asperities')")

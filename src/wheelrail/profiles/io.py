@@ -237,8 +237,9 @@ def envelope(y, z, spacing: float, upper: bool, y_range=None):
 
 # --------------------------------------------------------------------------------------------------- readers
 _FLOAT = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?"
-#: a wheel or rail profile spans this lateral range [m]; outside it the length unit is wrong
-SPAN_RANGE = (0.005, 0.400)
+#: a wheel or rail profile spans this lateral range [m]; outside it the length unit is wrong (20 mm: a rail head is
+#: about 70 mm wide, a wheel's tread and flange about 130 mm; either in inches spans 3-5 units)
+SPAN_RANGE = (0.020, 0.400)
 #: length units a plain table may be written in, by name: metres per file unit
 LENGTH_UNITS = {"mm": 1e-3, "m": 1.0, "um": 1e-6, "µm": 1e-6}
 _DECIMAL_COMMA = re.compile(r"^[-+]?\d*,\d+(?:[eE][-+]?\d+)?$")
@@ -424,6 +425,7 @@ def _length_scale(pts, scale, path, length_unit, explicit: str | None):
     raise ProfileFormatError(
         f"{path}: the points span {raw:.4g} file units laterally, which is no wheel or rail profile in mm, m or µm "
         f"({lo * 1e3:g}-{hi * 1e3:g} mm); give length_unit= or check the columns"
+        + (" (inches? convert them to mm)" if lo <= raw * 0.0254 <= hi else "")
     )
 
 
