@@ -104,7 +104,9 @@ FIELDS = {
     ),  # fmt: skip
     "method": Field("contact", str, "", "normal-contact method"),
     "epsilon": Field("contact", float, "1", "KP virtual-penetration factor", 0, 1, "low"),
-    "smooth_m3": Field("contact", float, "m^3", "lambda of the smoothing spline along the profiles' arc length"),
+    "smooth_m3": Field(
+        "contact", float, "m^3", "lambda of the smoothing spline along the profiles' arc length", 0, 1e-5
+    ),
     "interpolation": Field("contact", str, "", "profiles joined by an arc-length spline (spline, default) or lines"),
     "semi_axes_mm": Field("contact", str, "mm", "explicit Hertz ellipse a,b instead of profiles"),
     "gauge_mm": Field("contact", str, "mm", "track gauge"),

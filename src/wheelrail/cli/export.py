@@ -88,6 +88,9 @@ def _cmd_export_table(args) -> int:
     contact = contact_from_fields(_fields(args, "contact"))
     check_fields({"speed_kmh": args.speed_max, "ambient_C": args.ambient}, ("scenario",))
     out = Path(args.out)
+    if not out.name or out.name in (".", "..") or args.out.endswith(("/", "\\")):
+        raise InputError(f"--out {args.out!r} names a folder: give the table's path without extension, e.g. "
+                         f"{Path(args.out) / 'map'}")  # fmt: skip
     from wheelrail._io import ensure_directory
 
     ensure_directory(out.resolve().parent)  # the table's folder is made, as --out DIR makes a run's

@@ -113,7 +113,9 @@ class ContactSetup:
         if self.patch_combination is not None:
             check.in_range("patch_combination", self.patch_combination, 0.0, self.patch_separation, "m")
         if self.smooth is not None:
-            check.non_negative("smooth", self.smooth, "m^3")
+            # beyond about 1e-5 m^3 the spline flattens the profiles out of shape (a tread with no crown, or no
+            # contact at all), and huge values overflow the spline's solve
+            check.in_range("smooth", self.smooth, 0.0, SMOOTH_LIMIT, "m^3")
         if self.semi_axes is not None:
             a, b = self.semi_axes
             # a wheel-rail contact ellipse is tenths of a millimetre to centimetres across (SEMI_AXIS_RANGE)
@@ -207,6 +209,9 @@ class ContactSetup:
 #: the semi-axes a given Hertz ellipse may have: 0.1 mm to 100 mm [m] (a wheel-rail patch is millimetres across;
 #: metres given where millimetres are meant fall below, millimetres given as micrometres above)
 SEMI_AXIS_RANGE = (1e-4, 0.1)
+
+#: the largest smoothing lambda of the profile spline [m^3]
+SMOOTH_LIMIT = 1e-5
 
 #: normal contacts kept by :meth:`ContactSetup.solve` (set-ups on built-in profiles)
 CONTACT_CACHE_SIZE = 32
