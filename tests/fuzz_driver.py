@@ -23,7 +23,7 @@ from pathlib import Path
 #: values a mutant may put where a value stood (numbers at and beyond every range, text, lists, ranges, units)
 POOL = ["-1", "0", "nan", "inf", "-inf", "1e308", "1e-308", "abc", "", " ", "1,", ",", "1,2", "2:1:1", "0:1:0",
         "0:1e-9:1e-14", "ü", "5", "0.5", "3", "100", "-100", "1e6", "5kN", "1mN", "14t-axle", "true", "none", "wet",
-        "dry", "polach", "S1002", "--json", "-", "1;2", "0x10", "1e", "..", "/"]  # fmt: skip
+        "dry", "polach", "S1002", "--json", "-", "1;2", "0x10", "1e", "..", "out/"]  # fmt: skip
 #: options a mutant never adds (valid but slow by design: the model in the loop, many workers, a scheduler)
 SLOW = {"--direct", "--workers", "--scheduler", "--help", "--version", "--cite", "--status", "--retry-failed"}
 
@@ -41,9 +41,17 @@ def awkward_files(folder: Path) -> list[str]:
     fifo = folder / "pipe.fifo"
     if not fifo.exists():
         os.mkfifo(fifo)
-    return [str(folder / "missing.csv"), str(folder), str(folder / "empty.txt"), str(folder / "binary.bin"),
-            str(fifo), str(folder / "a b 'c' \u00fc.toml"), str(folder / "bom.csv"), str(folder / "set.toml"),
-            str(folder / "tabs.csv"), "/dev/zero"]  # fmt: skip
+    return [
+        str(folder / "missing.csv"),
+        str(folder),
+        str(folder / "empty.txt"),
+        str(folder / "binary.bin"),
+        str(fifo),
+        str(folder / "a b 'c' \u00fc.toml"),
+        str(folder / "bom.csv"),
+        str(folder / "set.toml"),
+        str(folder / "tabs.csv"),
+    ]  # fmt: skip  (no device: the pass runs as whoever runs the tests)
 
 
 def options_of(command: list[str]) -> dict:
@@ -90,7 +98,8 @@ def mutate(rng: random.Random, seed: list[str], protected: set, options: dict, f
             names = [i for i in free if argv[i].startswith("--")]
             if names:
                 i = rng.choice(names)
-                argv[i] = near_miss(rng, argv[i])
+                name, eq, value = argv[i].partition("=")
+                argv[i] = near_miss(rng, name) + eq + value
         elif op == 2 and free:  # a token dropped
             del argv[rng.choice(free)]
             protected = {p - 1 if p > 0 else p for p in protected}

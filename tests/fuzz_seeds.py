@@ -6,7 +6,6 @@ would only make a valid run slow (a model with a map that takes minutes, every p
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

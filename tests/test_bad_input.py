@@ -221,3 +221,214 @@ def test_bounded_reads_refuse_fifos_devices_and_oversized_files(tmp_path, capsys
     line = _one_line(capsys, ["calibrate", "--model", "polach", "--data", str(big), "--speed", "36"])
     assert "3.0 MiB, over the 1 MiB" in line and "WHEELRAIL_MAX_INPUT_MB" in line
     assert "is a directory" in _one_line(capsys, ["braking", "--programme", str(tmp_path) + "/"])
+
+
+# ---- the third round of probes (shared sample of docs/bad-input.md's classes 1-4) ------------------------------
+def _chain(tmp_path):
+    """A parameter file extending one in a sub-folder by a relative path, and a track file naming the first."""
+    sub = tmp_path / "sets" / "inner"
+    sub.mkdir(parents=True)
+    (sub / "base.toml").write_text('extends = "wet"\ndescription = "b"\n[coefficients]\nLe = 0.9\n')
+    (tmp_path / "sets" / "top.toml").write_text('extends = "inner/base.toml"\n[coefficients]\nLp = 4.0\n')
+    (tmp_path / "track.toml").write_text('[[section]]\nstart_m = 0\nparams = "sets/top.toml"\n')
+    return tmp_path / "sets" / "top.toml", sub / "base.toml", tmp_path / "track.toml"
+
+
+def test_relative_paths_are_resolved_from_the_naming_file(tmp_path, monkeypatch):
+    """Class 4: `extends`, a track section's params and a spec's file fields are found beside the file that names
+    them, whatever the working directory."""
+    from wheelrail.dynamics.track import TrackConditions
+    from wheelrail.parameters import ParameterSet
+    from wheelrail.studies import SweepSpec
+
+    top, base, track = _chain(tmp_path)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    ps = ParameterSet(str(top))
+    assert ps.coefficients["Le"] == 0.9 and ps.coefficients["Lp"] == 4.0  # both files read
+    (sec,) = TrackConditions.from_toml(track).sections
+    assert sec.params == str(tmp_path / "sets" / "top.toml")
+    (tmp_path / "spec.toml").write_text('kind = "stop"\n[base]\ntrack = "track.toml"\nnx = 10\nny = 4\n'
+                                        '[vary]\nspeed_kmh = [30]\n')  # fmt: skip
+    spec = SweepSpec.load(tmp_path / "spec.toml")
+    assert spec.base["track"] == str(tmp_path / "track.toml")
+
+
+def test_editing_a_file_a_file_names_changes_what_depends_on_it(tmp_path):
+    """Class 1: a sweep case's identity, the provenance's inputs and the adhesion map's key follow the files a file
+    names (an extends chain, a track's sets, a profile's bytes), not their names."""
+    from wheelrail.dynamics.adhesion_map import MapAxes, _key
+    from wheelrail.profiles import load_profile
+    from wheelrail.provenance import input_files
+    from wheelrail.simulation import ContactSetup, ModelSetup
+    from wheelrail.studies.spec import case_id
+
+    top, base, track = _chain(tmp_path)
+    assert input_files(["--track", str(track)]) == [str(track), str(top), str(base)]
+    before = {k: case_id({k: str(v)}, "stop") for k, v in (("params", top), ("track", track))}
+    base.write_text(base.read_text().replace("0.9", "0.95"))
+    after = {k: case_id({k: str(v)}, "stop") for k, v in (("params", top), ("track", track))}
+    assert all(before[k] != after[k] for k in before)
+    # a profile file edited in place: the map of a contact on it is another map
+    w = load_profile("S1002")
+    prof = tmp_path / "wheel.txt"
+    prof.write_text("\n".join(f"{y * 1e3:.6f} {z * 1e3:.6f}" for y, z in zip(w.y, w.z)))
+    axes = MapAxes().resolved(25.0, 30.0)
+    model = ModelSetup("polach", "dry")
+    k1 = _key(model, ContactSetup(wheel=str(prof)), axes)
+    prof.write_text("\n".join(f"{y * 1e3:.6f} {z * 1e3 + 0.01 * y * 1e3:.6f}" for y, z in zip(w.y, w.z)))
+    assert _key(model, ContactSetup(wheel=str(prof)), axes) != k1
+    # and the exact contact's element size is part of it (probe S13)
+    e1, e2 = (ContactSetup(method="exact", element_size=e) for e in (2e-4, 1e-4))
+    assert _key(model, e1, axes) != _key(model, e2, axes)
+
+
+def test_a_damaged_cache_entry_is_rebuilt_with_a_notice(tmp_path, monkeypatch, capsys):
+    """Class 1: a map file cut short is not a traceback: one notice, the map built again, the stop the same."""
+    import json
+
+    monkeypatch.setenv("WHEELRAIL_CACHE", str(tmp_path / "cache"))
+    argv = ["stop", "--model", "polach", "--params", "dry", "--speed", "20", "--nx", "20", "--ny", "5", "--json"]
+    assert main(argv) == 0
+    first = json.loads(capsys.readouterr().out)
+    (npz,) = (tmp_path / "cache" / "maps").glob("*.npz")
+    npz.write_bytes(npz.read_bytes()[:300])
+    assert main(argv) == 0
+    io = capsys.readouterr()
+    assert "could not be used" in io.err and "built again" in io.err
+    again = json.loads(io.out)
+    assert again["stopping_distance_m"] == first["stopping_distance_m"]
+    assert again["maps"][0]["cached"] is False and again["maps"][0]["rebuilt_because"]
+
+
+def test_every_column_unit_is_converted_or_refused(tmp_path):
+    """Class 2: the measurement reader converts each stated unit (one reader for every CSV), refuses units it does
+    not know with the allowed ones, and values out of bounds with the file and line."""
+    import numpy as np
+
+    from wheelrail.calibration import Measurements
+    from wheelrail.errors import InputError
+
+    a = tmp_path / "a.csv"
+    a.write_text("creepage [%],mu [-],speed [km/h],load [kN]\n1,0.2,36,100\n2,0.25,72,50\n")
+    b = tmp_path / "b.csv"
+    b.write_text("creepage [-]\tmu\tspeed [m/s]\tload [N]\n0.01\t0.2\t10\t100000\n0.02\t0.25\t20\t50000\n")
+    ma, mb = Measurements.from_csv(a), Measurements.from_csv(b)
+    for k in ("creepage", "mu", "speed", "load"):
+        np.testing.assert_allclose(getattr(ma, k), getattr(mb, k), rtol=1e-12)
+    c = tmp_path / "c.csv"
+    c.write_text("creepage [%],mu [-],speed [mph]\n1,0.2,20\n")
+    with pytest.raises(InputError, match=r"c.csv:1: column 'speed \[mph\]' states unit 'mph'; write it as .*km/h"):
+        Measurements.from_csv(c)
+    d = tmp_path / "d.csv"
+    d.write_text("creepage [%],mu [-],speed [km/h]\n1,0.2,36\n2,0.25,0\n")
+    with pytest.raises(InputError, match=r"d.csv:3: 'speed \[km/h\]' = 0 km/h is outside \(0, 1080\) km/h"):
+        Measurements.from_csv(d)
+    import hashlib
+
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + a.read_bytes())
+    assert Measurements.from_csv(bom).sha256 == hashlib.sha256(bom.read_bytes()).hexdigest()  # probe S19
+
+
+@pytest.mark.parametrize("odd", ["with space", 'quote\'d "x"', "back\\slash", "ümlaut-ß-東"])
+def test_unusual_file_names_round_trip(tmp_path, monkeypatch, capsys, odd):
+    """Class 4: a data file, an output folder and a set name with spaces, quotes, backslashes and non-ASCII
+    characters go through calibrate, the written set is read back by curve, and it gives the fit's μ."""
+    import hashlib
+    import json
+    import shutil
+    from pathlib import Path
+
+    monkeypatch.chdir(tmp_path)
+    data = tmp_path / f"{odd}.csv"
+    shutil.copyfile(Path(__file__).parents[1] / "examples" / "measured.csv", data)
+    out = tmp_path / f"out {odd}"
+    argv = ["calibrate", "--model", "polach", "--data", str(data), "--fit", "mu0,kA", "--starts", "1", "--nx", "30",
+            "--ny", "8", "--out", str(out), "--name", odd, "--json"]  # fmt: skip
+    assert main(argv) == 0
+    fit = json.loads(capsys.readouterr().out)
+    written = out / f"{odd}.toml"
+    assert written.is_file() and (out / f"{odd}_fit.csv").is_file()
+    assert fit["data_sha256"] == hashlib.sha256(data.read_bytes()).hexdigest()
+    curve = ["curve", "--model", "polach", "--params", str(written), "--creepage", "2", "--speed", "36"]
+    assert main([*curve, "--semi-axes", "6.304,12.607", "--load", "106.7kN", "--nx", "30", "--ny", "8", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["parameter_set"] == str(written)
+
+
+def test_what_wheelrail_writes_it_reads_back(tmp_path, capsys):
+    """Class 4: a calibrated set gives, read back through --params, the μ the fit printed; a stop's netCDF holds
+    the distance its summary states; a sweep's spec.json loads as the spec it came from."""
+    import json
+
+    import numpy as np
+    import xarray as xr
+
+    from wheelrail.calibration import Measurements, calibrate
+    from wheelrail.simulation import ContactSetup, ModelSetup, creep_curve
+    from wheelrail.studies import SweepSpec
+
+    contact = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), normal_load=106.7e3)
+    xi = np.linspace(0.002, 0.1, 10)
+    mu = creep_curve(ModelSetup("polach", "dry", nx=30, ny=8), xi, 10.0, contact).mu.values
+    r = calibrate("polach", Measurements.from_arrays(xi, mu + 0.01, speed=10.0), contact, starts=1, nx=30, ny=8)
+    path = tmp_path / "fitted.toml"
+    path.write_text(r.to_toml("fitted"))
+    back = creep_curve(ModelSetup("polach", str(path), nx=30, ny=8), xi, 10.0, contact).mu.values
+    np.testing.assert_allclose(back, r.fit_mu, rtol=1e-9)
+    assert main(["stop", "--model", "polach", "--params", "dry", "--speed", "20", "--nx", "20", "--ny", "5",
+                 "--out", str(tmp_path / "s"), "--json"]) == 0  # fmt: skip
+    s = json.loads(capsys.readouterr().out)
+    ds = xr.load_dataset(tmp_path / "s" / "stop.nc")
+    assert float(ds["position"][-1]) == pytest.approx(s["stopping_distance_m"], rel=1e-3)  # the last record
+    assert json.loads(ds.attrs["summary"])["stopping_distance_m"] == s["stopping_distance_m"]
+    spec = SweepSpec({"kind": "stop", "base": {"nx": 10, "ny": 4}, "vary": {"speed_kmh": [20.0, 30.0]}})
+    again = SweepSpec(json.loads(json.dumps(spec.to_dict())))
+    assert again.cases() == spec.cases()
+
+
+def test_stop_sweeps_are_bit_for_bit_reproducible(tmp_path):
+    """Probe S18: the stop datasets a sweep stores hold no runtimes, so two runs give identical files."""
+    from wheelrail.studies import sweep
+
+    spec = {"kind": "stop", "base": {"nx": 10, "ny": 4, "model": "polach", "params": "dry"},
+            "vary": {"speed_kmh": [20.0]}}  # fmt: skip
+    for out in ("a", "b"):
+        sweep(spec, tmp_path / out, workers=0)
+    (fa,) = (tmp_path / "a" / "cases").glob("*.nc")
+    assert fa.read_bytes() == (tmp_path / "b" / "cases" / fa.name).read_bytes()
+
+
+def test_an_output_that_is_a_fifo_is_written_into_not_replaced(tmp_path):
+    """Class 5: writing onto a device or FIFO must not rename a file over it (run as root, that replaced
+    /dev/zero): a FIFO with a reader gets the bytes and stays a FIFO; one without a reader is an error, no hang."""
+    import os
+    import stat
+    import threading
+
+    from wheelrail._io import write_atomic
+    from wheelrail.errors import InputError
+
+    fifo = tmp_path / "out.fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(InputError, match="nobody reads the FIFO"):
+        write_atomic(fifo, "x")
+    got = []
+
+    def read():
+        with open(fifo, "rb") as fh:
+            got.append(fh.read())
+
+    reader = threading.Thread(target=read)
+    reader.start()
+    import time
+
+    for _ in range(200):  # until the reader has opened its end
+        try:
+            write_atomic(fifo, "time [s]\n1\n")
+            break
+        except InputError:
+            time.sleep(0.01)
+    reader.join(5)
+    assert got == [b"time [s]\n1\n"] and stat.S_ISFIFO(os.stat(fifo).st_mode)

@@ -113,6 +113,8 @@ def _build(name, value):
     from wheelrail.inputs import stop_from_fields
 
     f = {name: value, **_COMPANION.get(name, {})}
+    if name == "time_step_s":
+        f.update(duration_s=10 * value, deceleration_mps2=0.0)  # (ten whole steps)
     if name == "duration_s":
         f.update(time_step_s=value / 400, deceleration_mps2=0.0)  # (the step must divide the duration)
     if FIELDS[name].group == "scenario":

@@ -66,6 +66,8 @@ def write_atomic(path, content) -> Path:
     temporary ``.name.tmp-PID`` file that nothing reads).
     """
     path = Path(path)
+    if path.exists() and not path.is_file() and not path.is_dir():
+        return _write_special(path, content)  # a device or FIFO is written into, never replaced by a file
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
         if callable(content):
@@ -80,6 +82,38 @@ def write_atomic(path, content) -> Path:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+    return path
+
+
+def _write_special(path: Path, content) -> Path:
+    """Write into an existing device or FIFO (``--out /dev/null``, a pipe another program reads): opened without
+    blocking, so that a FIFO nobody reads is an error, not a hang; renaming a file over it (what
+    :func:`write_atomic` does with files) would replace the device itself."""
+    import fcntl
+    import tempfile
+
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK)
+    except OSError as exc:
+        why = "nobody reads the FIFO" if exc.errno == 6 else exc.strerror or str(exc)  # ENXIO
+        raise InputError(f"cannot write {path}: {why}") from None
+    try:
+        fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) & ~os.O_NONBLOCK)
+        if callable(content):  # the writer wants a path: let it write a scratch file, then copy its bytes
+            with tempfile.TemporaryDirectory() as d:
+                scratch = Path(d) / path.name
+                content(scratch)
+                data = scratch.read_bytes()
+        else:
+            data = content.encode() if isinstance(content, str) else content
+        with os.fdopen(fd, "wb", closefd=True) as fh:
+            fd = None
+            fh.write(data)
+    except OSError as exc:
+        raise InputError(f"cannot write {path}: {exc.strerror or exc}") from None
+    finally:
+        if fd is not None:
+            os.close(fd)
     return path
 
 

@@ -178,16 +178,19 @@ class CalibrationResult:
         import datetime
 
         src = self.data.source or "arrays"
+        q = json.dumps  # a TOML basic string: quotes, backslashes and control characters escaped as in JSON
         lines = [
-            f'description = "{name}: {self.model} fitted to measured creep curves"',
+            f"description = {q(f'{name}: {self.model} fitted to measured creep curves', ensure_ascii=False)}",
             'status = "calibration"',
-            f'source = "wheelrail calibrate: {self.model} fitted to {src} (sha256 {self.data.sha256 or "n/a"}), '
-            f'{self.n_points} points, RMS {self.rms:.6g}, bias {self.bias:.3g}, fitted {", ".join(self.fitted)}"',
-            f'calibrated_to = "{len(self.per_curve)} measured creep curve(s) in {src}, {self.n_points} points"',
+            "source = " + q(f"wheelrail calibrate: {self.model} fitted to {src} (sha256 {self.data.sha256 or 'n/a'}), "
+                            f"{self.n_points} points, RMS {self.rms:.6g}, bias {self.bias:.3g}, fitted "
+                            f"{', '.join(self.fitted)}", ensure_ascii=False),
+            "calibrated_to = " + q(f"{len(self.per_curve)} measured creep curve(s) in {src}, {self.n_points} points",
+                                   ensure_ascii=False),
             f'checked = "by the fit itself: RMS {self.rms:.6g} over {self.n_points} points"',
             f'fitted_on = "{datetime.date.today().isoformat()}"',
             f"model = {json.dumps(self.model)}",
-        ]
+        ]  # fmt: skip
         if self.ecf_law is not None:
             lines.append(f"law = {json.dumps(self.ecf_law['kind'])}")
             lines.append(

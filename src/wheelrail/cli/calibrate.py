@@ -117,9 +117,10 @@ def _check_config(cfg: dict, where) -> None:
 def _set_name(name: str) -> str:
     """The name of the set written into --out: a plain file stem (no folder, no '..'), so that every file lands
     in --out."""
-    import re
+    import os
 
-    if not name or name in (".", "..") or re.search(r"[/\\\x00]", name) or name.startswith("."):
+    seps = [c for c in (os.sep, os.altsep, "\x00") if c]
+    if not name or name in (".", "..") or any(c in name for c in seps) or name.startswith("."):
         raise WheelRailError(
             f"--name {name!r}: give a plain name (no folders, not starting with '.'); the files go into --out"
         )

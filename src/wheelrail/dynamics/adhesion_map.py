@@ -19,6 +19,7 @@ import hashlib
 import json
 import math
 import time
+import zipfile
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -136,7 +137,7 @@ def _read_cached(path: Path, key: str):
         return None, None
     try:
         amap = AdhesionMap.load(path)
-    except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
         return None, str(exc) or type(exc).__name__
     if amap.key != key:
         return None, "its key does not match"
@@ -296,7 +297,10 @@ class AdhesionMap:
 
     @classmethod
     def load(cls, path) -> AdhesionMap:
-        with np.load(path, allow_pickle=False) as d:
+        import io
+
+        raw = Path(path).read_bytes()  # (np.load of a damaged file would leave it open)
+        with np.load(io.BytesIO(raw), allow_pickle=False) as d:
             axes = MapAxes(tuple(d["xi"].tolist()), tuple(d["v"].tolist()), tuple(d["T"].tolist()),
                            float(d["tolerance"]), bool(d["refine"]))  # fmt: skip
             mu, tm = np.array(d["mu"]), np.array(d["T_max"])

@@ -114,9 +114,9 @@ class StopScenario:
         check.choice("demand mass", self.demand_mass, DEMAND_MASSES)
         check.in_range("max_creepage_step", self.max_creepage_step, 1e-5, 0.05, "-")
         check.positive("stop_speed", self.stop_speed, "m/s")
-        if not self.initial_speed > 2 * self.stop_speed:
-            raise InputError(f"initial_speed = {self.initial_speed * 3.6:.3g} km/h must exceed twice the speed at which "
-                             f"the stop ends ({self.stop_speed * 3.6:.3g} km/h)")  # fmt: skip
+        if not self.initial_speed > 1.01 * self.stop_speed:
+            raise InputError(f"initial_speed = {self.initial_speed * 3.6:.3g} km/h must exceed the speed at which the "
+                             f"stop ends ({self.stop_speed * 3.6:.3g} km/h)")  # fmt: skip
         check.positive("max_time", self.max_time, "s")
         check.positive("thermal_period", self.thermal_period, "s")
         check.fraction("slide_creepage", self.slide_creepage)

@@ -213,6 +213,9 @@ class CallableProgramme(Programme):
         return out
 
 
+#: the most time steps a braking run takes (each records every series; 10^6 steps hold some GB)
+MAX_STEPS = 1_000_000
+
 _PROGRAMME_COLUMNS = [
     Column(("time", "t"), {"s": 1.0, "ms": 1e-3}),
     Column(("creepage", "xi", "slip"), {"%": 0.01, "pct": 0.01, "percent": 0.01, "-": 1.0, "1": 1.0, "fraction": 1.0}),
@@ -300,6 +303,9 @@ class BrakingScenario:
         if dt > T:
             raise InputError(f"time step {dt:g} s exceeds the duration {T:g} s")
         n = T / dt
+        if n > MAX_STEPS:
+            raise InputError(f"time step {dt:g} s makes {n:.3g} steps of the {T:g} s run, more than {MAX_STEPS:g}: use "
+                             f"at least {T / MAX_STEPS:.3g} s")  # fmt: skip
         if abs(n - round(n)) > 1e-6 * max(1.0, n):
             nice = [c * 10.0**e for e in range(-4, 2) for c in (1, 2, 2.5, 5)]
             ok = [c for c in nice if c <= dt and abs(T / c - round(T / c)) < 1e-9 * T / c]
