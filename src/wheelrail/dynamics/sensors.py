@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wheelrail import _validate as check
+from wheelrail.errors import InputError
 
 __all__ = ["SpeedSensors", "phonic_wheel_resolution"]
 
@@ -62,7 +63,9 @@ class SpeedSensors:
     seed: int = 0
 
     def __post_init__(self):
-        check.non_negative("sensor resolution", self.resolution, "m/s")
+        r = check.non_negative("sensor resolution", self.resolution, "m/s")
+        if 0.0 < r < 1e-6:  # (a tooth counter resolves some mm/s; below a µm/s the quantisation overflows)
+            raise InputError(f"sensor resolution={r:g} m/s: give 0 (none) or at least 1e-6 m/s")
         check.non_negative("sensor noise", self.noise, "m/s")
         check.non_negative("radar noise", self.radar_noise, "m/s")
         check.whole("seed", self.seed, 0, 2**63 - 1)

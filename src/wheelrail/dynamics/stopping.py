@@ -244,6 +244,10 @@ def _top_speed(v0: float) -> float:
     return max(step, math.ceil(v0 / step - 1e-9) * step)
 
 
+#: the largest contact grid (nx x ny cells) a stop takes: 16 times the default, a map of some minutes
+STOP_MAX_CELLS = 40_000
+
+
 class StopSimulation:
     """A closed-loop stop (defaults: one 4-axle car of 14 t axles, 300 km/h, 1.0 m/s² demand on the equivalent
     mass, the wet ECF set on the paper's contact, no controller, ideal sensors, no radar).
@@ -324,6 +328,13 @@ class StopSimulation:
         check.in_range("controller period", period, 1e-4, 1.0, "s")
         if abs(self.contact.normal_load - self.vehicle.axle_load / 2) > 1e-6 * self.contact.normal_load:
             raise InputError("the contact's normal load must be half the vehicle's axle load (one wheel)")
+        cells = self.model.nx * self.model.ny
+        if cells > STOP_MAX_CELLS:
+            raise InputError(
+                f"nx x ny = {self.model.nx} x {self.model.ny} = {cells} cells: a stop evaluates the model thousands of "
+                f"times (its adhesion map, or every substep with direct=True), hours to days at this grid; use at most "
+                f"{STOP_MAX_CELLS} cells (the default {ModelSetup().nx} x {ModelSetup().ny}), a finer grid in `curve`"
+            )
 
     @property
     def parameter_sets(self) -> list:

@@ -188,7 +188,12 @@ class SweepSpec:
         for n, f in enumerate(self.cases(), 1):
             given = {k: v for k, v in f.items() if v is not None}
             try:
-                stop_from_fields(given) if self.kind == "stop" else setup_from_fields({**given, "name": "check"})
+                if self.kind == "stop":
+                    from wheelrail.dynamics import StopSimulation
+
+                    StopSimulation(**stop_from_fields(given))  # (its own checks: the grid, the period; no map)
+                else:
+                    setup_from_fields({**given, "name": "check"})
             except InputError as exc:
                 changed = {k: v for k, v in f.items() if k in self.vary or k in self.zipped}
                 which = ", ".join(f"{k}={v!r}" for k, v in changed.items())
