@@ -43,6 +43,23 @@ def files(tmp_path_factory):
     (d / "bignx.toml").write_text("[vary]\nnx = [1000000]\n")
     (d / "nomu.csv").write_text("creepage [%],speed [km/h]\n1,30\n2,30\n3,30\n")
     (d / "meas.csv").write_text("creepage [%],mu [-]\n" + "".join(f"{i},0.2\n" for i in range(1, 9)))
+    # the third round (docs/bad-input.md, "Nothing stale, nothing ignored, nothing unbounded")
+    (d / "inches.txt").write_text("\n".join(f"{a / 0.0254:.6f} {b / 0.0254:.6f}" for a, b in zip(w.y, w.z)))
+    (d / "traction.csv").write_text(
+        "creepage [%],mu [-],speed [km/h]\n" + "".join(f"-{i},0.2,36\n" for i in range(1, 9))
+    )
+    (d / "speed0.csv").write_text("creepage [%],mu [-],speed [km/h]\n1,0.2,36\n2,0.25,0\n")
+    (d / "mph.csv").write_text("creepage [%],mu [-],speed [mph]\n1,0.2,20\n2,0.25,20\n")
+    (d / "warm.csv").write_text(
+        "creepage [%],mu [-],temperature [°C]\n" + "".join(f"{i},0.2,{20 + i}\n" for i in range(1, 9))
+    )
+    (d / "zeros.csv").write_text("time [s],deceleration [m/s^2]\n0,0\n5,0\n")
+    (d / "fitstr.toml").write_text("fit = 3\n")
+    (d / "polach_set.toml").write_text('model = "polach"\nextends = "dry"\n')
+    (d / "textcoef.toml").write_text('extends = "wet"\n[coefficients]\nLe = "0.9"\n')
+    (d / "nan_track.toml").write_text('[[section]]\nstart_m = nan\nparams = "dry"\n')
+    (d / "typo_track.toml").write_text('[[section]]\nstart_m = 0\nparams = "wett"\n')
+    (d / "wsp_ideal.toml").write_text('kind = "stop"\n[base]\ntarget_creepage_pct = 5.0\n[vary]\nspeed_kmh = [30]\n')
     return d
 
 
@@ -167,6 +184,34 @@ CATALOGUE = [
     (["contact", "--method", "exact", "--patch-combination", "9"], "must lie in [0, 8] mm"),
     (["curve", "--semi-axes", "6,4", "--wheel", "worn-wheel", "--dy", "5"], "wheel, dy_mm would be ignored"),
     (["curve", "--out", "{notasweep}/c.csv", "--speed=-300"], "outside (0, 1000) km/h"),
+    # the third round of probes (docs/bad-input.md classes 1-7)
+    (["curve", "--model", "fastsim", "--semi-axes", "0.006304,0.012607"], "did you give metres?"),
+    (["contact", "--wheel", "{inches.txt}"], "(inches? convert them to mm)"),
+    (["stop", "--model", "polach", "--params", "dry", "--temperature", "300"], "has no temperature"),
+    (["calibrate", "--model", "polach", "--data", "{warm.csv}", "--speed", "36"], "has no temperature"),
+    (["calibrate", "--model", "polach", "--data", "{traction.csv}"], "opposite sign to the creepage"),
+    (["calibrate", "--model", "polach", "--data", "{speed0.csv}"], "speed0.csv:3: 'speed [km/h]' = 0 km/h is outside"),
+    (["calibrate", "--model", "polach", "--data", "{mph.csv}"], "states unit 'mph'"),
+    (["calibrate", "--model", "polach", "--data", "{meas.csv}", "--speed", "36", "--starts", "0"], "starts = 0"),
+    (
+        ["calibrate", "--model", "polach", "--data", "{meas.csv}", "--speed", "36", "--config", "{fitstr.toml}"],
+        "fit = 3 must be a list of names",
+    ),
+    (
+        ["calibrate", "--model", "polach", "--data", "{meas.csv}", "--speed", "36", "--name", "../x", "--out", "{out}"],
+        "give a plain name",
+    ),
+    (["curve", "--params", "{polach_set.toml}"], "is a polach parameter set"),
+    (["curve", "--params", "{textcoef.toml}"], "Le = '0.9' is text, not a number"),
+    (["stop", "--model", "polach", "--track", "{nan_track.toml}"], "must be finite positions"),
+    (["stop", "--model", "polach", "--track", "{typo_track.toml}"], "section 1: params = 'wett'"),
+    (["stop", "--model", "polach", "--demand-file", "{zeros.csv}"], "every demand is 0 m/s^2"),
+    (["stop", "--nx", "5000", "--ny", "2000"], "nx x ny = 5000 x 2000"),
+    (["stop", "--inertia", "1e-6"], "outside [10, 10000] kg m^2"),
+    (["contact", "--method", "exact", "--element", "0.01"], "million elements"),
+    (["sweep", "{wsp_ideal.toml}", "--out", "{out}"], "case 1 (speed_kmh=30.0): target_creepage_pct applies"),
+    (["braking", "--dt", "1e-9"], "more than 1e+06"),
+    (["export", "table", "--out", "/", "--model", "polach"], "names a folder"),
 ]
 
 

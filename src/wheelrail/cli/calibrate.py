@@ -145,6 +145,7 @@ def _cmd_calibrate(args):
         ensure_directory(args.out)
     if args.plot:
         _writable(args.plot, figure=True)
+    name = _set_name(args.name or f"{Path(args.data).stem}-{args.model}")  # checked before the fit
     cfg = _calibration_config(args)
     _entry_temperature_needs_ecf(args, args.model)
     if args.params is not None and args.model != "ecf":
@@ -168,7 +169,6 @@ def _cmd_calibrate(args):
     )
     for note in result.warnings:
         print(f"wheelrail: warning: {note}", file=sys.stderr)
-    name = _set_name(args.name or f"{Path(args.data).stem}-{args.model}")
     if args.out:
         from wheelrail._io import write_atomic, write_csv
         from wheelrail.provenance import comment_lines, record

@@ -491,9 +491,9 @@ def build_map(
 def _build(model, contact, axes, ambient, key, per_stratum, progress, notice) -> AdhesionMap:
     """Tabulate the model with refinement and check it (:func:`build_map` without the cache)."""
     t0 = time.perf_counter()
-    if progress is not None:
+    direct = DirectModel(model, contact, ambient)  # the contact solved first: a bad profile is refused before
+    if progress is not None:  # ... the build is announced
         progress(0, None)  # a build starts (not a read from the cache)
-    direct = DirectModel(model, contact, ambient)
     table = _Table(direct, (axes.creepage, axes.speed, axes.temperature), progress)
     if axes.refine:
         order = (2, 1, 0) if len(axes.temperature) > 1 else (1, 0)
