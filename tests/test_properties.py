@@ -175,3 +175,69 @@ def test_no_distribution_of_the_power_beats_the_temperature_lower_bound(seed, xi
 
 
 _GRID = solve_contact(68670.0).main.grid(40, 10)
+
+
+# ---- bad-input class 1: caches that follow what they depend on ---------------------------------------------------
+@pytest.fixture(scope="module")
+def small_map(tmp_path_factory):
+    """A small Polach map (fixed nodes) in a cache folder of its own."""
+    import os
+
+    from wheelrail.dynamics.adhesion_map import MapAxes, build_map
+    from wheelrail.simulation import ModelSetup
+
+    folder = tmp_path_factory.mktemp("cache")
+    old = os.environ.get("WHEELRAIL_CACHE")
+    os.environ["WHEELRAIL_CACHE"] = str(folder)
+    axes = MapAxes.fixed(creepage=(0.0, 0.01, 0.05, 0.3), speed=(1.0, 10.0, 30.0), temperature=(25.0,))
+    model = ModelSetup("polach", "dry", nx=20, ny=5)
+    m = build_map(model, axes=axes, top_speed=30.0, bottom_speed=1.0, per_stratum=0)
+    yield m, model, axes, folder
+    if old is None:
+        del os.environ["WHEELRAIL_CACHE"]
+    else:
+        os.environ["WHEELRAIL_CACHE"] = old
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(where=st.floats(0.0, 1.0), byte=st.integers(0, 255), cut=st.booleans())
+def test_a_cache_file_damaged_anywhere_is_read_whole_or_rebuilt(small_map, where, byte, cut):
+    """Any one byte changed, or the file cut at any point: the map read back is the map built (or the cache
+    entry is rebuilt, and says why); never an exception, never other numbers."""
+    import os
+
+    from wheelrail.dynamics.adhesion_map import build_map, cache_directory
+
+    m, model, axes, folder = small_map
+    os.environ["WHEELRAIL_CACHE"] = str(folder)
+    (path,) = cache_directory().glob("*.npz")
+    good = path.read_bytes()
+    i = min(int(where * len(good)), len(good) - 1)
+    bad = good[:i] if cut else good[:i] + bytes([byte]) + good[i + 1 :]
+    path.write_bytes(bad)
+    try:
+        again = build_map(model, axes=axes, top_speed=30.0, bottom_speed=1.0, per_stratum=0)
+        np.testing.assert_array_equal(again.mu, m.mu)
+        assert again.key == m.key
+        if not again.meta["cached"]:
+            assert again.meta["rebuilt_because"]
+    finally:
+        path.write_bytes(good)
+
+
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(which=st.sampled_from(["top", "base", "track"]), text=st.text('abc =\n"', min_size=1, max_size=8))
+def test_editing_any_file_of_a_chain_changes_the_case_identity(tmp_path, which, text):
+    """A sweep case names a track file, which names a parameter file, which extends another: an edit of any of the
+    three (here: a comment appended) makes another case; the same bytes give the same case."""
+    from wheelrail.studies.spec import case_id
+
+    (tmp_path / "base.toml").write_text('extends = "wet"\n')
+    (tmp_path / "top.toml").write_text('extends = "base.toml"\n')
+    (tmp_path / "track.toml").write_text('[[section]]\nstart_m = 0\nparams = "top.toml"\n')
+    fields = {"track": str(tmp_path / "track.toml"), "speed_kmh": 100.0}
+    before = case_id(fields, "stop")
+    assert case_id(fields, "stop") == before
+    f = tmp_path / f"{which}.toml"
+    f.write_text(f.read_text() + "# " + text.replace("\n", " ") + "\n")
+    assert case_id(fields, "stop") != before
