@@ -56,6 +56,7 @@ def files(tmp_path_factory):
     (d / "zeros.csv").write_text("time [s],deceleration [m/s^2]\n0,0\n5,0\n")
     (d / "fitstr.toml").write_text("fit = 3\n")
     (d / "polach_set.toml").write_text('model = "polach"\nextends = "dry"\n')
+    (d / "provtypo.toml").write_text('extends = "wet"\n[provenance]\nLee = "measured"\n')
     (d / "textcoef.toml").write_text('extends = "wet"\n[coefficients]\nLe = "0.9"\n')
     (d / "nan_track.toml").write_text('[[section]]\nstart_m = nan\nparams = "dry"\n')
     (d / "typo_track.toml").write_text('[[section]]\nstart_m = 0\nparams = "wett"\n')
@@ -203,6 +204,7 @@ CATALOGUE = [
     ),
     (["curve", "--params", "{polach_set.toml}"], "is a polach parameter set"),
     (["curve", "--params", "{textcoef.toml}"], "Le = '0.9' is text, not a number"),
+    (["curve", "--params", "{provtypo.toml}"], "[provenance] names no coefficient or option"),
     (["stop", "--model", "polach", "--track", "{nan_track.toml}"], "must be finite positions"),
     (["stop", "--model", "polach", "--track", "{typo_track.toml}"], "section 1: params = 'wett'"),
     (["stop", "--model", "polach", "--demand-file", "{zeros.csv}"], "every demand is 0 m/s^2"),

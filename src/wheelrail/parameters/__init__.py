@@ -260,6 +260,15 @@ def _validate(data, model, name):
         raise InputError(f"{where}: status must be one of {', '.join(sorted(_STATUS))}")
     if data["status"] == "calibration" and "calibrated_to" not in data:
         raise InputError(f"{where}: a calibration must say what it was calibrated to ('calibrated_to')")
+    named = set(data.get("provenance", {})) - set(data["coefficients"]) - set(data.get("options", {})) - {"structure"}
+    if named:
+        import difflib
+
+        valid = [*data["coefficients"], *data.get("options", {}), "structure"]
+        hints = [f"{k!r}" + (f" (did you mean {n[0]!r}?)" if (n := difflib.get_close_matches(k, valid, n=1)) else "")
+                 for k in sorted(named)]  # fmt: skip
+        raise InputError(f"{where}: [provenance] names no coefficient or option (or 'structure', the law's): "
+                         f"{', '.join(hints)}")  # fmt: skip
     if model == "ecf":
         if "law" not in data:
             raise InputError(f"{where}: missing 'law' (one of {', '.join(LAW_SCHEMAS)})")
