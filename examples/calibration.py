@@ -20,7 +20,7 @@ out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
 out.mkdir(parents=True, exist_ok=True)
 data = synthetic_measurements()
 write_measurements(data, out / "synthetic.csv")
-contact = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), normal_load=106.7e3)
+contact = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), wheel_load=106.7e3)
 result = calibrate("polach", out / "synthetic.csv", contact, starts=3)
 ci = result.summary()["ci95"]
 print(f"polach fitted to {result.n_points} points: RMS {result.rms:.4f}, bias {result.bias:+.1e}")

@@ -416,7 +416,7 @@ def test_what_wheelrail_writes_it_reads_back(tmp_path, capsys):
     from wheelrail.simulation import ContactSetup, ModelSetup, creep_curve
     from wheelrail.studies import SweepSpec
 
-    contact = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), normal_load=106.7e3)
+    contact = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), wheel_load=106.7e3)
     xi = np.linspace(0.002, 0.1, 10)
     mu = creep_curve(ModelSetup("polach", "dry", nx=30, ny=8), xi, 10.0, contact).mu.values
     r = calibrate("polach", Measurements.from_arrays(xi, mu + 0.01, speed=10.0), contact, starts=1, nx=30, ny=8)

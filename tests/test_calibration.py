@@ -17,7 +17,7 @@ from wheelrail.simulation import ContactSetup, ModelSetup, creep_curve
 
 #: the Hertz ellipse and load of Polach's locomotive example used by the acceptance command (a = 6.304 mm,
 #: b = 12.607 mm, 106.7 kN); 36 km/h
-CONTACT = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), normal_load=106.7e3)
+CONTACT = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), wheel_load=106.7e3)
 SPEED = 10.0
 XI = np.linspace(0.002, 0.12, 25)
 

@@ -11,7 +11,7 @@ from wheelrail.studies import SWEEP_FIELDS, SweepSpec
 def test_no_fields_is_the_paper_case():
     sc, ct, md = setup_from_fields({})
     assert sc == BrakingScenario() and md == ModelSetup()
-    assert ct.normal_load == ContactSetup().normal_load and ct.method == "kp"
+    assert ct.wheel_load == ContactSetup().wheel_load and ct.method == "kp"
 
 
 def test_units_are_converted_once():
@@ -32,7 +32,7 @@ def test_units_are_converted_once():
     )
     assert sc.initial_speed == pytest.approx(100.0)
     assert sc.programme.max_creepage == pytest.approx(0.15) and sc.programme.limit == pytest.approx(0.02)
-    assert ct.normal_load == pytest.approx(1e4) and ct.dy == pytest.approx(5e-4) and ct.roll == pytest.approx(1e-3)
+    assert ct.wheel_load == pytest.approx(1e4) and ct.dy == pytest.approx(5e-4) and ct.roll == pytest.approx(1e-3)
     assert ct.track.gauge == pytest.approx(1.437) and ct.track.cant == pytest.approx(0.05)
     assert md.nx == 50 and md.options == {"max_iterations": 9}
 
@@ -51,7 +51,7 @@ def test_a_sweep_case_and_the_api_build_the_same_setups():
     assert set(case) == set(SWEEP_FIELDS)
     sc, ct, md = setup_from_fields(case)
     assert sc.initial_speed == pytest.approx(200 / 3.6) and ct.method == "kpec"
-    assert ct.normal_load == pytest.approx(16e3 * 9.81 / 2)
+    assert ct.wheel_load == pytest.approx(16e3 * 9.81 / 2)
 
 
 @pytest.mark.parametrize(

@@ -269,11 +269,11 @@ def contact_from_fields(fields: dict) -> ContactSetup:
     if "load" in f and "axle_load_t" in f:
         raise InputError("give the load either as load or as axle_load_t, not both")
     if "load" in f:
-        kw["normal_load"] = parse_load(f["load"])
+        kw["wheel_load"] = parse_load(f["load"])
     if "axle_load_t" in f:
         if not f["axle_load_t"] > 0:
             raise InputError(f"axle_load_t={f['axle_load_t']!r} t must be positive")
-        kw["normal_load"] = axle_load_to_wheel_load(f["axle_load_t"])
+        kw["wheel_load"] = axle_load_to_wheel_load(f["axle_load_t"])
     kw.update(
         _mapped(
             f,
@@ -471,7 +471,7 @@ def stop_from_fields(fields: dict) -> dict:
             "gradient_permille": ("gradient", 1e-3),
         },
     )
-    vehicle = Vehicle(axle_mass=2 * contact.normal_load / GRAVITY, **vkw)
+    vehicle = Vehicle(axle_mass=2 * contact.wheel_load / GRAVITY, **vkw)
     skw = _mapped(f, {"speed_kmh": ("initial_speed", 1 / 3.6), "ambient_C": ("ambient_temperature", None)})
     if "demand_mps2" in f and "demand_file" in f:
         raise InputError("give the demand either as a deceleration or as a file, not both")
@@ -578,8 +578,8 @@ def field_defaults(stop: bool = True) -> dict:
         "limit_pct": 0.0,
         "limit_mode": "cap",
         "name": "",
-        "load": f"{ct.normal_load:g}",
-        "axle_load_t": 2 * ct.normal_load / (1000.0 * GRAVITY),
+        "load": f"{ct.wheel_load:g}",
+        "axle_load_t": 2 * ct.wheel_load / (1000.0 * GRAVITY),
         "wheel": ct.wheel,
         "rail": ct.rail,
         "wheel_columns": None,

@@ -43,7 +43,7 @@ def test_the_contact_fmu_gives_the_api_s_forces(fields, tmp_path):
         (20.0, 0.0, 68670.0, 0.0, 0.0, 25.0),  # a locked wheel slides at the largest creepage
         (20.0, 19.0, 0.0, 0.0, 0.0, 25.0),  # the wheel lifted
     ]
-    names = ("vehicle_speed", "wheel_speed", "normal_load", "lateral_creepage", "spin", "entry_temperature")
+    names = ("vehicle_speed", "wheel_speed", "wheel_load", "lateral_creepage", "spin", "entry_temperature")
     rows = drive(path, {"step": 0.001, "outputs": list(CONTACT_OUTPUTS),
                         "inputs": [dict(zip(names, s)) for s in states]}, tmp_path)  # fmt: skip
     for s, got in zip(states, rows):
@@ -115,7 +115,7 @@ def test_the_cli_writes_an_fmu_fmpy_can_read(tmp_path, capsys):
     assert {k for k, c in names.items() if c == "input"} == {
         "vehicle_speed",
         "wheel_speed",
-        "normal_load",
+        "wheel_load",
         "lateral_creepage",
         "spin",
         "entry_temperature",

@@ -7,7 +7,7 @@ import pytest
 from wheelrail.errors import InputError
 from wheelrail.simulation import ContactSetup, ModelSetup, creep_curve, curve_to_csv, curve_to_json
 
-ELLIPSE = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), normal_load=106.7e3)
+ELLIPSE = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), wheel_load=106.7e3)
 
 
 def test_curve_is_a_dataset_with_units():

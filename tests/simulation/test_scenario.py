@@ -21,7 +21,7 @@ def test_speed_profile_fig7():
     # the paper's Fig. 7: 300 km/h, 0.75 m/s^2 for 10 s ends at 273 km/h
     assert sc.vehicle_speed(10.0) * 3.6 == pytest.approx(273.0, abs=1e-9)
     assert len(sc.times) == 1001
-    assert ContactSetup().normal_load == pytest.approx(68670.0)  # 14 t axle, g = 9.81
+    assert ContactSetup().wheel_load == pytest.approx(68670.0)  # 14 t axle, g = 9.81
 
 
 @pytest.mark.parametrize("form", ["sine", "cosine"])
@@ -89,8 +89,8 @@ def test_bad_scenarios(kw, needle):
 @pytest.mark.parametrize(
     "cls,kw,needle",
     [
-        (ContactSetup, dict(normal_load=0.0), "normal load"),
-        (ContactSetup, dict(normal_load=True), "real number"),
+        (ContactSetup, dict(wheel_load=0.0), "wheel load"),
+        (ContactSetup, dict(wheel_load=True), "real number"),
         (ContactSetup, dict(method="analyn"), "valid: hertz, kp, kpec"),
         (ModelSetup, dict(model="contact"), "valid: ecf, mixed, fastsim, exact, polach"),
         (ModelSetup, dict(nx=1), "nx"),
@@ -106,8 +106,8 @@ def test_numpy_scalars_are_accepted_everywhere():
     # one validation rule: any real numpy scalar passes (the review found np.int64/np.float32 refused or silently
     # degraded at different doors)
     sc = BrakingScenario(initial_speed=np.float32(80.0), deceleration=np.int64(1), time_step=np.float64(0.1))
-    ct = ContactSetup(normal_load=np.int64(68670))
-    assert sc.initial_speed == pytest.approx(80.0) and ct.normal_load == 68670.0
+    ct = ContactSetup(wheel_load=np.int64(68670))
+    assert sc.initial_speed == pytest.approx(80.0) and ct.wheel_load == 68670.0
     nc = ct.solve()
     assert nc.hertz is not None  # the Hertz reference is kept for any real scalar
     md = ModelSetup(nx=np.int64(30), ny=np.int32(8))

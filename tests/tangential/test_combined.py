@@ -19,7 +19,7 @@ from wheelrail.tangential.fastsim import FastsimOptions, fastsim
 from wheelrail.tangential.friction import FrictionLaw
 
 #: CONTACT's examples/fastsim case: a = 8 mm, b = 4 mm, 82 kN, G = 82 GPa, ν = 0.28, μ = 0.3
-ELLIPSE = ContactSetup(semi_axes=(8e-3, 4e-3), normal_load=82e3)
+ELLIPSE = ContactSetup(semi_axes=(8e-3, 4e-3), wheel_load=82e3)
 COULOMB = {"mu0": 0.3, "A": 1.0, "B": 0.0, "kA": 1.0, "kS": 1.0}  # Polach without reduction or falling friction
 
 
@@ -112,7 +112,7 @@ def test_fastsim_against_contacts_3220_hertzian_cases(reference_dir):
     for r in rows:
         key = (r["a_mm"], r["b_mm"])
         if key not in patches:
-            p = ContactSetup(semi_axes=(float(r["a_mm"]) * 1e-3, float(r["b_mm"]) * 1e-3), normal_load=82e3).solve()
+            p = ContactSetup(semi_axes=(float(r["a_mm"]) * 1e-3, float(r["b_mm"]) * 1e-3), wheel_load=82e3).solve()
             patches[key] = (p.main, p.main.grid(60, 60))
         p, g = patches[key]
         st = RollingState.from_kalker_creepage(30.0, float(r["cksi"]), float(r["ceta"]), float(r["cphi_per_mm"]) * 1e3)

@@ -371,13 +371,13 @@ def calibrate(
     if model != "ecf" and not np.all(np.isnan(data.temperature)):
         raise InputError(f"{data.source or 'measurements'}: a temperature column, but {model} has no temperature: the "
                          "curves it splits the data into are fitted alike (drop the column, or fit ecf)")  # fmt: skip
-    curves = data.curves(speed if speed is not None else math.nan, contact.normal_load, temperature)
+    curves = data.curves(speed if speed is not None else math.nan, contact.wheel_load, temperature)
     contacts = {}
     for cond, _ in curves:
         if cond["load"] not in contacts:
             from dataclasses import replace
 
-            contacts[cond["load"]] = replace(contact, normal_load=cond["load"]).solve()
+            contacts[cond["load"]] = replace(contact, wheel_load=cond["load"]).solve()
     base = {k: v[2] for k, v in space.items()}
     base.update(start or {})
     base.update(fixed)
@@ -521,7 +521,7 @@ def synthetic_measurements(noise: float = 0.003, seed: int = 1, speeds_kmh=(36.0
     Gaussian scatter of standard deviation ``noise`` in μ (seeded). Not a measurement: an example whose truth is
     known, so that the fit and its confidence intervals can be judged."""
     xi = np.concatenate([np.linspace(0.1, 2.0, 12), np.linspace(2.5, 15.0, 12)]) / 100
-    contact = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), normal_load=106.7e3)
+    contact = ContactSetup(semi_axes=(6.304e-3, 12.607e-3), wheel_load=106.7e3)
     rng = np.random.default_rng(seed)
     cx, cm, cv = [], [], []
     for v in speeds_kmh:

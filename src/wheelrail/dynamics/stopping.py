@@ -300,7 +300,7 @@ class StopSimulation:
         self.vehicle = vehicle or Vehicle()
         self.scenario = scenario or StopScenario()
         self.controller = controller if controller is not None else NoController()
-        self.contact = contact or ContactSetup(normal_load=self.vehicle.axle_load / 2)
+        self.contact = contact or ContactSetup(wheel_load=self.vehicle.axle_load / 2)
         self.model = model or ModelSetup()
         self.track = track  # None: the model's own parameters everywhere
         self.map_axes = map_axes or MapAxes()
@@ -326,8 +326,8 @@ class StopSimulation:
         if not callable(self.controller) or period is None:
             raise InputError("a controller needs a period [s] and __call__(measurement) -> Command")
         check.in_range("controller period", period, 1e-4, 1.0, "s")
-        if abs(self.contact.normal_load - self.vehicle.axle_load / 2) > 1e-6 * self.contact.normal_load:
-            raise InputError("the contact's normal load must be half the vehicle's axle load (one wheel)")
+        if abs(self.contact.wheel_load - self.vehicle.axle_load / 2) > 1e-6 * self.contact.wheel_load:
+            raise InputError("the contact's wheel load must be half the vehicle's axle load (one wheel)")
         cells = self.model.nx * self.model.ny
         if cells > STOP_MAX_CELLS:
             raise InputError(

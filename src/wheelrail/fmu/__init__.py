@@ -64,7 +64,7 @@ class ContactElement:
     model : ModelSetup
         Tangential model, parameter set and grid.
     contact : ContactSetup
-        Profiles, geometry and normal-contact method; its ``normal_load`` is replaced by the load input, the normal
+        Profiles, geometry and normal-contact method; its ``wheel_load`` is replaced by the load input, the normal
         problem re-solved for each new load (the last ``load_cache`` solutions are kept).
     load_cache : int
         Normal-contact solutions kept, by load. [-]
@@ -73,7 +73,7 @@ class ContactElement:
     --------
     >>> from wheelrail.simulation import ContactSetup, ModelSetup
     >>> el = ContactElement(ModelSetup("polach", "dry", nx=20, ny=6), ContactSetup())
-    >>> out = el(vehicle_speed=30.0, wheel_speed=29.7, normal_load=68670.0)
+    >>> out = el(vehicle_speed=30.0, wheel_speed=29.7, wheel_load=68670.0)
     >>> round(out["creepage"], 6), out["Fx"] > 0
     (0.01, True)
     """
@@ -92,7 +92,7 @@ class ContactElement:
     def _contact_at(self, load: float):
         got = self._patches.get(load)
         if got is None:
-            nc = replace(self.contact, normal_load=load).solve()
+            nc = replace(self.contact, wheel_load=load).solve()
             got = [(p.grid(self.setup.nx, self.setup.ny), p.flexibilities) for p in nc.patches]
             self._patches[load] = got
             while len(self._patches) > self._keep:
@@ -101,7 +101,7 @@ class ContactElement:
             self._patches.move_to_end(load)
         return got
 
-    def __call__(self, vehicle_speed: float, wheel_speed: float, normal_load: float, lateral_creepage: float = 0.0,
+    def __call__(self, vehicle_speed: float, wheel_speed: float, wheel_load: float, lateral_creepage: float = 0.0,
                  spin: float = 0.0, entry_temperature: float = 25.0) -> dict:  # fmt: skip
         """The outputs (:data:`CONTACT_OUTPUTS`, SI and °C) at vehicle speed and wheel circumferential speed [m/s],
         normal load [N], lateral creepage [-], spin [1/m] and entry temperature [°C]. A load ≤ 0 (the wheel lifted)
@@ -109,7 +109,7 @@ class ContactElement:
         from wheelrail.tangential.result import combine
         from wheelrail.tangential.state import RollingState
 
-        vals = (vehicle_speed, wheel_speed, normal_load, lateral_creepage, spin, entry_temperature)
+        vals = (vehicle_speed, wheel_speed, wheel_load, lateral_creepage, spin, entry_temperature)
         if not all(math.isfinite(float(x)) for x in vals):
             raise InputError(f"contact element inputs must be finite, got {vals}")
         v = max(abs(float(vehicle_speed)), MIN_SPEED)
@@ -117,11 +117,11 @@ class ContactElement:
         xi = min(max(xi, -LOCKED_CREEPAGE), LOCKED_CREEPAGE)
         T = float(entry_temperature)
         out = {"Fx": 0.0, "Fy": 0.0, "Mz": 0.0, "mu": 0.0, "T_max": T, "creepage": xi}
-        if normal_load <= 0:
+        if wheel_load <= 0:
             return out
         state = RollingState.from_creepage(v, xi, float(lateral_creepage), float(spin))
         tot = combine(self.model.evaluate(g, f, state, entry_temperature=T)
-                      for g, f in self._contact_at(float(normal_load)))  # fmt: skip
+                      for g, f in self._contact_at(float(wheel_load)))  # fmt: skip
         out["Fx"], out["Fy"], out["mu"] = tot.force_x, tot.force_y, tot.mu
         out["Mz"] = tot.moment_z if math.isfinite(tot.moment_z) else 0.0
         out["T_max"] = tot.temperature_max if math.isfinite(tot.temperature_max) else T

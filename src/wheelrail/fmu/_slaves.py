@@ -40,19 +40,19 @@ class _Base(Fmi2Slave):
 
 
 class ContactSlave(_Base):
-    """Inputs vehicle_speed, wheel_speed [m/s], normal_load [N], lateral_creepage [1], spin [1/m],
+    """Inputs vehicle_speed, wheel_speed [m/s], wheel_load [N], lateral_creepage [1], spin [1/m],
     entry_temperature [degC]; outputs Fx, Fy [N], Mz [N m], mu, T_max [degC], creepage."""
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.description = "wheelrail contact element: " + str(self._config["fields"].get("model", "ecf"))
         self.vehicle_speed, self.wheel_speed = 30.0, 30.0
-        self.normal_load = float(self._config.get("normal_load_N", 68670.0))
+        self.wheel_load = float(self._config.get("wheel_load_N", 68670.0))
         self.lateral_creepage = self.spin = 0.0
         self.entry_temperature = 25.0
         for name, unit, desc in (("vehicle_speed", "m/s", "vehicle speed"),
                                  ("wheel_speed", "m/s", "circumferential wheel speed omega r"),
-                                 ("normal_load", "N", "normal load of the wheel"),
+                                 ("wheel_load", "N", "wheel load on the rail (vertical or normal: load_direction)"),
                                  ("lateral_creepage", "1", "lateral creepage eta"),
                                  ("spin", "1/m", "spin creepage phi"),
                                  ("entry_temperature", "degC", "temperature of the surfaces entering")):  # fmt: skip
@@ -64,7 +64,7 @@ class ContactSlave(_Base):
                                         getter=lambda n=name: self.outputs[n]))  # fmt: skip
 
     def _evaluate(self):
-        self.outputs = self.element(self.vehicle_speed, self.wheel_speed, self.normal_load, self.lateral_creepage,
+        self.outputs = self.element(self.vehicle_speed, self.wheel_speed, self.wheel_load, self.lateral_creepage,
                                     self.spin, self.entry_temperature)  # fmt: skip
 
     def exit_initialization_mode(self):

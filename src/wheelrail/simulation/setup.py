@@ -33,8 +33,10 @@ class ContactSetup:
 
     Parameters
     ----------
-    normal_load : float
-        Wheel load N (14 t axle: 68.67 kN). [N]
+    wheel_load : float
+        The wheel's load on the rail (14 t axle: 68.67 kN): vertical by default, normal to the contact plane with
+        ``load_direction="normal"`` (the solved contact's ``load`` is then the normal force, its
+        ``vertical_load`` the vertical one). [N]
     wheel, rail : str, Path or Profile
         Built-in profile names or files.
     dy : float
@@ -56,8 +58,8 @@ class ContactSetup:
     semi_axes : (float, float), optional
         An explicit Hertz ellipse (a, b) instead of profiles. [m]
     load_direction : {"vertical", "normal"}
-        ``normal_load`` is the vertical wheel load (default; the normal force is N / cos γ) or the force normal to
-        the contact plane.
+        ``wheel_load`` is the vertical wheel load (default; the normal force is then about N / cos γ) or the force
+        normal to the contact plane.
     roll_axis : {"wheelset", "datum"}
         Roll about the wheelset centre (default, CONTACT's) or about the tread datum.
     yaw : float
@@ -74,7 +76,7 @@ class ContactSetup:
         they are sub-patches of one patch with reduced mutual influence (default the smaller of 4 mm and D_SEP). [m]
     """
 
-    normal_load: float = PAPER_WHEEL_LOAD
+    wheel_load: float = PAPER_WHEEL_LOAD
     wheel: Any = "S1002"
     rail: Any = "UIC60"
     dy: float = 0.0
@@ -93,7 +95,7 @@ class ContactSetup:
     patch_combination: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "normal_load", check.positive("normal load", self.normal_load, "N"))
+        object.__setattr__(self, "wheel_load", check.positive("wheel load", self.wheel_load, "N"))
         object.__setattr__(self, "dy", check.real("dy", self.dy, "m"))
         object.__setattr__(self, "roll", check.real("roll", self.roll, "rad"))
         object.__setattr__(self, "method", NORMAL_METHODS[self.method].name)
@@ -133,7 +135,7 @@ class ContactSetup:
         from files are read and solved each time (their content may change between runs), and so is the exact
         method (its solution holds its influence-coefficient grids, tens of times larger)."""
         if self.semi_axes is not None:
-            return ellipse_contact(*self.semi_axes, self.normal_load)
+            return ellipse_contact(*self.semi_axes, self.wheel_load)
         if self.method != "exact" and _builtin(self.wheel) and _builtin(self.rail):
             nc = _solve_cached(self)
         else:
@@ -142,7 +144,7 @@ class ContactSetup:
 
     def _solve(self) -> NormalContact:
         return solve_contact(
-            self.normal_load,
+            self.wheel_load,
             self.wheel,
             self.rail,
             dy=self.dy,
@@ -169,7 +171,8 @@ class ContactSetup:
     def describe(self) -> dict:
         """JSON-ready description (SI)."""
         out = {
-            "normal_load_N": self.normal_load,
+            "wheel_load_N": self.wheel_load,
+            "load_direction": self.load_direction,
             "method": self.method,
         }
         if self.semi_axes is not None:
