@@ -479,3 +479,21 @@ def test_an_output_that_is_a_fifo_is_written_into_not_replaced(tmp_path):
             time.sleep(0.01)
     reader.join(5)
     assert got == [b"time [s]\n1\n"] and stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+def test_a_simulation_kept_in_memory_follows_an_edited_parameter_file(tmp_path, monkeypatch):
+    """Class 1, in one process (a notebook): the maps a StopSimulation keeps are keyed on the content of its
+    parameter file, so an edit between two runs builds new maps instead of reusing the old ones."""
+    from wheelrail.dynamics import StopScenario, StopSimulation
+    from wheelrail.simulation import ModelSetup
+
+    monkeypatch.setenv("WHEELRAIL_CACHE", str(tmp_path / "cache"))
+    f = tmp_path / "mine.toml"
+    f.write_text('model = "polach"\nextends = "dry"\n[coefficients]\nmu0 = 0.30\n')
+    sim = StopSimulation(scenario=StopScenario(initial_speed=8.0), model=ModelSetup("polach", str(f), nx=20, ny=5))
+    first = sim.maps()
+    assert sim.maps() is first  # kept while nothing changed
+    f.write_text('model = "polach"\nextends = "dry"\n[coefficients]\nmu0 = 0.20\n')
+    again = sim.maps()
+    assert again is not first and again[0].key != first[0].key
+    assert again[0].mu.max() < first[0].mu.max()

@@ -416,6 +416,16 @@ class _Table:
         return mu, tm
 
 
+def map_key(model, contact, axes=None, ambient: float = 25.0, top_speed: float = 115.0, bottom_speed: float = 0.1):
+    """(key, resolved axes) of the map :func:`build_map` would build: a hash of what the map depends on, the
+    parameter values (so the content of a parameter file and of its ``extends`` chain), the contact with its
+    profiles' contents, the options, the axes and the version."""
+    axes = (axes or MapAxes()).resolved(ambient, top_speed, bottom_speed)
+    if not model.resolve().has_temperature:
+        axes = replace(axes, temperature=(axes.temperature[0],))
+    return _key(model, contact, axes, ambient), axes
+
+
 def build_map(
     model: ModelSetup | None = None,
     contact: ContactSetup | None = None,
@@ -454,11 +464,7 @@ def build_map(
     """
     model = model or ModelSetup()
     contact = contact or ContactSetup()
-    axes = (axes or MapAxes()).resolved(ambient, top_speed, bottom_speed)
-    m = model.resolve()
-    if not m.has_temperature:
-        axes = replace(axes, temperature=(axes.temperature[0],))
-    key = _key(model, contact, axes, ambient)
+    key, axes = map_key(model, contact, axes, ambient, top_speed, bottom_speed)
     path = cache_directory() / f"{key}.npz"
     if not cache:
         return _build(model, contact, axes, ambient, key, per_stratum, progress, None)

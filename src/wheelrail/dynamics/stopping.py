@@ -354,9 +354,14 @@ class StopSimulation:
         return veh.wheel_radius * mass / veh.n_axles
 
     def _map_key(self):
+        """What the maps depend on, by content (:func:`~wheelrail.dynamics.adhesion_map.map_key` per set): a
+        parameter or profile file edited between two runs of one simulation gives new maps."""
+        from wheelrail.dynamics.adhesion_map import map_key
+
         sc = self.scenario
-        return (self.model, self.contact, self.map_axes, self.track, sc.initial_speed, sc.ambient_temperature,
-                sc.stop_speed, self.cache)  # fmt: skip
+        top = _top_speed(sc.initial_speed)
+        return tuple(map_key(replace(self.model, params=p), self.contact, self.map_axes, sc.ambient_temperature, top,
+                             sc.stop_speed)[0] for p in self.parameter_sets) + (self.cache,)  # fmt: skip
 
     def maps(self, progress=None) -> list[AdhesionMap]:
         """One adhesion map per parameter set of the track (built or loaded from the cache; kept by the simulation
