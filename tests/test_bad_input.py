@@ -214,6 +214,9 @@ CATALOGUE = [
     (["sweep", "{wsp_ideal.toml}", "--out", "{out}"], "case 1 (speed_kmh=30.0): target_creepage_pct applies"),
     (["braking", "--dt", "1e-9"], "more than 1e+06"),
     (["export", "table", "--out", "/", "--model", "polach"], "names a folder"),
+    (["braking", "--limit-mode", "scale"], "give limit_pct with it"),
+    (["stop", "--model", "polach", "--sand-effect", "0.3"], "give sand_axles with it"),
+    (["stop", "--model", "polach", "--sand-axles", "1"], "sand a contaminated rail"),
 ]
 
 

@@ -1,5 +1,7 @@
 """The one boundary of user units: fields -> set-ups, defaults from the set-ups themselves."""
 
+from pathlib import Path
+
 import pytest
 
 from wheelrail.errors import InputError
@@ -98,6 +100,8 @@ def test_a_spec_that_names_one_case_twice_is_refused():
         SweepSpec({"zip": {"speed_kmh": [300, 300], "params": ["wet", "wet"]}})
 
 
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
 #: fields that need a companion to mean anything (the combination is otherwise refused)
 _COMPANION = {
     "element_mm": {"method": "exact"},
@@ -106,6 +110,7 @@ _COMPANION = {
     "radar_noise_mps": {"radar": True},
     "epsilon": {"method": "kp"},
     "speed_kmh": {"deceleration_mps2": 0.0},  # (a slow train must not stop before the run ends)
+    "sand_effect": {"sand_axles": "1", "track": str(EXAMPLES / "contaminated-patch.toml")},
 }
 
 

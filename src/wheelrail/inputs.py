@@ -236,6 +236,8 @@ def scenario_from_fields(fields: dict) -> BrakingScenario:
         mode = f.get("limit_mode", "cap")
         if mode not in LIMIT_MODES:
             raise InputError(f"unknown limit mode {mode!r}; valid: {', '.join(LIMIT_MODES)}")
+        if mode != "cap" and limit is None:
+            raise InputError(f"limit_mode {mode!r} says how the eq23 programme meets its cap: give limit_pct with it")
         kw["programme"] = programme_from_name(
             f.get("programme", "sine"),
             f.get("max_creepage_pct", d.max_creepage * 100) / 100,
@@ -500,6 +502,12 @@ def stop_from_fields(fields: dict) -> dict:
         radar_noise=f.get("radar_noise_mps", 0.0),
     )
     axes = MapAxes(tolerance=f["map_tolerance"]) if "map_tolerance" in f else None
+    sand = _sand_axles(f.get("sand_axles"))
+    if f.get("sand_effect", 0.5) != 0.5 and not sand:
+        raise InputError("sand_effect is the share of contamination the sand takes away: give sand_axles with it")
+    if sand and not (track is not None and any(sec.clean is not None for sec in track.sections)):
+        raise InputError("sand_axles sand a contaminated rail: give a track file with a contaminated section "
+                         "(clean_params), or leave them out")  # fmt: skip
     return {
         "vehicle": vehicle,
         "scenario": scenario,
@@ -510,7 +518,7 @@ def stop_from_fields(fields: dict) -> dict:
         "map_axes": axes,
         "rail": RailState(
             heating=f.get("rail_heating", True),
-            sand_axles=_sand_axles(f.get("sand_axles")),
+            sand_axles=sand,
             sand_effect=f.get("sand_effect", 0.5),
         ),  # fmt: skip
         "sensors": sensors,
