@@ -1,5 +1,6 @@
 """The import graph, read from the package's own source: no cycle between modules or between components, and
-every arrow between components points down the declared layers (docs: README "Layout")."""
+every arrow between components points down the declared layers (docs: README "Layout"); and no function of the
+layers that run the models longer than 80 lines."""
 
 import ast
 from pathlib import Path
@@ -153,3 +154,28 @@ def test_front_door():
     for sub in ("normal", "tangential", "thermal", "simulation", "studies", "paper"):
         assert getattr(wr, sub).__name__ == f"wheelrail.{sub}"
     assert (SRC / "py.typed").exists()
+
+
+#: the layers that run the models (set-ups, simulations, the closed loop, studies, calibration, the CLI, the
+#: paper's cases, the FMU): no function there is longer than this, its docstring not counted
+MAX_FUNCTION_LINES = 80
+#: compiled hot loops kept whole: splitting advance/integrate_period into inlined helpers cost 20 % of the closed
+#: loop's speed (stop_realtime_2ms 265x -> 212x real time, measured on this machine), so they stay one function each
+COMPILED_LOOPS = {"wheelrail/dynamics/_kernels.py": {"advance", "integrate_period"}}
+
+
+def test_no_function_in_the_layers_that_run_the_models_is_over_80_lines():
+    long = []
+    for sub in ("simulation", "dynamics", "studies", "calibration", "cli", "paper", "fmu"):
+        for path in sorted((SRC / sub).rglob("*.py")):
+            rel = str(path.relative_to(SRC.parent))
+            for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+                if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    continue
+                first = node.body[0]
+                doc = isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant)
+                start = first.end_lineno + 1 if doc and isinstance(first.value.value, str) else node.lineno
+                n = node.end_lineno - start + 1
+                if n > MAX_FUNCTION_LINES and node.name not in COMPILED_LOOPS.get(rel, ()):
+                    long.append(f"{rel}:{node.lineno} {node.name}: {n} lines")
+    assert not long, "\n".join(long)

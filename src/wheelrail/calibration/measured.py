@@ -323,6 +323,75 @@ def calibrate(
     """
     from scipy.optimize import least_squares
 
+    ecf_base, space, names, fixed = _fit_space(model, fit, fixed, bounds, start, base_set)
+    data = data if isinstance(data, Measurements) else Measurements.from_csv(data)
+    contact = contact or ContactSetup()
+    curves, contacts = _curves(model, data, contact, speed, temperature, len(names))
+    base = {k: v[2] for k, v in space.items()}
+    base.update(start or {})
+    base.update(fixed)
+    lo = np.array([space[k][0] for k in names])
+    hi = np.array([space[k][1] for k in names])
+    w = np.sqrt(data.weight)
+    setup_kw = {"nx": nx, "ny": ny}
+    if ecf_base is not None:
+        setup_kw["options"] = ecf_base["options"] or None
+        setup_kw["kind"] = ecf_base["kind"]
+
+    def residual(x):
+        vals = {**base, **dict(zip(names, x))}
+        return w * (_predict(model, vals, data, contacts, curves, setup_kw) - data.mu)
+
+    def fit_from(points):
+        out = None
+        for x0 in points:
+            r = least_squares(residual, x0, bounds=(lo, hi), x_scale="jac", diff_step=1e-4)
+            if out is None or r.cost < out.cost:
+                out = r
+        return out
+
+    rng = np.random.default_rng(seed)
+    x0s = [np.clip([base[k] for k in names], lo, hi)]
+    x0s += [lo + (hi - lo) * rng.uniform(0.05, 0.95, len(names)) for _ in range(max(0, starts - 1))]
+    best = fit_from(x0s)
+    best, other, notes = _retried(best, fit_from, rng, lo, hi, len(x0s), starts, data, retry)
+    values = {**base, **{k: float(v) for k, v in zip(names, best.x)}}
+    params = {k: float(v) for k, v in _model_params(model, values).items()}
+    mu_fit = _predict(model, values, data, contacts, curves, setup_kw)
+    res = mu_fit - data.mu
+    wsum = float(np.sum(data.weight))
+    stderr, corr = _uncertainty(best, names, len(res), notes)
+    notes += _fit_notes(best, other, names, lo, hi, stderr, corr)
+    if model == "polach" and values["kS"] > values["kA"]:
+        notes.append("kS was held at kA (Polach's condition kS <= kA)")
+    if ecf_base is not None:
+        params = _ecf_coefficients(params)
+    return CalibrationResult(
+        ecf_law=None
+        if ecf_base is None
+        else {"kind": ecf_base["kind"], "options": ecf_base["options"], "base": ecf_base["name"]},  # fmt: skip
+        model=model,
+        parameters=params,
+        fitted=names,
+        fixed=fixed,
+        stderr=stderr,
+        correlation=corr,
+        rms=float(math.sqrt(np.sum(data.weight * res**2) / wsum)),
+        bias=float(np.sum(data.weight * res) / wsum),
+        n_points=len(res),
+        per_curve=_per_curve(curves, data, res),
+        converged=bool(best.success),
+        warnings=notes,
+        cost=float(best.cost),
+        data=data,
+        fit_mu=mu_fit,
+        message=str(best.message),
+    )
+
+
+def _fit_space(model, fit, fixed, bounds, start, base_set):
+    """(ECF base, space name -> [low, high, start, unit], names fitted, fixed values) of a fit, every name and
+    bound checked."""
     ecf_base = None
     if model == "ecf":
         ecf_base = _ecf_base(base_set)
@@ -357,10 +426,16 @@ def calibrate(
         raise InputError(f"calibrate: {', '.join(both)} both fitted and fixed")
     if not names:
         raise InputError("calibrate: nothing to fit (every parameter is fixed)")
-    data = data if isinstance(data, Measurements) else Measurements.from_csv(data)
-    if len(data.creepage) <= len(names):
-        raise InputError(f"calibrate: {len(data.creepage)} points cannot determine {len(names)} parameters")
-    contact = contact or ContactSetup()
+    return ecf_base, space, names, fixed
+
+
+def _curves(model, data, contact, speed, temperature, n_fitted):
+    """The data's curves (points of one speed, load and temperature) and a solved contact per load; data a fit
+    must not use are refused."""
+    from dataclasses import replace
+
+    if len(data.creepage) <= n_fitted:
+        raise InputError(f"calibrate: {len(data.creepage)} points cannot determine {n_fitted} parameters")
     if speed is None and np.any(np.isnan(data.speed)):
         raise InputError("calibrate: give the speed (the data have no speed column)")
     wrong = (np.sign(data.creepage) * np.sign(data.mu) < 0) & (np.abs(data.mu) > 1e-9)
@@ -375,69 +450,47 @@ def calibrate(
     contacts = {}
     for cond, _ in curves:
         if cond["load"] not in contacts:
-            from dataclasses import replace
-
             contacts[cond["load"]] = replace(contact, wheel_load=cond["load"]).solve()
-    base = {k: v[2] for k, v in space.items()}
-    base.update(start or {})
-    base.update(fixed)
-    lo = np.array([space[k][0] for k in names])
-    hi = np.array([space[k][1] for k in names])
-    w = np.sqrt(data.weight)
-    setup_kw = {"nx": nx, "ny": ny}
-    if ecf_base is not None:
-        setup_kw["options"] = ecf_base["options"] or None
-        setup_kw["kind"] = ecf_base["kind"]
+    return curves, contacts
 
-    def residual(x):
-        vals = {**base, **dict(zip(names, x))}
-        return w * (_predict(model, vals, data, contacts, curves, setup_kw) - data.mu)
 
-    rng = np.random.default_rng(seed)
-    x0s = [np.clip([base[k] for k in names], lo, hi)]
-    for _ in range(max(0, starts - 1)):
-        x0s.append(lo + (hi - lo) * rng.uniform(0.05, 0.95, len(names)))
-
-    def fit_from(points):
-        out = None
-        for x0 in points:
-            r = least_squares(residual, x0, bounds=(lo, hi), x_scale="jac", diff_step=1e-4)
-            if out is None or r.cost < out.cost:
-                out = r
-        return out
-
-    best = fit_from(x0s)
-    precision = data_precision(data.mu)
-    wsum0 = float(np.sum(data.weight))
-    rms0 = math.sqrt(2 * best.cost / wsum0)
+def _retried(best, fit_from, rng, lo, hi, n_starts, starts, data, retry):
+    """(best, other, notes): the fit again from more starts when the RMS lies above the data's precision
+    (:func:`calibrate`'s ``retry``); ``other`` is the worse of the two (None without a retry)."""
     notes = []
-    other = None
-    if retry and rms0 > 2 * precision:
-        more = [lo + (hi - lo) * rng.uniform(0.02, 0.98, len(names)) for _ in range(max(2 * starts, 4))]
-        other = fit_from(more)
-        rms1 = math.sqrt(2 * other.cost / wsum0)
-        if other.cost < best.cost * (1 - 1e-3):
-            notes.append(f"the first {len(x0s)} start(s) ended in a local minimum (RMS {rms0:.4g}); {len(more)} more "
-                         f"found RMS {rms1:.4g}, which is taken")  # fmt: skip
-            best, other = other, best
-    values = {**base, **{k: float(v) for k, v in zip(names, best.x)}}
-    params = {k: float(v) for k, v in _model_params(model, values).items()}
-    mu_fit = _predict(model, values, data, contacts, curves, setup_kw)
-    res = mu_fit - data.mu
-    n, p = len(res), len(names)
     wsum = float(np.sum(data.weight))
-    rms = float(math.sqrt(np.sum(data.weight * res**2) / wsum))
-    bias = float(np.sum(data.weight * res) / wsum)
-    J = best.jac
+    rms0 = math.sqrt(2 * best.cost / wsum)
+    if not (retry and rms0 > 2 * data_precision(data.mu)):
+        return best, None, notes
+    more = [lo + (hi - lo) * rng.uniform(0.02, 0.98, lo.size) for _ in range(max(2 * starts, 4))]
+    other = fit_from(more)
+    if other.cost < best.cost * (1 - 1e-3):
+        notes.append(f"the first {n_starts} start(s) ended in a local minimum (RMS {rms0:.4g}); {len(more)} more "
+                     f"found RMS {math.sqrt(2 * other.cost / wsum):.4g}, which is taken")  # fmt: skip
+        best, other = other, best
+    return best, other, notes
+
+
+def _uncertainty(best, names, n, notes):
+    """Standard errors and correlations from the Jacobian at the optimum, σ² = diag((JᵀJ)⁻¹) · SSR/(n − p)."""
+    p = len(names)
     stderr, corr = {}, np.full((p, p), np.nan)
     try:
-        cov = np.linalg.pinv(J.T @ J) * (2 * best.cost / max(n - p, 1))
+        cov = np.linalg.pinv(best.jac.T @ best.jac) * (2 * best.cost / max(n - p, 1))
         sd = np.sqrt(np.clip(np.diag(cov), 0, None))
         with np.errstate(invalid="ignore", divide="ignore"):
             corr = cov / np.outer(sd, sd)
         stderr = {k: float(s) for k, s in zip(names, sd)}
     except np.linalg.LinAlgError:
         notes.append("the Jacobian is singular: no uncertainty estimate")
+    return stderr, corr
+
+
+def _fit_notes(best, other, names, lo, hi, stderr, corr) -> list[str]:
+    """What the fit's reader must know: parameters on a bound, not determined, correlated, or another set that
+    fits as well outside the intervals."""
+    notes = []
+    p = len(names)
     for i, k in enumerate(names):
         # on a bound: the optimiser says so (active_mask), or the value is the bound to 1e-6 of the wider of
         # value and bound (a distance relative to the interval's span called 0.82 of [0, 1000] "on its bound")
@@ -458,12 +511,15 @@ def calibrate(
             notes.append(f"another fit as good (RMS within 0.5 %) is outside the 95 % intervals of {', '.join(apart)} "
                          f"({', '.join(f'{k} = {other.x[names.index(k)]:.4g}' for k in apart)}): the data do not "
                          "single out one set")  # fmt: skip
-    if model == "polach" and values["kS"] > values["kA"]:
-        notes.append("kS was held at kA (Polach's condition kS <= kA)")
-    per_curve = []
+    return notes
+
+
+def _per_curve(curves, data, res) -> list[dict]:
+    """RMS and bias of each curve."""
+    out = []
     for cond, idx in curves:
         ww = data.weight[idx]
-        per_curve.append(
+        out.append(
             {
                 "speed_kmh": cond["speed"] * 3.6,
                 "load_kN": cond["load"] / 1e3,
@@ -473,29 +529,7 @@ def calibrate(
                 "bias": float(np.sum(ww * res[idx]) / max(np.sum(ww), 1e-300)),
             }
         )
-    if ecf_base is not None:
-        params = _ecf_coefficients(params)
-    return CalibrationResult(
-        ecf_law=None
-        if ecf_base is None
-        else {"kind": ecf_base["kind"], "options": ecf_base["options"], "base": ecf_base["name"]},  # fmt: skip
-        model=model,
-        parameters=params,
-        fitted=names,
-        fixed=fixed,
-        stderr=stderr,
-        correlation=corr,
-        rms=rms,
-        bias=bias,
-        n_points=n,
-        per_curve=per_curve,
-        converged=bool(best.success),
-        warnings=notes,
-        cost=float(best.cost),
-        data=data,
-        fit_mu=mu_fit,
-        message=str(best.message),
-    )
+    return out
 
 
 def data_precision(values) -> float:

@@ -20,6 +20,7 @@ from __future__ import annotations
 import bisect
 
 from wheelrail import _validate as check
+from wheelrail.errors import ConvergenceError
 
 __all__ = ["closed_form_distance", "reference_stop", "available_adhesion"]
 
@@ -72,30 +73,35 @@ def reference_stop(simulation, available=None, resistance: bool = True, dt: floa
         speeds [m/s] every 0.1 s).
     """
     check.positive("dt", dt, "s")
-    veh, sc = simulation.vehicle, simulation.scenario
-    n, r, N = veh.n_axles, veh.wheel_radius, veh.axle_load
-    m_tr, J = veh.inertial_mass, veh.axle_inertia
-    behind = veh.axle_positions
-    coef = veh.resistance_coefficients() if resistance else (0.0, 0.0, 0.0, 0.0)
-    torque_state = [0.0, 0.0]
-    position = [0.0]
+    return _integrate(_Deceleration(simulation, available, resistance), simulation.scenario, dt)
 
-    jr2 = J / r**2
-    behind = [float(b) for b in behind]
 
-    def decel(t, v):
-        """The vehicle's deceleration: each axle's rail force is what its brake asks of the rail, T/r − J a/r²
-        (the wheelset decelerating with the vehicle), or its available adhesion where that is less."""
+class _Deceleration:
+    """The reference vehicle's deceleration at (t, v): each axle's rail force is what its brake asks of the rail,
+    T/r − J a/r² (the wheelset decelerating with the vehicle), or its available adhesion where that is less."""
+
+    def __init__(self, simulation, available, resistance: bool):
+        veh = simulation.vehicle
+        self.simulation, self.available = simulation, available
+        self.n, self.r, self.N = veh.n_axles, veh.wheel_radius, veh.axle_load
+        self.m_tr, self.jr2 = veh.inertial_mass, veh.axle_inertia / veh.wheel_radius**2
+        self.behind = [float(b) for b in veh.axle_positions]
+        self.coef = veh.resistance_coefficients() if resistance else (0.0, 0.0, 0.0, 0.0)
+        self.torque_state = [0.0, 0.0]
+        self.position = 0.0  # of the leading axle [m], set by the integration
+
+    def __call__(self, t: float, v: float) -> tuple[float, bool]:
+        n, r, jr2, coef = self.n, self.r, self.jr2, self.coef
         res = coef[0] + coef[1] * v + coef[2] * v * v + coef[3]
-        T = _brake_torque(simulation, t, torque_state)
-        if available is None:
-            return (n * T / r + res) / (m_tr + n * jr2), False
-        caps = [mu * N for mu in available(v, [position[0] - b for b in behind])]
+        T = _brake_torque(self.simulation, t, self.torque_state)
+        if self.available is None:
+            return (n * T / r + res) / (self.m_tr + n * jr2), False
+        caps = [mu * self.N for mu in self.available(v, [self.position - b for b in self.behind])]
         limited = [False] * n
         a = 0.0
         for _ in range(n + 1):  # the axles the rail cannot carry, found one by one (a grows as they go)
             free = limited.count(False)
-            a = (free * T / r + sum(c for c, lim in zip(caps, limited) if lim) + res) / (m_tr + free * jr2)
+            a = (free * T / r + sum(c for c, lim in zip(caps, limited) if lim) + res) / (self.m_tr + free * jr2)
             need = T / r - jr2 * a
             over = [k for k in range(n) if not limited[k] and need > caps[k]]
             if not over:
@@ -104,13 +110,15 @@ def reference_stop(simulation, available=None, resistance: bool = True, dt: floa
                 limited[k] = True
         return a, any(limited)
 
+
+def _integrate(decel: _Deceleration, sc, dt: float) -> dict:
+    """RK4 on (x, v) to rest; the brake torque is evaluated at each step's start and end (its own exact update)."""
     t, v, x = 0.0, sc.initial_speed, 0.0
     limited = 0.0
     path_x, path_v = [0.0], [v]
     while v > 0.0:
         if t > sc.max_time:
-            raise RuntimeError("the reference stop did not end within max_time")
-        # RK4 on (x, v); the brake torque is evaluated at the step's start and end (its own exact update)
+            raise ConvergenceError(f"the reference stop did not end within max_time = {sc.max_time:g} s")
         a1, lim = decel(t, v)
         a2, _ = decel(t + dt / 2, v - a1 * dt / 2)
         a3, _ = decel(t + dt / 2, v - a2 * dt / 2)
@@ -123,7 +131,7 @@ def reference_stop(simulation, available=None, resistance: bool = True, dt: floa
             break
         dx = dt * (v + 2 * (v - a1 * dt / 2) + 2 * (v - a2 * dt / 2) + (v - a3 * dt)) / 6
         x += dx
-        position[0] = x
+        decel.position = x
         limited += dx if lim else 0.0
         v -= dv
         t += dt

@@ -534,49 +534,16 @@ class StopSimulation:
         return notes
 
     def _result(self, series, gseries, st, maps, runtime, sim_runtime, model) -> StopResult:
-        veh, sc = self.vehicle, self.scenario
+        """The stop's result: its end (:meth:`_end`), energy balance (:meth:`_energies`), warnings and summary."""
         axle, glob, ref = st.axle, st.glob, st.ref
-        n, r, J, M = veh.n_axles, veh.wheel_radius, veh.axle_inertia, veh.inertial_mass
-        v0 = sc.initial_speed
-        v, x, t = float(glob[rec.G_V]), float(glob[rec.G_X]), float(glob[rec.G_T])
         times = gseries[:, rec.GS_TIME]
-        speeds = gseries[:, rec.GS_V]
-        # the last few millimetres: from the stop speed to rest at the last deceleration
-        last_dec = max((speeds[-1] - v) / max(t - times[-1], 1e-9), 1e-3) if times.size else 1.0
-        s_stop = x + v * v / (2 * last_dec)
-        t_stop = t + v / last_dec
-        ke0 = 0.5 * M * v0**2 + n * 0.5 * J * (v0 / r) ** 2
-        ke1 = 0.5 * M * v**2 + 0.5 * J * float(np.sum(axle[:, rec.A_OMEGA] ** 2))
-        d_ke = ke0 - ke1
-        works = {
-            "kinetic": d_ke,
-            "brake": float(glob[rec.G_E_BRAKE]),
-            "contact": float(glob[rec.G_E_LAW]),
-            "resistance": float(glob[rec.G_E_RES]),
-        }
-        exchanged = glob[rec.G_E_BRAKE] + glob[rec.G_E_CONTACT] + glob[rec.G_E_RES]
-        law = glob[rec.G_E_BRAKE] + glob[rec.G_E_LAW] + glob[rec.G_E_RES]
+        s_stop, t_stop = self._end(glob, gseries)
+        works, err, err_exchange = self._energies(axle, glob)
         axles = {k: series[:, :, i] for i, k in enumerate(AXLE_SERIES)}
         gs = {k: gseries[:, 3 + i] for i, k in enumerate(GLOBAL_SERIES)}
-        tmax_axis = max(float(mp.arrays[2][-1]) for mp in maps)
-        warnings = self._validity_notes(gseries, axles.get("T_entry"))
-        along = None
-        if self.check_points and times.size:
-            along = self._check_along(series, gseries, maps)
-            tol = self.map_axes.tolerance
-            if along["max_error"] > tol:
-                warnings.append(
-                    f"the adhesion map is off the model by up to |Δμ| = {along['max_error']:.4f} along this stop "
-                    f"(tolerance {tol:g}): refine the map (a smaller tolerance) or check with the direct mode"
-                )
-        if model.has_temperature and glob[rec.G_T_ENTRY_MAX] > tmax_axis + 1e-9:
-            warnings.append(
-                f"the entry temperature reached {glob[rec.G_T_ENTRY_MAX]:.0f} °C, above the map's last node "
-                f"({tmax_axis:.0f} °C): the adhesion there was held at that node's"
-            )
-        err = abs(d_ke - law) / d_ke
-        if err > 5e-3:
-            warnings.append(f"the energy balance is off by {err:.2%}: shorten the period or the creepage step")
+        along = self._check_along(series, gseries, maps) if self.check_points and times.size else None
+        warnings = self._warnings(gseries, axles, glob, maps, model, along, err)
+        v0 = self.scenario.initial_speed
         summary = {
             "stopping_distance_m": float(s_stop),
             "stopping_time_s": float(t_stop),
@@ -593,7 +560,7 @@ class StopSimulation:
             "probe_time_s": axle[:, rec.A_PROBED].tolist(),
             "energy_J": works,
             "energy_balance_error": err,
-            "energy_exchange_error": abs(d_ke - exchanged) / d_ke,
+            "energy_exchange_error": err_exchange,
             "T_entry_max_C": float(glob[rec.G_T_ENTRY_MAX]) if model.has_temperature else None,
             "map_error_along_stop": None if along is None else along["max_error"],
             "map_check_along_stop": along,
@@ -602,6 +569,61 @@ class StopSimulation:
             "runtime_s": runtime,
             "simulation_runtime_s": sim_runtime,
             "substeps": int(glob[rec.G_SUBSTEPS]),
+            **self._setup_summary(maps),
+        }
+        return StopResult(times, gseries[:, rec.GS_V], gseries[:, rec.GS_X], axles, gs, summary, maps,
+                          type(self.controller).__name__, self.describe())  # fmt: skip
+
+    def _end(self, glob, gseries) -> tuple[float, float]:
+        """(distance, time) to rest: the last millimetres from the stop speed at the last deceleration."""
+        v, x, t = float(glob[rec.G_V]), float(glob[rec.G_X]), float(glob[rec.G_T])
+        times, speeds = gseries[:, rec.GS_TIME], gseries[:, rec.GS_V]
+        last_dec = max((speeds[-1] - v) / max(t - times[-1], 1e-9), 1e-3) if times.size else 1.0
+        return x + v * v / (2 * last_dec), t + v / last_dec
+
+    def _energies(self, axle, glob) -> tuple[dict, float, float]:
+        """The works of the stop, the energy balance's error against the law's work and against the work the
+        wheels and the vehicle exchanged. [J], [-], [-]"""
+        veh = self.vehicle
+        n, r, J, M = veh.n_axles, veh.wheel_radius, veh.axle_inertia, veh.inertial_mass
+        v0, v = self.scenario.initial_speed, float(glob[rec.G_V])
+        ke0 = 0.5 * M * v0**2 + n * 0.5 * J * (v0 / r) ** 2
+        ke1 = 0.5 * M * v**2 + 0.5 * J * float(np.sum(axle[:, rec.A_OMEGA] ** 2))
+        d_ke = ke0 - ke1
+        works = {
+            "kinetic": d_ke,
+            "brake": float(glob[rec.G_E_BRAKE]),
+            "contact": float(glob[rec.G_E_LAW]),
+            "resistance": float(glob[rec.G_E_RES]),
+        }
+        exchanged = glob[rec.G_E_BRAKE] + glob[rec.G_E_CONTACT] + glob[rec.G_E_RES]
+        law = glob[rec.G_E_BRAKE] + glob[rec.G_E_LAW] + glob[rec.G_E_RES]
+        return works, float(abs(d_ke - law) / d_ke), float(abs(d_ke - exchanged) / d_ke)
+
+    def _warnings(self, gseries, axles, glob, maps, model, along, err) -> list[str]:
+        """What the reader of the stop must know: outside the sets' validity, a map off the model along the
+        stop, entry temperatures above the map, an energy balance that does not close."""
+        warnings = self._validity_notes(gseries, axles.get("T_entry"))
+        tol = self.map_axes.tolerance
+        if along is not None and along["max_error"] > tol:
+            warnings.append(
+                f"the adhesion map is off the model by up to |Δμ| = {along['max_error']:.4f} along this stop "
+                f"(tolerance {tol:g}): refine the map (a smaller tolerance) or check with the direct mode"
+            )
+        tmax_axis = max(float(mp.arrays[2][-1]) for mp in maps)
+        if model.has_temperature and glob[rec.G_T_ENTRY_MAX] > tmax_axis + 1e-9:
+            warnings.append(
+                f"the entry temperature reached {glob[rec.G_T_ENTRY_MAX]:.0f} °C, above the map's last node "
+                f"({tmax_axis:.0f} °C): the adhesion there was held at that node's"
+            )
+        if err > 5e-3:
+            warnings.append(f"the energy balance is off by {err:.2%}: shorten the period or the creepage step")
+        return warnings
+
+    def _setup_summary(self, maps) -> dict:
+        """The summary's description of the set-up and of the maps the stop ran on."""
+        sc = self.scenario
+        return {
             "period_s": self.period,
             "controller": type(self.controller).__name__,
             "direct": self.direct,
@@ -609,9 +631,9 @@ class StopSimulation:
             "rail_heating": self.rail.heating,
             "sensors": self.sensors.describe(),
             "demand_mass": sc.demand_mass,
-            "initial_speed_kmh": v0 * 3.6,
+            "initial_speed_kmh": sc.initial_speed * 3.6,
             "demand_mps2": sc.demand.largest,
-            "axles": n,
+            "axles": self.vehicle.n_axles,
             "maps": [
                 {k: mp.meta.get(k) for k in ("build_time_s", "cached", "max_error", "evaluations", "tolerance")}
                 | {
@@ -622,8 +644,6 @@ class StopSimulation:
                 for mp, name in zip(maps, self.parameter_sets)
             ],
         }
-        return StopResult(times, speeds, gseries[:, rec.GS_X], axles, gs, summary, maps,
-                          type(self.controller).__name__, self.describe())  # fmt: skip
 
     def _check_along(self, series, gseries, maps) -> dict:
         """The maps against the model at the states the stop visited (creepage, speed, entry temperature per
