@@ -47,6 +47,9 @@ class Field:
     low: float | None = None
     high: float | None = None
     open: bool | str = False
+    #: where the value goes, converted once: set-up class name -> (its attribute, factor from the field's unit to
+    #: SI; None keeps the value). The defaults are read back through it (:func:`field_defaults`)
+    to: dict | None = None
 
     def brackets(self) -> str:
         """The range's brackets, e.g. ``"(]"``."""
@@ -55,28 +58,55 @@ class Field:
         return ("(" if lo else "[") + (")" if hi else "]")
 
 
+#: the set-up classes a field's value goes to (Field.to), and km/h in m/s
+_RUN, _STOP, _CONTACT, _VEHICLE, _MODEL = "BrakingScenario", "StopScenario", "ContactSetup", "Vehicle", "ModelSetup"
+_KMH = 1 / 3.6
+
 FIELDS = {
     # what is done to the wheelset
-    "speed_kmh": Field("scenario", float, "km/h", "initial vehicle speed", 0, 1000, True),
-    "deceleration_mps2": Field("scenario", float, "m/s^2", "train deceleration"),
-    "ambient_C": Field("scenario", float, "degC", "ambient temperature of wheel and rail", -273.15, 1000),
-    "time_step_s": Field("scenario", float, "s", "time step", 0, 10, True),
+    "speed_kmh": Field(
+        "scenario",
+        float,
+        "km/h",
+        "initial vehicle speed",
+        0,
+        1000,
+        True,
+        to={_RUN: ("initial_speed", _KMH), _STOP: ("initial_speed", _KMH)},
+    ),
+    "deceleration_mps2": Field("scenario", float, "m/s^2", "train deceleration", to={_RUN: ("deceleration", None)}),
+    "ambient_C": Field(
+        "scenario",
+        float,
+        "degC",
+        "ambient temperature of wheel and rail",
+        -273.15,
+        1000,
+        to={_RUN: ("ambient_temperature", None), _STOP: ("ambient_temperature", None)},
+    ),
+    "time_step_s": Field("scenario", float, "s", "time step", 0, 10, True, to={_RUN: ("time_step", None)}),
     "programme": Field("scenario", str, "", "creepage programme: sine, cosine, eq23 or a CSV file"),
     "max_creepage_pct": Field("scenario", float, "%", "maximum creepage of the programme", 0, 100, True),
     "duration_s": Field("scenario", float, "s", "programme duration", 0, 3600, True),
     "limit_pct": Field("scenario", float, "%", "cap of the eq23 programme (0: none)", 0, 100, "high"),
     "limit_mode": Field("scenario", str, "", "cap (dwell at the limit) or scale"),
-    "name": Field("scenario", str, "", "label of the run"),
+    "name": Field("scenario", str, "", "label of the run", to={_RUN: ("name", None)}),
     # the contact
     "load": Field("contact", str, "N, kN, t or t-axle", "wheel load (e.g. 68.67kN or 14t-axle)"),
     "axle_load_t": Field("contact", float, "t", "axle load (wheel load = m g / 2)", 0, 100, True),
-    "wheel": Field("contact", str, "", "wheel profile: built-in name or file"),
-    "rail": Field("contact", str, "", "rail profile: built-in name or file"),
+    "wheel": Field("contact", str, "", "wheel profile: built-in name or file", to={_CONTACT: ("wheel", None)}),
+    "rail": Field("contact", str, "", "rail profile: built-in name or file", to={_CONTACT: ("rail", None)}),
     "wheel_columns": Field("contact", str, "", "columns (from 0) of y and z in a wheel profile table, e.g. 1,2"),
     "rail_columns": Field("contact", str, "", "columns (from 0) of y and z in a rail profile table, e.g. 1,2"),
-    "dy_mm": Field("contact", float, "mm", "lateral wheelset shift", -100, 100),
-    "roll_mrad": Field("contact", float, "mrad", "wheelset roll relative to the rail"),
-    "roll_axis": Field("contact", str, "", "roll about the wheelset centre (wheelset) or the tread datum (datum)"),
+    "dy_mm": Field("contact", float, "mm", "lateral wheelset shift", -100, 100, to={_CONTACT: ("dy", 0.001)}),
+    "roll_mrad": Field("contact", float, "mrad", "wheelset roll relative to the rail", to={_CONTACT: ("roll", 0.001)}),
+    "roll_axis": Field(
+        "contact",
+        str,
+        "",
+        "roll about the wheelset centre (wheelset) or the tread datum (datum)",
+        to={_CONTACT: ("roll_axis", None)},
+    ),
     "yaw_mrad": Field(
         "contact",
         float,
@@ -84,9 +114,24 @@ FIELDS = {
         "wheelset yaw angle (in the exact method's gap; the other methods neglect it)",
         -100,
         100,
+        to={_CONTACT: ("yaw", 0.001)},
     ),
-    "load_direction": Field("contact", str, "", "the load is vertical (default) or normal to the contact plane"),
-    "element_mm": Field("contact", float, "mm", "element size of the exact normal contact", 0.01, 2),
+    "load_direction": Field(
+        "contact",
+        str,
+        "",
+        "the load is vertical (default) or normal to the contact plane",
+        to={_CONTACT: ("load_direction", None)},
+    ),
+    "element_mm": Field(
+        "contact",
+        float,
+        "mm",
+        "element size of the exact normal contact",
+        0.01,
+        2,
+        to={_CONTACT: ("element_size", 0.001)},
+    ),
     "patch_separation_mm": Field(
         "contact",
         float,
@@ -95,19 +140,35 @@ FIELDS = {
         0,
         100,
         "low",
+        to={_CONTACT: ("patch_separation", 0.001)},
     ),
     "patch_combination_mm": Field(
         "contact",
         float,
         "mm",
         "regions closer than this are combined fully, farther up to D_SEP they are sub-patches (exact; D_COMB)",
-    ),  # fmt: skip
-    "method": Field("contact", str, "", "normal-contact method"),
-    "epsilon": Field("contact", float, "1", "KP virtual-penetration factor", 0, 1, "low"),
-    "smooth_m3": Field(
-        "contact", float, "m^3", "lambda of the smoothing spline along the profiles' arc length", 0, 1e-5
+        to={_CONTACT: ("patch_combination", 0.001)},
     ),
-    "interpolation": Field("contact", str, "", "profiles joined by an arc-length spline (spline, default) or lines"),
+    "method": Field("contact", str, "", "normal-contact method", to={_CONTACT: ("method", None)}),
+    "epsilon": Field(
+        "contact", float, "1", "KP virtual-penetration factor", 0, 1, "low", to={_CONTACT: ("epsilon", None)}
+    ),
+    "smooth_m3": Field(
+        "contact",
+        float,
+        "m^3",
+        "lambda of the smoothing spline along the profiles' arc length",
+        0,
+        1e-5,
+        to={_CONTACT: ("smooth", None)},
+    ),
+    "interpolation": Field(
+        "contact",
+        str,
+        "",
+        "profiles joined by an arc-length spline (spline, default) or lines",
+        to={_CONTACT: ("interpolation", None)},
+    ),
     "semi_axes_mm": Field("contact", str, "mm", "explicit Hertz ellipse a,b instead of profiles"),
     "gauge_mm": Field("contact", str, "mm", "track gauge"),
     "gauge_height_mm": Field("contact", str, "mm", "gauge measuring depth below the top of rail"),
@@ -116,11 +177,13 @@ FIELDS = {
     "flange_back_pos_mm": Field("contact", str, "mm", "flange-back position in the wheel profile's coordinates"),
     "nominal_radius_mm": Field("contact", str, "mm", "nominal wheel rolling radius"),
     # the model
-    "model": Field("model", str, "", "tangential model"),
+    "model": Field("model", str, "", "tangential model", to={_MODEL: ("model", None)}),
     "params": Field("model", str, "", "parameter set (name or .toml file)"),
-    "nx": Field("model", int, "1", "cells per strip", 2, 5000),
-    "ny": Field("model", int, "1", "strips", 1, 2000),
-    "thermal_memory": Field("model", bool, "", "the wheel's slow tread temperature"),
+    "nx": Field("model", int, "1", "cells per strip", 2, 5000, to={_MODEL: ("nx", None)}),
+    "ny": Field("model", int, "1", "strips", 1, 2000, to={_MODEL: ("ny", None)}),
+    "thermal_memory": Field(
+        "model", bool, "", "the wheel's slow tread temperature", to={_MODEL: ("thermal_memory", None)}
+    ),
     "max_iterations": Field("model", int, "1", "ECF temperature iteration cap per cell", 1, 100000),
     # a closed-loop stop (with speed_kmh, ambient_C, the contact and the model fields)
     "demand_mps2": Field("stop", float, "m/s^2", "demanded deceleration", 0, 5, "low"),
@@ -130,19 +193,37 @@ FIELDS = {
         "stop", float, "%", "creepage the ideal controller holds (default: the peak)", 0, 100, True
     ),
     "track": Field("stop", str, "", "TOML file of rail conditions along the track"),
-    "axles": Field("stop", int, "1", "axles per car", 1, 16),
-    "cars": Field("stop", int, "1", "cars in the train", 1, 40),
-    "inertia_kgm2": Field("stop", float, "kg m^2", "rotational inertia of a wheelset", 10, 1e4),
-    "gradient_permille": Field("stop", float, "permille", "track gradient (positive uphill)", -100, 100),
+    "axles": Field("stop", int, "1", "axles per car", 1, 16, to={_VEHICLE: ("axles_per_car", None)}),
+    "cars": Field("stop", int, "1", "cars in the train", 1, 40, to={_VEHICLE: ("cars", None)}),
+    "inertia_kgm2": Field(
+        "stop", float, "kg m^2", "rotational inertia of a wheelset", 10, 1e4, to={_VEHICLE: ("axle_inertia", None)}
+    ),
+    "gradient_permille": Field(
+        "stop", float, "permille", "track gradient (positive uphill)", -100, 100, to={_VEHICLE: ("gradient", 0.001)}
+    ),
     "ground_speed": Field("stop", bool, "", "a ground-speed sensor (radar), and the WSP takes it as its reference"),
     "radar": Field("stop", bool, "", "a ground-speed sensor is fitted (user controllers see the vehicle speed)"),
     "radar_noise_mps": Field("stop", float, "m/s", "standard deviation of the radar's noise", 0, 10),
     "sensor_resolution_mps": Field("stop", float, "m/s", "quantisation of the wheel-speed sensors", 0, 10),
     "sensor_noise_mps": Field("stop", float, "m/s", "standard deviation of the wheel-speed sensors' noise", 0, 10),
     "rail_heating": Field("stop", bool, "", "the rail keeps the heat of the axles ahead"),
-    "creepage_step": Field("stop", float, "1", "largest creepage change per integration substep", 1e-5, 0.05),
+    "creepage_step": Field(
+        "stop",
+        float,
+        "1",
+        "largest creepage change per integration substep",
+        1e-5,
+        0.05,
+        to={_STOP: ("max_creepage_step", None)},
+    ),
     "period_ms": Field("stop", float, "ms", "controller (and loop) period", 0.1, 1000),
-    "demand_mass": Field("stop", str, "", "the demand is on the equivalent mass (equivalent) or translational"),
+    "demand_mass": Field(
+        "stop",
+        str,
+        "",
+        "the demand is on the equivalent mass (equivalent) or translational",
+        to={_STOP: ("demand_mass", None)},
+    ),
     "ideal_actuator": Field("stop", str, "", "the ideal controller's brake: same (the actuator's) or perfect"),
     "wsp": Field("stop", str, "", "WSP settings, e.g. slip_dump=0.12,probe_interval=3 (SI units)"),
     "actuator": Field("stop", str, "", "brake actuator, e.g. dead_time=0.3,fill_time=1.5 (SI units)"),
@@ -202,12 +283,15 @@ def check_fields(fields: dict, groups: tuple = ("scenario", "contact", "model"))
     return out
 
 
-def _mapped(f: dict, table: dict) -> dict:
-    """Keyword arguments from fields: field -> (argument, factor to SI; None keeps the value)."""
+def _mapped(f: dict, owner: str) -> dict:
+    """Keyword arguments of the set-up class ``owner`` from the fields given, converted to SI by each field's
+    ``to`` (the one table of names, units and factors)."""
     out = {}
-    for name, (arg, factor) in table.items():
-        if name in f:
-            out[arg] = f[name] if factor is None else f[name] * factor
+    for name, value in f.items():
+        to = FIELDS[name].to
+        if to and owner in to:
+            arg, factor = to[owner]
+            out[arg] = value if factor is None else value * factor
     return out
 
 
@@ -219,16 +303,7 @@ def _take(fields, group):
 def scenario_from_fields(fields: dict) -> BrakingScenario:
     """The :class:`BrakingScenario` of the scenario fields (others are ignored)."""
     f = _take(fields, "scenario")
-    kw = _mapped(
-        f,
-        {
-            "speed_kmh": ("initial_speed", 1 / 3.6),
-            "deceleration_mps2": ("deceleration", None),
-            "ambient_C": ("ambient_temperature", None),
-            "time_step_s": ("time_step", None),
-            "name": ("name", None),
-        },
-    )
+    kw = _mapped(f, "BrakingScenario")
     prog_keys = {"programme", "max_creepage_pct", "duration_s", "limit_pct", "limit_mode"}
     if prog_keys & set(f):
         d = SineProgramme()
@@ -276,27 +351,7 @@ def contact_from_fields(fields: dict) -> ContactSetup:
         if not f["axle_load_t"] > 0:
             raise InputError(f"axle_load_t={f['axle_load_t']!r} t must be positive")
         kw["wheel_load"] = axle_load_to_wheel_load(f["axle_load_t"])
-    kw.update(
-        _mapped(
-            f,
-            {
-                "wheel": ("wheel", None),
-                "rail": ("rail", None),
-                "method": ("method", None),
-                "epsilon": ("epsilon", None),
-                "dy_mm": ("dy", 1e-3),
-                "roll_mrad": ("roll", 1e-3),
-                "yaw_mrad": ("yaw", 1e-3),
-                "element_mm": ("element_size", 1e-3),
-                "patch_separation_mm": ("patch_separation", 1e-3),
-                "patch_combination_mm": ("patch_combination", 1e-3),
-                "roll_axis": ("roll_axis", None),
-                "load_direction": ("load_direction", None),
-                "smooth_m3": ("smooth", None),
-                "interpolation": ("interpolation", None),
-            },
-        )
-    )
+    kw.update(_mapped(f, "ContactSetup"))
     _refuse_ignored(f)
     if "patch_combination_mm" in f:
         sep = f.get("patch_separation_mm", ContactSetup().patch_separation * 1e3)
@@ -377,7 +432,7 @@ def model_from_fields(fields: dict, params: Any = None, options: Any = None) -> 
     ``max_iterations`` is an option override.
     """
     f = _take(fields, "model")
-    kw = {k: f[k] for k in ("model", "nx", "ny", "thermal_memory") if k in f}
+    kw = _mapped(f, "ModelSetup")
     if "params" in f:
         if params is not None:
             raise InputError("give the parameters either as a set name or as values, not both")
@@ -399,7 +454,6 @@ def settings(text: str, cls, what: str) -> dict:
     """``key=value,key=value`` (numbers in SI units, true/false) as keyword arguments of the dataclass ``cls``;
     an unknown key is refused with the nearest valid one."""
     import difflib
-    from dataclasses import fields as dc_fields
 
     valid = [f.name for f in dc_fields(cls) if not f.name.startswith("_") and f.name != "period"]
     out = {}
@@ -464,27 +518,15 @@ def stop_from_fields(fields: dict) -> dict:
     if f.get("ambient_C", 25.0) != 25.0 and not model.resolve().has_temperature:  # (25 °C: the default)
         raise InputError(f"ambient_C (the ambient temperature) = {f['ambient_C']:g} °C: the {model.model} model has no "
                          "temperature, so it would be ignored")  # fmt: skip
-    vkw = _mapped(
-        f,
-        {
-            "axles": ("axles_per_car", None),
-            "cars": ("cars", None),
-            "inertia_kgm2": ("axle_inertia", None),
-            "gradient_permille": ("gradient", 1e-3),
-        },
-    )
+    vkw = _mapped(f, "Vehicle")
     vehicle = Vehicle(axle_mass=2 * contact.wheel_load / GRAVITY, **vkw)
-    skw = _mapped(f, {"speed_kmh": ("initial_speed", 1 / 3.6), "ambient_C": ("ambient_temperature", None)})
+    skw = _mapped(f, "StopScenario")
     if "demand_mps2" in f and "demand_file" in f:
         raise InputError("give the demand either as a deceleration or as a file, not both")
     if "demand_mps2" in f:
         skw["demand"] = BrakeDemand(f["demand_mps2"])
     if "demand_file" in f:
         skw["demand"] = BrakeDemand.from_csv(f["demand_file"])
-    if "creepage_step" in f:
-        skw["max_creepage_step"] = f["creepage_step"]
-    if "demand_mass" in f:
-        skw["demand_mass"] = f["demand_mass"]
     if "actuator" in f:
         skw["actuator"] = BrakeActuator(**settings(f["actuator"], BrakeActuator, "actuator"))
     scenario = StopScenario(**skw)
@@ -571,84 +613,67 @@ def setup_from_fields(fields: dict) -> tuple[BrakingScenario, ContactSetup, Mode
 
 
 def field_defaults(stop: bool = True) -> dict:
-    """The default of every field in user units, read from the set-up dataclasses (the one place); without
-    ``stop`` the closed loop's fields are left out (and :mod:`wheelrail.dynamics` is not imported)."""
-    sc, ct, md, pr, tr = BrakingScenario(), ContactSetup(), ModelSetup(), SineProgramme(), TrackGeometry()
-    mdflt = {f.name: f.default for f in dc_fields(md)}
-    out = {
-        "speed_kmh": sc.initial_speed * 3.6,
-        "deceleration_mps2": sc.deceleration,
-        "ambient_C": sc.ambient_temperature,
-        "time_step_s": sc.time_step,
-        "programme": pr.form,
-        "max_creepage_pct": pr.max_creepage * 100,
-        "duration_s": pr.duration,
-        "limit_pct": 0.0,
-        "limit_mode": "cap",
-        "name": "",
-        "load": f"{ct.wheel_load:g}",
-        "axle_load_t": 2 * ct.wheel_load / (1000.0 * GRAVITY),
-        "wheel": ct.wheel,
-        "rail": ct.rail,
-        "wheel_columns": None,
-        "rail_columns": None,
-        "dy_mm": ct.dy * 1e3,
-        "roll_mrad": ct.roll * 1e3,
-        "roll_axis": ct.roll_axis,
-        "yaw_mrad": ct.yaw * 1e3,
-        "load_direction": ct.load_direction,
-        "element_mm": ct.element_size * 1e3,
-        "patch_separation_mm": ct.patch_separation * 1e3,
-        "patch_combination_mm": None if ct.patch_combination is None else ct.patch_combination * 1e3,
-        "method": ct.method,
-        "epsilon": ct.epsilon,
-        "smooth_m3": None,
-        "interpolation": "spline",
-        "semi_axes_mm": None,
-        "gauge_mm": f"{tr.gauge * 1e3:g}",
-        "gauge_height_mm": f"{tr.gauge_height * 1e3:g}",
-        "cant": None,
-        "flange_back_mm": f"{tr.flange_back_distance * 1e3:g}",
-        "flange_back_pos_mm": None,
-        "nominal_radius_mm": f"{tr.nominal_radius * 1e3:g}",
-        "model": mdflt["model"],
-        "params": "wet",
-        "nx": mdflt["nx"],
-        "ny": mdflt["ny"],
-        "thermal_memory": mdflt["thermal_memory"],
-        "max_iterations": None,
-    }
-    return {**out, **_stop_defaults()} if stop else out
+    """The default of every field in user units, read from the set-up dataclasses (the one place) through each
+    field's ``to`` (its attribute and factor); without ``stop`` the closed loop's fields are left out (and
+    :mod:`wheelrail.dynamics` is not imported)."""
+    owners = {_RUN: BrakingScenario(), _CONTACT: ContactSetup(), _MODEL: ModelSetup()}
+    if stop:
+        from wheelrail.dynamics import StopScenario, Vehicle
+
+        owners.update({_STOP: StopScenario(), _VEHICLE: Vehicle()})
+    out = {}
+    for name, f in FIELDS.items():
+        if f.group == "stop" and not stop:
+            continue
+        to = f.to or {}
+        owner = next((o for o in to if o in owners), None)
+        if owner is None:
+            out[name] = None  # no set-up attribute of its own: set below, or "not set" (the set-up decides)
+            continue
+        attr, factor = to[owner]
+        value = getattr(owners[owner], attr)
+        # (12 digits: 83.33 m/s back in km/h is 300, not 299.99999999999994)
+        out[name] = value if factor is None or value is None else float(f"{value / factor:.12g}")
+    pr, tr, ct = SineProgramme(), TrackGeometry(), owners[_CONTACT]
+    out.update(
+        programme=pr.form,
+        max_creepage_pct=pr.max_creepage * 100,
+        duration_s=pr.duration,
+        limit_pct=0.0,
+        limit_mode="cap",
+        name="",
+        load=f"{ct.wheel_load:g}",
+        axle_load_t=2 * ct.wheel_load / (1000.0 * GRAVITY),
+        gauge_mm=f"{tr.gauge * 1e3:g}",
+        gauge_height_mm=f"{tr.gauge_height * 1e3:g}",
+        flange_back_mm=f"{tr.flange_back_distance * 1e3:g}",
+        nominal_radius_mm=f"{tr.nominal_radius * 1e3:g}",
+        params="wet",
+        interpolation="spline",
+    )
+    if stop:
+        out.update(_stop_defaults(owners[_STOP]))
+    return out
 
 
-def _stop_defaults() -> dict:
-    from wheelrail.dynamics import MapAxes, StopScenario, Vehicle, WSPController
+def _stop_defaults(scenario) -> dict:
+    """The closed loop's defaults that no field's set-up attribute holds (the controller's, the sensors', the
+    rail's, the map's)."""
+    from wheelrail.dynamics import MapAxes, RailState, SpeedSensors, WSPController
 
-    veh, stop = Vehicle(), StopScenario()
+    wsp, sensors, rail = WSPController(), SpeedSensors(), RailState()
     return {
-        "demand_mps2": stop.demand.deceleration,
-        "demand_file": None,
+        "demand_mps2": scenario.demand.deceleration,
         "controller": "wsp",
-        "target_creepage_pct": None,
-        "track": None,
-        "axles": veh.axles_per_car,
-        "cars": veh.cars,
-        "inertia_kgm2": veh.axle_inertia,
-        "gradient_permille": veh.gradient * 1000.0,
-        "ground_speed": WSPController().ground_speed,
-        "radar": False,
-        "radar_noise_mps": 0.0,
-        "sensor_resolution_mps": 0.0,
-        "sensor_noise_mps": 0.0,
-        "rail_heating": True,
-        "creepage_step": stop.max_creepage_step,
-        "period_ms": WSPController().period * 1000,
-        "demand_mass": stop.demand_mass,
+        "ground_speed": wsp.ground_speed,
+        "radar": sensors.radar,
+        "radar_noise_mps": sensors.radar_noise,
+        "sensor_resolution_mps": sensors.resolution,
+        "sensor_noise_mps": sensors.noise,
+        "rail_heating": rail.heating,
+        "period_ms": wsp.period * 1000,
         "ideal_actuator": "same",
-        "wsp": None,
-        "actuator": None,
         "direct": False,
         "map_tolerance": MapAxes().tolerance,
-        "sand_axles": None,
-        "sand_effect": 0.5,
+        "sand_effect": rail.sand_effect,
     }

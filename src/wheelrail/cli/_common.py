@@ -56,10 +56,20 @@ def _int(name):
 
 
 def _default(field):
-    from wheelrail.inputs import field_defaults
+    """A field's default as its option's help shows it (read from the set-ups, never typed in)."""
+    from wheelrail.inputs import FIELDS, field_defaults
 
-    v = field_defaults(stop=False)[field]  # (the options' help names contact defaults only)
+    v = field_defaults(stop=FIELDS[field].group == "stop")[field]
     return "none" if v is None else f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def _help(field, text: str | None = None) -> str:
+    """An option's help from its field: the text (default the field's description), the unit and the default."""
+    from wheelrail.inputs import FIELDS
+
+    f = FIELDS[field]
+    unit = f" [{f.unit}]" if f.unit and f.unit != "1" and f.type is not str else ""
+    return f"{text or f.description}{unit} (default {_default(field)})"
 
 
 #: CLI option dest -> field of wheelrail.inputs
@@ -149,18 +159,14 @@ def _add_profile_options(p):
     g.add_argument(
         "--load", default=None, help=f"wheel load: 68670 [N], 68.67kN, 7t or 14t-axle (default {_default('load')} N)"
     )
-    g.add_argument("--method", choices=NORMAL_METHODS.names(), default=None, help="normal-contact method (default kp)")
-    g.add_argument(
-        "--epsilon", type=_num("epsilon"), default=None, help="KP virtual-penetration factor [-] (default 0.55)"
-    )
+    g.add_argument("--method", choices=NORMAL_METHODS.names(), default=None, help=_help("method"))
+    g.add_argument("--epsilon", type=_num("epsilon"), default=None, help=_help("epsilon"))
     g.add_argument("--wheel", default=None, help="wheel profile: built-in name or file (default S1002)")
     g.add_argument("--rail", default=None, help="rail profile: built-in name or file (default UIC60, stored canted)")
     g.add_argument("--wheel-columns", default=None, help="columns (from 0) of y and z in a --wheel table, e.g. 1,2")
     g.add_argument("--rail-columns", default=None, help="columns (from 0) of y and z in a --rail table, e.g. 1,2")
-    g.add_argument("--dy", type=_num("dy"), default=None, help="lateral wheelset shift [mm] (default 0)")
-    g.add_argument(
-        "--roll", type=_num("roll"), default=None, help="wheelset roll relative to the rail [mrad] (default 0)"
-    )
+    g.add_argument("--dy", type=_num("dy"), default=None, help=_help("dy_mm"))
+    g.add_argument("--roll", type=_num("roll"), default=None, help=_help("roll_mrad"))
     g.add_argument(
         "--roll-axis", choices=["wheelset", "datum"], default=None, help="roll about the wheelset centre (default)"
     )
@@ -176,25 +182,39 @@ def _add_profile_options(p):
         default=None,
         help="the load is the vertical wheel load (default) or normal to the contact plane",
     )
-    g.add_argument("--element", type=_num("element"), default=None, help="element size of --method exact [mm] (0.2)")
+    g.add_argument(
+        "--element", type=_num("element"), default=None, help=_help("element_mm", "element size of --method exact")
+    )
     g.add_argument("--patch-separation", type=_num("patch separation"), default=None,
                    help="regions closer form one patch, one plane, --method exact [mm] (8: D_SEP)")  # fmt: skip
     g.add_argument("--patch-combination", type=_num("patch combination"), default=None,
                    help="regions closer are combined fully; up to D_SEP they are sub-patches with reduced "
                         "mutual influence, --method exact [mm] (4: D_COMB)")  # fmt: skip
     g.add_argument("--gauge", default=None, help=f"track gauge [mm] (default {_default('gauge_mm')})")
-    g.add_argument("--gauge-height", default=None, help="gauge measuring depth below top of rail [mm] (default 14)")
+    g.add_argument(
+        "--gauge-height",
+        default=None,
+        help=f"gauge measuring depth below top of rail [mm] (default {_default('gauge_height_mm')})",
+    )
     g.add_argument(
         "--cant", default=None, help="rail cant, e.g. 1:40 or 0 (default: 1:40, or 0 if the rail file is stored canted)"
     )
-    g.add_argument("--flange-back", default=None, help="flange-back distance of the wheelset [mm] (default 1360)")
+    g.add_argument(
+        "--flange-back",
+        default=None,
+        help=f"flange-back distance of the wheelset [mm] (default {_default('flange_back_mm')})",
+    )
     g.add_argument(
         "--flange-back-pos",
         default=None,
         help="flange-back position in the wheel profile's coordinates [mm] (default: built-in value, "
         "-70 for S1002 and for files)",
     )
-    g.add_argument("--nominal-radius", default=None, help="nominal wheel rolling radius [mm] (default 460)")
+    g.add_argument(
+        "--nominal-radius",
+        default=None,
+        help=f"nominal wheel rolling radius [mm] (default {_default('nominal_radius_mm')})",
+    )
     g.add_argument(
         "--smooth", type=_num("smooth"), default=None,
         help="lambda of a smoothing spline along the profiles' arc length [m^3] (default: the interpolating spline)",
@@ -210,16 +230,14 @@ def _add_model_options(p, models=True):
 
     g = p.add_argument_group("model")
     if models:
-        g.add_argument(
-            "--model", choices=TANGENTIAL_MODELS.names(), default=None, help="tangential model (default ecf)"
-        )
+        g.add_argument("--model", choices=TANGENTIAL_MODELS.names(), default=None, help=_help("model"))
     g.add_argument(
         "--params",
         default=None,
         help="parameter set: name or .toml file (ecf: wet, wet-isothermal, dry; polach: wet, dry; default wet)",
     )
-    g.add_argument("--nx", type=_int("nx"), default=None, help="cells per strip (default 100)")
-    g.add_argument("--ny", type=_int("ny"), default=None, help="strips (default 25)")
+    g.add_argument("--nx", type=_int("nx"), default=None, help=_help("nx"))
+    g.add_argument("--ny", type=_int("ny"), default=None, help=_help("ny"))
     g.add_argument("--max-iterations", type=_int("max-iterations"), default=None, help="ECF iteration cap per cell")
 
 
@@ -236,7 +254,7 @@ def _add_stop_options(p, user_controllers=False):
         help=f"wheel-slide protection: a name of wheelrail.dynamics.controllers.CONTROLLERS (none, wsp, ideal, "
         f"and any registered){extra} (default wsp)",
     )
-    g.add_argument("--period", type=_num("period"), default=None, help="controller period [ms] (default 10)")
+    g.add_argument("--period", type=_num("period"), default=None, help=_help("period_ms", "controller period"))
     g.add_argument(
         "--wsp", default=None, help="reference WSP settings in SI units, e.g. slip_dump=0.12,probe_interval=3"
     )
@@ -264,13 +282,13 @@ def _add_stop_options(p, user_controllers=False):
         "--ground-speed", action="store_true", default=None, help="a radar, and the WSP takes it as its reference"
     )
     v = p.add_argument_group("the vehicle")
-    v.add_argument("--axles", type=_int("axles"), default=None, help="axles per car (default 4)")
-    v.add_argument("--cars", type=_int("cars"), default=None, help="cars in the train (default 1)")
+    v.add_argument("--axles", type=_int("axles"), default=None, help=_help("axles"))
+    v.add_argument("--cars", type=_int("cars"), default=None, help=_help("cars"))
     v.add_argument("--load", default=None, help="wheel load: N, kN, t or t-axle (default 14t-axle)")
-    v.add_argument("--inertia", type=_num("inertia"), default=None, help="wheelset inertia [kg m^2] (default 120)")
+    v.add_argument("--inertia", type=_num("inertia"), default=None, help=_help("inertia_kgm2", "wheelset inertia"))
     v.add_argument("--gradient", type=_num("gradient"), default=None, help="gradient [permille], uphill positive")
     c = p.add_argument_group("contact and model")
-    c.add_argument("--method", choices=NORMAL_METHODS.names(), default=None, help="normal-contact method (default kp)")
+    c.add_argument("--method", choices=NORMAL_METHODS.names(), default=None, help=_help("method"))
     c.add_argument("--wheel", default=None, help="wheel profile (default S1002)")
     c.add_argument("--rail", default=None, help="rail profile (default UIC60)")
     c.add_argument("--dy", type=_num("dy"), default=None, help="lateral shift [mm]")
@@ -295,11 +313,12 @@ def _add_stop_options(p, user_controllers=False):
     )
     n = p.add_argument_group("numerics")
     n.add_argument(
-        "--creepage-step", type=_num("creepage-step"), default=None, help="integrator accuracy [-] (default 0.002)"
+        "--creepage-step",
+        type=_num("creepage-step"),
+        default=None,
+        help=_help("creepage_step", "integrator accuracy: the largest creepage change per substep"),
     )
-    n.add_argument(
-        "--map-tolerance", type=_num("map-tolerance"), default=None, help="adhesion map tolerance |dmu| (default 0.003)"
-    )
+    n.add_argument("--map-tolerance", type=_num("map-tolerance"), default=None, help=_help("map_tolerance"))
     n.add_argument(
         "--direct", action="store_true", default=None, help="the model at every substep, no map (slow: a check)"
     )
