@@ -122,6 +122,10 @@ def _build(name, value):
         f.update(duration_s=10 * value, deceleration_mps2=0.0)  # (ten whole steps)
     if name == "duration_s":
         f.update(time_step_s=value / 400, deceleration_mps2=0.0)  # (the step must divide the duration)
+    if FIELDS[name].group == "curve":
+        from wheelrail.inputs import curve_from_fields
+
+        return curve_from_fields({name: [value]})
     if FIELDS[name].group == "scenario":
         return setup_from_fields({**f, "programme": "eq23"} if name == "limit_pct" else f)
     return stop_from_fields(f)

@@ -30,6 +30,8 @@ __all__ = [
     "model_from_fields",
     "setup_from_fields",
     "stop_from_fields",
+    "curve_from_fields",
+    "calibration_from_fields",
 ]
 
 
@@ -231,6 +233,13 @@ FIELDS = {
     "map_tolerance": Field("stop", float, "1", "the adhesion map's refinement tolerance |dmu|", 1e-5, 0.1),
     "sand_axles": Field("stop", str, "", "axles that sand a contaminated rail, a comma list from 1 (the leading)"),
     "sand_effect": Field("stop", float, "1", "share of the contamination the sand takes away", 0, 1),
+    # a steady creep curve (wheelrail curve) and a calibration: lists of values in these units
+    "creepage_pct": Field("curve", float, "%", "longitudinal creepage (negative: traction)", -100, 100, True),
+    "lateral_pct": Field("curve", float, "%", "lateral creepage eta", -100, 100, True),
+    "spin_per_m": Field("curve", float, "1/m", "spin creepage phi", -100, 100),
+    "entry_temperature_C": Field(
+        "curve", float, "degC", "temperature of the surfaces (and the water) entering the contact", -273.15, 2000
+    ),
 }
 
 
@@ -604,6 +613,52 @@ def _controller(f: dict):
         else:
             kw[arg] = f[key] * factor if factor is not None else f[key]
     return entry.function(**kw)
+
+
+def curve_from_fields(fields: dict, model: ModelSetup | None = None) -> dict:
+    """The arguments of :func:`wheelrail.simulation.creep_table` from lists in user units: ``creepage_pct``,
+    ``lateral_pct``, ``spin_per_m``, ``speed_kmh``, ``entry_temperature_C`` (each a list; all optional), every value
+    checked against its field's range in its unit. Returns ``creepages``, ``lateral_creepage`` [-], ``spin``
+    [1/m], ``speeds`` [m/s] and ``entry_temperatures`` [°C] (``[None]``: the model's default, 25 °C). An entry
+    temperature for a ``model`` without one is refused."""
+    known = ("creepage_pct", "lateral_pct", "spin_per_m", "speed_kmh", "entry_temperature_C")
+    for k in fields:
+        if k not in known:
+            raise InputError(f"unknown curve field {k!r}; valid: {', '.join(known)}")
+
+    def values(name, default):
+        v = fields.get(name, default)
+        v = list(v) if isinstance(v, (list, tuple)) else [v]
+        if not v:
+            raise InputError(f"{name}: give at least one value")
+        return [_typed(name, x) for x in v]
+
+    temps = fields.get("entry_temperature_C")
+    if temps is not None and model is not None and not model.resolve().has_temperature:
+        raise InputError(f"entry_temperature_C is for a model with a temperature: {model.model} has none")
+    return {
+        "creepages": [x / 100 for x in values("creepage_pct", [0.0])],
+        "lateral_creepage": [x / 100 for x in values("lateral_pct", [0.0])],
+        "spin": values("spin_per_m", [0.0]),
+        "speeds": [v * _KMH for v in values("speed_kmh", [BrakingScenario().initial_speed / _KMH])],
+        "entry_temperatures": [None] if temps is None else values("entry_temperature_C", None),
+    }
+
+
+def calibration_from_fields(fields: dict) -> dict:
+    """The conditions :func:`wheelrail.calibration.calibrate` takes from user units: ``speed_kmh`` (for data
+    without a speed column) and ``entry_temperature_C`` (ECF; default 25 °C). Returns ``speed`` [m/s] or None
+    and ``temperature`` [°C]."""
+    known = ("speed_kmh", "entry_temperature_C")
+    for k in fields:
+        if k not in known:
+            raise InputError(f"unknown calibration field {k!r}; valid: {', '.join(known)}")
+    speed = fields.get("speed_kmh")
+    temp = fields.get("entry_temperature_C")
+    return {
+        "speed": None if speed is None else _typed("speed_kmh", speed) * _KMH,
+        "temperature": 25.0 if temp is None else _typed("entry_temperature_C", temp),
+    }
 
 
 def setup_from_fields(fields: dict) -> tuple[BrakingScenario, ContactSetup, ModelSetup]:

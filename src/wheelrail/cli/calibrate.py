@@ -137,7 +137,7 @@ def _cmd_calibrate(args):
     from pathlib import Path
 
     from wheelrail.calibration import Measurements, calibrate
-    from wheelrail.inputs import contact_from_fields
+    from wheelrail.inputs import calibration_from_fields, contact_from_fields
 
     if args.out:
         from wheelrail._io import ensure_directory
@@ -152,13 +152,14 @@ def _cmd_calibrate(args):
         raise WheelRailError("--params names the ECF set a fit starts from; polach and fastsim start from --config")
     data = Measurements.from_csv(args.data)
     contact = contact_from_fields(_fields(args, "contact"))
-    speed = None if args.speed is None else args.speed / 3.6
+    conditions = calibration_from_fields(
+        {k: v for k, v in (("speed_kmh", args.speed), ("entry_temperature_C", args.entry_temperature)) if v is not None}
+    )
     result = calibrate(
         args.model,
         data,
         contact,
-        speed=speed,
-        temperature=25.0 if args.entry_temperature is None else args.entry_temperature,
+        **conditions,
         fit=tuple(cfg["fit"]) if cfg.get("fit") else None,
         fixed=cfg.get("fixed"),
         bounds={k: tuple(v) for k, v in cfg.get("bounds", {}).items()},

@@ -69,7 +69,7 @@ def add_parser(sub, name: str, help: str) -> None:
 def _cmd_curve(args):
     import numpy as np
 
-    from wheelrail.inputs import check_fields, contact_from_fields, model_from_fields
+    from wheelrail.inputs import contact_from_fields, curve_from_fields, model_from_fields
     from wheelrail.simulation.curves import creep_table, curve_to_csv, curve_to_json, curves_to_csv
     from wheelrail.units import parse_range
 
@@ -88,27 +88,27 @@ def _cmd_curve(args):
     model = model_from_fields(_fields(args, "model"), params=params, options=options)
     _entry_temperature_needs_ecf(args, model.model)
     contact = contact_from_fields(_fields(args, "contact"))
-    temperatures = [None] if args.entry_temperature is None else args.entry_temperature
-    speeds = args.speed
-    for v in speeds:
-        for t in temperatures:
-            check_fields({"speed_kmh": v, **({} if t is None else {"ambient_C": t})}, ("scenario",))
-    lateral = [x / 100 for x in parse_range(args.lateral, "--lateral")]
-    spin = parse_range(args.spin, "--spin")
+    given = {"speed_kmh": args.speed, "lateral_pct": parse_range(args.lateral, "--lateral"),
+             "spin_per_m": parse_range(args.spin, "--spin")}  # fmt: skip
+    if args.entry_temperature is not None:
+        given["entry_temperature_C"] = args.entry_temperature
+    run = curve_from_fields(given, model)
+    speeds, temperatures = run["speeds"], run["entry_temperatures"]
+    lateral, spin = run["lateral_creepage"], run["spin"]
     if getattr(contact, "yaw", 0.0):
         if len(speeds) > 1:
             raise WheelRailError("--yaw sets the creepages from one wheelset speed: give one --speed")
         setup, contact = contact, contact.solve()  # solved once: its geometry gives the creepages, the curve too
-        lateral, spin = _yaw_creepages(args, setup, contact)
+        lateral, spin = _yaw_creepages(args, setup, contact, speeds[0])
     elif len(speeds) * len(temperatures) > 1:
         contact = contact.solve()  # one normal contact for every curve
     default = "0" if max(len(lateral), len(spin)) > 1 else "0:30:0.1"
-    creepages = [x / 100 for x in parse_range(args.creepage or default, "creepage")]
+    creepages = curve_from_fields({"creepage_pct": parse_range(args.creepage or default, "creepage")})["creepages"]
     tables = [
         creep_table(
             model,
             creepages,
-            v / 3.6,
+            v,
             contact,
             entry_temperature=t,
             progress=_progress("curve"),
@@ -178,7 +178,7 @@ def _curve_line(ds, combined: bool) -> str:
     return line
 
 
-def _yaw_creepages(args, setup, nc):
+def _yaw_creepages(args, setup, nc, speed):
     """Lateral creepage and spin of the right wheel of a free-rolling wheelset yawed by ``--yaw`` at the solved
     contact ``nc`` of the set-up's profiles (the wheelset kinematics of wheelrail.tangential.wheelset)."""
     from wheelrail.tangential.wheelset import WheelsetMotion, contact_creepages
@@ -190,6 +190,6 @@ def _yaw_creepages(args, setup, nc):
     geo = getattr(nc, "geometry", None)
     if geo is None:
         raise WheelRailError("--yaw needs a contact from profiles (the contact angle and radius come from them)")
-    motion = WheelsetMotion(args.speed[0] / 3.6, yaw=setup.yaw, nominal_radius=setup.track.nominal_radius)
+    motion = WheelsetMotion(speed, yaw=setup.yaw, nominal_radius=setup.track.nominal_radius)
     _, eta, phi = contact_creepages(motion, geo.rolling_radius, geo.contact_angle, abs(geo.y_contact), "right")
     return [eta], [phi]
