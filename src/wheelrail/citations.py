@@ -11,7 +11,13 @@ _USED: set[str] = set()
 
 
 def cite(*keys: str) -> None:
-    """Record that the running computation uses these references (keys of ``CITATIONS.bib``)."""
+    """Record that the running computation uses these references.
+
+    Parameters
+    ----------
+    *keys : str
+        Keys of ``CITATIONS.bib``.
+    """
     _USED.update(keys)
 
 
@@ -33,7 +39,18 @@ def _entries() -> dict[str, str]:
 
 
 def bibtex(keys=None) -> str:
-    """BibTeX of the given keys (default: those used so far)."""
+    """BibTeX entries.
+
+    Parameters
+    ----------
+    keys : list of str, optional
+        Keys of ``CITATIONS.bib`` (default: those used so far, :func:`used`).
+
+    Returns
+    -------
+    str
+        The entries, one after the other (unknown keys left out).
+    """
     entries = _entries()
     keys = used() if keys is None else keys
     return "\n".join(entries[k] for k in keys if k in entries)

@@ -9,7 +9,17 @@ GRAVITY = 9.81
 
 
 def axle_load_to_wheel_load(axle_tonnes: float) -> float:
-    """Static wheel load of an axle load in tonnes: m·g/2 with g = 9.81 m/s². [N]
+    """Static wheel load of an axle load in tonnes: m·g/2 with g = 9.81 m/s².
+
+    Parameters
+    ----------
+    axle_tonnes : float
+        Axle load. [t]
+
+    Returns
+    -------
+    float
+        Wheel load. [N]
 
     Examples
     --------
@@ -31,7 +41,17 @@ STEEL_SOLIDUS_C = 1400.0
 def warn_if_molten(T_max_C, where: str) -> bool:
     """Warn (:class:`~wheelrail.errors.WheelRailWarning`) when a surface temperature exceeds the steel solidus.
 
-    ``T_max_C`` is a temperature or an array of them (NaN where a model has none) [°C]. Returns whether it warned.
+    Parameters
+    ----------
+    T_max_C : float or array_like
+        A surface temperature or an array of them (NaN where a model has none). [°C]
+    where : str
+        What the temperature is of, for the message.
+
+    Returns
+    -------
+    bool
+        Whether it warned.
     """
     import warnings
 

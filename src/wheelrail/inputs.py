@@ -282,7 +282,20 @@ def _typed_only(name, value):
 
 
 def check_fields(fields: dict, groups: tuple = ("scenario", "contact", "model")) -> dict:
-    """Refuse unknown fields (listing the valid ones) and values of the wrong type; returns typed fields."""
+    """Refuse unknown fields (listing the valid ones), values of the wrong type and values outside their range.
+
+    Parameters
+    ----------
+    fields : dict
+        Field name -> value in the field's unit.
+    groups : tuple of str
+        The groups of :data:`FIELDS` the fields may come from.
+
+    Returns
+    -------
+    dict
+        The fields with typed values (floats for numbers).
+    """
     valid = [k for k, f in FIELDS.items() if f.group in groups]
     out = {}
     for k, v in fields.items():
@@ -310,7 +323,20 @@ def _take(fields, group):
 
 
 def scenario_from_fields(fields: dict) -> BrakingScenario:
-    """The :class:`BrakingScenario` of the scenario fields (others are ignored)."""
+    """The :class:`BrakingScenario` of the scenario fields (others are ignored).
+
+    Parameters
+    ----------
+    fields : dict
+        Field name -> value in the field's unit (:data:`FIELDS`, group ``scenario``: ``speed_kmh``,
+        ``deceleration_mps2``, ``ambient_C``, ``time_step_s``, ``programme``, ``max_creepage_pct``, ``duration_s``,
+        ``limit_pct``, ``limit_mode``, ``name``); a field not given takes the dataclass's default.
+
+    Returns
+    -------
+    BrakingScenario
+        In SI units.
+    """
     f = _take(fields, "scenario")
     kw = _mapped(f, "BrakingScenario")
     prog_keys = {"programme", "max_creepage_pct", "duration_s", "limit_pct", "limit_mode"}
@@ -349,7 +375,20 @@ def _track(f) -> TrackGeometry:
 
 
 def contact_from_fields(fields: dict) -> ContactSetup:
-    """The :class:`ContactSetup` of the contact fields (others are ignored)."""
+    """The :class:`ContactSetup` of the contact fields (others are ignored).
+
+    Parameters
+    ----------
+    fields : dict
+        Field name -> value in the field's unit (:data:`FIELDS`, group ``contact``: ``load`` as text with a unit
+        or ``axle_load_t``, the profiles, ``dy_mm``, ``roll_mrad``, ``yaw_mrad``, the method and its options,
+        ``semi_axes_mm``, the track geometry in mm); fields the chosen method would ignore are refused.
+
+    Returns
+    -------
+    ContactSetup
+        In SI units.
+    """
     f = _take(fields, "contact")
     kw = {}
     if "load" in f and "axle_load_t" in f:
@@ -437,8 +476,20 @@ def _refuse_ignored(f: dict) -> None:
 def model_from_fields(fields: dict, params: Any = None, options: Any = None) -> ModelSetup:
     """The :class:`ModelSetup` of the model fields (others are ignored).
 
-    ``params`` and ``options`` may give values that have no field (FASTSIM's friction law, option objects);
-    ``max_iterations`` is an option override.
+    Parameters
+    ----------
+    fields : dict
+        Field name -> value (group ``model``: ``model``, ``params``, ``nx``, ``ny``, ``thermal_memory``,
+        ``max_iterations``, an option override).
+    params : optional
+        Parameter values that have no field (FASTSIM's friction law as a dict); refused beside ``params`` in
+        ``fields``.
+    options : dict or options object, optional
+        Model options that have no field.
+
+    Returns
+    -------
+    ModelSetup
     """
     f = _take(fields, "model")
     kw = _mapped(f, "ModelSetup")
@@ -504,8 +555,20 @@ _NEUTRAL = {"ideal_actuator": "same"}
 
 
 def stop_from_fields(fields: dict) -> dict:
-    """The keyword arguments of :class:`wheelrail.dynamics.StopSimulation` from fields (user units): vehicle,
-    scenario, controller, contact, model, track, map_axes, rail, sensors, direct."""
+    """The keyword arguments of :class:`wheelrail.dynamics.StopSimulation` from fields in user units.
+
+    Parameters
+    ----------
+    fields : dict
+        Field name -> value (groups ``contact``, ``model`` and ``stop``, and of ``scenario`` only ``speed_kmh``,
+        ``ambient_C`` and ``name``); combinations that make a field meaningless are refused, as the CLI refuses them.
+
+    Returns
+    -------
+    dict
+        ``vehicle``, ``scenario``, ``controller``, ``contact``, ``model``, ``track``, ``map_axes``, ``rail``,
+        ``sensors`` and ``direct``: ``StopSimulation(**stop_from_fields(fields))``.
+    """
     from wheelrail.dynamics import (
         BrakeActuator,
         BrakeDemand,
@@ -616,11 +679,22 @@ def _controller(f: dict):
 
 
 def curve_from_fields(fields: dict, model: ModelSetup | None = None) -> dict:
-    """The arguments of :func:`wheelrail.simulation.creep_table` from lists in user units: ``creepage_pct``,
-    ``lateral_pct``, ``spin_per_m``, ``speed_kmh``, ``entry_temperature_C`` (each a list; all optional), every value
-    checked against its field's range in its unit. Returns ``creepages``, ``lateral_creepage`` [-], ``spin``
-    [1/m], ``speeds`` [m/s] and ``entry_temperatures`` [°C] (``[None]``: the model's default, 25 °C). An entry
-    temperature for a ``model`` without one is refused."""
+    """The arguments of :func:`wheelrail.simulation.creep_table` from lists in user units.
+
+    Parameters
+    ----------
+    fields : dict
+        ``creepage_pct``, ``lateral_pct`` [%], ``spin_per_m`` [1/m], ``speed_kmh`` [km/h], ``entry_temperature_C``
+        [°C]: each a list (or one value), all optional; every value is checked against its field's range.
+    model : ModelSetup, optional
+        The model the curve is of: an entry temperature for a model without one is refused.
+
+    Returns
+    -------
+    dict
+        ``creepages`` and ``lateral_creepage`` [-], ``spin`` [1/m], ``speeds`` [m/s], ``entry_temperatures`` [°C]
+        (``[None]``: the model's default, 25 °C).
+    """
     known = ("creepage_pct", "lateral_pct", "spin_per_m", "speed_kmh", "entry_temperature_C")
     for k in fields:
         if k not in known:
@@ -646,9 +720,19 @@ def curve_from_fields(fields: dict, model: ModelSetup | None = None) -> dict:
 
 
 def calibration_from_fields(fields: dict) -> dict:
-    """The conditions :func:`wheelrail.calibration.calibrate` takes from user units: ``speed_kmh`` (for data
-    without a speed column) and ``entry_temperature_C`` (ECF; default 25 °C). Returns ``speed`` [m/s] or None
-    and ``temperature`` [°C]."""
+    """The conditions :func:`wheelrail.calibration.calibrate` takes, from user units.
+
+    Parameters
+    ----------
+    fields : dict
+        ``speed_kmh`` [km/h] (for data without a speed column) and ``entry_temperature_C`` [°C] (ECF; default
+        25 °C), both optional.
+
+    Returns
+    -------
+    dict
+        ``speed`` [m/s] or None, and ``temperature`` [°C].
+    """
     known = ("speed_kmh", "entry_temperature_C")
     for k in fields:
         if k not in known:
@@ -662,15 +746,35 @@ def calibration_from_fields(fields: dict) -> dict:
 
 
 def setup_from_fields(fields: dict) -> tuple[BrakingScenario, ContactSetup, ModelSetup]:
-    """(scenario, contact, model) of a complete field dict (user units)."""
+    """(scenario, contact, model) of a braking run's fields.
+
+    Parameters
+    ----------
+    fields : dict
+        Field name -> value in the field's unit (groups ``scenario``, ``contact`` and ``model``).
+
+    Returns
+    -------
+    tuple of BrakingScenario, ContactSetup, ModelSetup
+    """
     check_fields(fields)
     return scenario_from_fields(fields), contact_from_fields(fields), model_from_fields(fields)
 
 
 def field_defaults(stop: bool = True) -> dict:
     """The default of every field in user units, read from the set-up dataclasses (the one place) through each
-    field's ``to`` (its attribute and factor); without ``stop`` the closed loop's fields are left out (and
-    :mod:`wheelrail.dynamics` is not imported)."""
+    field's ``to`` (its attribute and factor).
+
+    Parameters
+    ----------
+    stop : bool
+        Include the closed loop's fields (group ``stop``); without them :mod:`wheelrail.dynamics` is not imported.
+
+    Returns
+    -------
+    dict
+        Field name -> default in the field's unit (None: not set, the set-up decides).
+    """
     owners = {_RUN: BrakingScenario(), _CONTACT: ContactSetup(), _MODEL: ModelSetup()}
     if stop:
         from wheelrail.dynamics import StopScenario, Vehicle

@@ -214,6 +214,20 @@ def flexibilities(a: float, b: float, shear_modulus: float, poisson_ratio: float
 def linear_stiffness(a: float, b: float, shear_modulus: float, poisson_ratio: float = 0.28):
     """Kalker's linear-theory stiffnesses f11, f22 [N], f23 [N m], f33 [N m²].
 
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes of the contact ellipse, along and across the rolling direction. [m]
+    shear_modulus : float
+        G of the pair. [Pa]
+    poisson_ratio : float
+        ν of the pair. [-]
+
+    Returns
+    -------
+    tuple of float
+        (f11, f22, f23, f33). [N], [N], [N m], [N m²]
+
     Notes
     -----
     With c² = a b: Fx = −f11 ξ, Fy = −f22 η − f23 φ, Mz = f23 η − f33 φ, where f11 = G c² c11,

@@ -206,10 +206,30 @@ def film_thickness(
     formula: str = "isoviscous-elastic",
     alpha: float = 0.0,
 ):
-    """Central film thickness h_c of a fully flooded elliptical EHL contact (:func:`film_constant`). [m]
+    """Central film thickness h_c = C (η u)^n of a fully flooded elliptical EHL contact (:func:`film_constant`).
 
-    ``speed`` is the entrainment (rolling) speed u [m/s], ``viscosity`` η [Pa s]; the rest as in
-    :func:`film_constant`.
+    Parameters
+    ----------
+    speed : float or array_like
+        The entrainment (rolling) speed u. [m/s]
+    viscosity : float or array_like
+        The water's viscosity η at the film's temperature. [Pa s]
+    load : float
+        Normal load N. [N]
+    radius_x : float
+        Radius of relative curvature in the rolling direction R_x. [m]
+    ellipticity : float
+        k = b/a. [-]
+    modulus : float
+        Hamrock & Dowson's reduced modulus E'. [Pa]
+    formula : {"isoviscous-elastic", "piezoviscous-elastic"}
+    alpha : float
+        Pressure–viscosity coefficient (piezoviscous-elastic only). [1/Pa]
+
+    Returns
+    -------
+    float or ndarray
+        h_c. [m]
     """
     C, n = film_constant(load, radius_x, ellipticity, modulus, formula, alpha)
     out = C * (np.asarray(viscosity, float) * np.asarray(speed, float)) ** n
@@ -217,18 +237,52 @@ def film_thickness(
 
 
 def composite_roughness(rq_wheel: float, rq_rail: float) -> float:
-    """σ = √(Rq_w² + Rq_r²), the composite RMS roughness of two Gaussian surfaces. [m]"""
+    """σ = √(Rq_w² + Rq_r²), the composite RMS roughness of two Gaussian surfaces.
+
+    Parameters
+    ----------
+    rq_wheel, rq_rail : float
+        The surfaces' RMS roughness Rq. [m]
+
+    Returns
+    -------
+    float
+        σ. [m]
+    """
     return math.hypot(rq_wheel, rq_rail)
 
 
 def film_ratio(thickness: ArrayLike, sigma: float):
-    """Λ = h/σ. [-]"""
+    """The film ratio Λ = h/σ.
+
+    Parameters
+    ----------
+    thickness : float or array_like
+        Film thickness h. [m]
+    sigma : float
+        Composite roughness σ (:func:`composite_roughness`). [m]
+
+    Returns
+    -------
+    ndarray
+        Λ. [-]
+    """
     return np.asarray(thickness, float) / sigma
 
 
 def greenwood_tripp_f52(film_ratio: ArrayLike):
     """Greenwood & Tripp's F_{5/2}(Λ) = ∫_Λ^∞ (s − Λ)^{5/2} φ(s) ds of a unit Gaussian height density φ, from
-    the table :data:`GT_LOG_F52` (within 0.2 %), and its derivative dF/dΛ. [-]
+    the table :data:`GT_LOG_F52` (within 0.2 %), and its derivative dF/dΛ.
+
+    Parameters
+    ----------
+    film_ratio : float or array_like
+        Λ. [-]
+
+    Returns
+    -------
+    tuple of ndarray
+        F_{5/2}(Λ) and dF/dΛ. [-]
 
     Examples
     --------
@@ -285,7 +339,17 @@ def asperity_share(film_ratio: ArrayLike, model: str = "gaussian", pressure=None
 
 def planning_curve(speed_kmh: ArrayLike):
     """The wet-rail planning curve μ = 13.6/(v + 85), v in km/h, quoted for Shinkansen brake design (a design
-    envelope of measured wet adhesion, not a model). [-]
+    envelope of measured wet adhesion, not a model).
+
+    Parameters
+    ----------
+    speed_kmh : float or array_like
+        Vehicle speed. [km/h]
+
+    Returns
+    -------
+    float or ndarray
+        μ. [-]
 
     Examples
     --------

@@ -107,8 +107,19 @@ class MapAxes:
             raise InputError(f"map refine={self.refine!r} must be true or false")
 
     def resolved(self, ambient: float, top_speed: float, bottom_speed: float = 0.1) -> MapAxes:
-        """Axes with every node given: the default speeds from ``bottom_speed`` (the stop speed) to ``top_speed``
-        [m/s] and temperatures from ``ambient`` [°C]."""
+        """Axes with every node given.
+
+        Parameters
+        ----------
+        ambient : float
+            Where unset temperature nodes start. [°C]
+        top_speed, bottom_speed : float
+            The range of unset speed nodes (the bottom: the stop speed). [m/s]
+
+        Returns
+        -------
+        MapAxes
+        """
         speed = self.speed
         if speed is None:  # geometric at low speed, where the flash temperatures change as 1/√v
             low = bottom_speed * _V_RATIO ** np.arange(1, 64)
@@ -212,8 +223,22 @@ class AdhesionMap:
         return tables_of([self])
 
     def evaluate(self, creepage, speed, temperature):
-        """Interpolated (μ, ∂μ/∂ξ, T_max) at creepage ξ (odd in ξ), speed and entry temperature (clamped to the axes;
-        beyond the last creepage node μ is held). Vectorised."""
+        """Interpolated (μ, ∂μ/∂ξ, T_max), odd in ξ, clamped to the axes (beyond the last creepage node μ is held).
+
+        Parameters
+        ----------
+        creepage : float or array_like
+            ξ. [-]
+        speed : float or array_like
+            Vehicle speed. [m/s]
+        temperature : float or array_like
+            Entry temperature. [°C]
+
+        Returns
+        -------
+        tuple of ndarray
+            μ [-], ∂μ/∂ξ [-], T_max [°C], broadcast together.
+        """
         from wheelrail.dynamics._kernels import map_lookup
 
         tab = self.tables()
@@ -227,7 +252,20 @@ class AdhesionMap:
         return mu, dmu, tmax
 
     def peak(self, speed, temperature=None):
-        """Largest μ over the creepage at a speed (and entry temperature, default the first node). [-]"""
+        """Largest μ over the creepage.
+
+        Parameters
+        ----------
+        speed : float
+            Vehicle speed. [m/s]
+        temperature : float, optional
+            Entry temperature (default the first node). [°C]
+
+        Returns
+        -------
+        float
+            The peak adhesion. [-]
+        """
         xs, vs, ts = self.arrays
         T = ts[0] if temperature is None else temperature
         mu, _, _ = self.evaluate(xs, np.full(xs.shape, speed), np.full(xs.shape, T))
@@ -237,8 +275,21 @@ class AdhesionMap:
         """The map against the model at random points of every stratum (:data:`STRATA`: creepage × speed ×
         temperature bands within the axes), with the slope's sign where the model's slope is clear (> 0.01).
 
-        Returns ``{"max_error", "points", "slope_sign_errors", "slope_points", "strata": [...]}``; each stratum
-        gives its bands, points and largest |Δμ|."""
+        Parameters
+        ----------
+        direct : DirectModel
+            The model the map tabulates.
+        per_stratum : int
+            Random points per stratum. [-]
+        seed : int
+            Of the points (equal seeds, equal points).
+
+        Returns
+        -------
+        dict
+            ``max_error``, ``points``, ``slope_sign_errors``, ``slope_points`` and ``strata`` (each stratum's bands,
+            points and largest |Δμ|).
+        """
         xs, vs, ts = self.arrays
         rng = np.random.default_rng(seed)
         strata = []
@@ -275,6 +326,16 @@ class AdhesionMap:
         }
 
     def save(self, path) -> Path:
+        """Write the map (npz: its axes, tables, key and meta), whole or not at all.
+
+        Parameters
+        ----------
+        path : str or Path
+
+        Returns
+        -------
+        Path
+        """
         p = Path(path)
         ensure_directory(p.parent)
 

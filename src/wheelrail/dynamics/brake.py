@@ -131,9 +131,26 @@ class BrakeActuator:
         check.positive("max_rate", self.max_rate, "1/s")
 
     def step(self, applied: float, target: float, valve: int, dt: float, full: float) -> tuple[float, float]:
-        """(torque after ``dt``, mean torque over ``dt``) of one cylinder at ``applied`` [N m] given the target
-        torque and the valve state: the exact solution for constant inputs, the one the closed loop uses
-        (``full``: the full demanded torque, for the rate limit). [N m]"""
+        """One cylinder over ``dt`` with constant inputs: the exact solution, the one the closed loop uses.
+
+        Parameters
+        ----------
+        applied : float
+            The torque at the start. [N m]
+        target : float
+            The torque the demand asks for. [N m]
+        valve : int
+            :class:`Valve`: 0 fill, 1 hold, 2 dump.
+        dt : float
+            The step. [s]
+        full : float
+            The full demanded torque, for the rate limit. [N m]
+
+        Returns
+        -------
+        tuple of float
+            (torque after ``dt``, mean torque over ``dt``). [N m]
+        """
         from wheelrail.dynamics._kernels import actuate
 
         check.positive("dt", dt, "s")

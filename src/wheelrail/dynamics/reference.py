@@ -27,7 +27,23 @@ __all__ = ["closed_form_distance", "reference_stop", "available_adhesion"]
 
 def closed_form_distance(v0: float, deceleration: float, dead_time: float, fill_time: float) -> float:
     """s = v0²/(2a) + v0 (t_d + τ) − a τ²/2: the stop of a constant demand a through a dead time and a first-order
-    fill, without resistance, once e^(−t/τ) has died out before the stop. [m]
+    fill, without resistance, once e^(−t/τ) has died out before the stop.
+
+    Parameters
+    ----------
+    v0 : float
+        Initial speed. [m/s]
+    deceleration : float
+        The demand a. [m/s²]
+    dead_time : float
+        t_d. [s]
+    fill_time : float
+        The fill's time constant τ. [s]
+
+    Returns
+    -------
+    float
+        The stopping distance. [m]
 
     Examples
     --------
@@ -150,7 +166,20 @@ def _integrate(decel: _Deceleration, sc, dt: float) -> dict:
 
 def available_adhesion(simulation, maps=None):
     """``available(v, positions)`` of a stop: each axle's available adhesion, the peak over creepage of the map of
-    its track section with the surfaces entering at the ambient temperature, linear in speed."""
+    its track section with the surfaces entering at the ambient temperature, linear in speed.
+
+    Parameters
+    ----------
+    simulation : StopSimulation
+    maps : list of AdhesionMap, optional
+        Its maps (default ``simulation.maps()``).
+
+    Returns
+    -------
+    callable
+        ``available(v, positions)`` -> list of μ̂ [-], for vehicle speed v [m/s] and the axles' track positions [m]
+        (:func:`reference_stop`'s ``available``).
+    """
     maps = maps if maps is not None else simulation.maps()
     ambient = simulation.scenario.ambient_temperature
     tables = []

@@ -16,7 +16,21 @@ __all__ = ["SpeedSensors", "phonic_wheel_resolution"]
 
 def phonic_wheel_resolution(teeth: int, wheel_radius: float, gate_time: float) -> float:
     """Speed resolution of a phonic wheel read by counting its teeth over a gate time: one tooth per gate,
-    2π r/(Z t_g). [m/s]
+    2π r/(Z t_g).
+
+    Parameters
+    ----------
+    teeth : int
+        Z, teeth on the wheel. [-]
+    wheel_radius : float
+        r. [m]
+    gate_time : float
+        t_g. [s]
+
+    Returns
+    -------
+    float
+        The speed one tooth stands for. [m/s]
 
     Systems in service time the edges instead, which resolves far finer at speed; this is the coarse bound.
 

@@ -184,8 +184,21 @@ class StopResult:
                       parameter_set={"name": self.setup.get("model", {}).get("params")})  # fmt: skip
 
     def save(self, directory, stem: str = "stop") -> dict:
-        """``<stem>.nc`` (the series, the summary, the set-up and the provenance as CF global attributes) and
-        ``<stem>_summary.json`` (the summary, ``setup`` and ``provenance``), atomically."""
+        """Write the stop, each file whole or not at all.
+
+        Parameters
+        ----------
+        directory : str or Path
+            Created if missing.
+        stem : str
+            Names ``<stem>.nc`` (the series, the summary, the set-up and the provenance as CF global attributes) and
+            ``<stem>_summary.json`` (the summary, ``setup`` and ``provenance``).
+
+        Returns
+        -------
+        dict
+            ``netcdf`` and ``summary``: the paths written.
+        """
         from wheelrail.provenance import netcdf_attributes
 
         d = ensure_directory(directory)
@@ -365,7 +378,18 @@ class StopSimulation:
 
     def maps(self, progress=None) -> list[AdhesionMap]:
         """One adhesion map per parameter set of the track (built or loaded from the cache; kept by the simulation
-        while its set-up is unchanged)."""
+        while what they depend on is unchanged, by content).
+
+        Parameters
+        ----------
+        progress : callable, optional
+            ``progress(evaluations, None)`` while a map is built (``progress(0, None)`` when a build starts).
+
+        Returns
+        -------
+        list of AdhesionMap
+            In the order of :attr:`parameter_sets`.
+        """
         memo = getattr(self, "_maps", None)
         if memo is not None and memo[0] == self._map_key():
             return memo[1]
@@ -451,7 +475,17 @@ class StopSimulation:
         return out
 
     def run(self, progress=None) -> StopResult:
-        """Integrate to standstill. ``progress(t, v)`` is called after every second or so of simulated time."""
+        """Integrate to standstill.
+
+        Parameters
+        ----------
+        progress : callable, optional
+            ``progress(t, v)`` after every second or so of simulated time: time [s] and vehicle speed [m/s].
+
+        Returns
+        -------
+        StopResult
+        """
         stepper = StopStepper(self)
         next_report = 1.0
         while stepper.running:
@@ -788,8 +822,14 @@ class StopStepper:
         return float(self.st.glob[rec.G_X])
 
     def set_demand(self, deceleration: float) -> None:
-        """Demand ``deceleration`` [m/s²] from now on (a step at the current time; the actuator's dead time still
-        applies, so the demand's recent past is kept)."""
+        """Demand a deceleration from now on (a step at the current time; the actuator's dead time still applies,
+        so the demand's recent past is kept).
+
+        Parameters
+        ----------
+        deceleration : float
+            The demanded deceleration, ≥ 0. [m/s²]
+        """
         a = float(deceleration)
         if not math.isfinite(a) or a < 0:
             raise InputError(f"demand {deceleration!r} must be a finite deceleration >= 0 [m/s²]")
@@ -812,7 +852,18 @@ class StopStepper:
         self.trk = self.trk._replace(dem_t=np.ascontiguousarray(tt), dem_a=np.ascontiguousarray(aa), dem_step=False)
 
     def advance(self, periods: int) -> int:
-        """Run up to ``periods`` control periods (fewer when the stop ends). Returns the periods run."""
+        """Run control periods.
+
+        Parameters
+        ----------
+        periods : int
+            At most this many (fewer when the stop ends). [-]
+
+        Returns
+        -------
+        int
+            The periods run.
+        """
         sim, st = self.sim, self.st
         P, glob, big = self.P, st.glob, self.periods_per_second
         todo = int(periods)

@@ -127,7 +127,18 @@ class Vehicle:
         return np.concatenate([car + k * self.car_length for k in range(self.cars)])
 
     def resistance(self, speed) -> np.ndarray:
-        """Running resistance plus gradient force, A + B v + C v² + M g sin θ (positive retards). [N]"""
+        """Running resistance plus gradient force, A + B v + C v² + M g sin θ (positive retards).
+
+        Parameters
+        ----------
+        speed : float or array_like
+            Vehicle speed v. [m/s]
+
+        Returns
+        -------
+        ndarray
+            The force. [N]
+        """
         a, b, c, grad = self.resistance_coefficients()
         v = np.asarray(speed, float)
         return a + b * v + c * v * v + grad

@@ -96,9 +96,19 @@ def _m_table():
 
 
 def eccentricity_from_ratio(ratio: float) -> float:
-    """Invert :func:`curvature_ratio`: m = e² for a curvature ratio A2/A1 ≥ 1. [-]
+    """Invert :func:`curvature_ratio`: m = e² for a curvature ratio A2/A1 ≥ 1.
 
     A table lookup in ln(ratio) followed by Newton steps (to ~1e-13).
+
+    Parameters
+    ----------
+    ratio : float
+        A2/A1 ≥ 1. [-]
+
+    Returns
+    -------
+    float
+        m = e², the squared eccentricity of the contact ellipse. [-]
     """
     if not (ratio >= 1 and math.isfinite(ratio)):
         raise InputError(f"curvature ratio {ratio!r} must be finite and ≥ 1")
@@ -219,7 +229,21 @@ def hertz(A: float, B: float, load: float, contact_modulus: float) -> HertzSolut
 
 
 def hertz_for_approach(A: float, B: float, approach: float, contact_modulus: float) -> HertzSolution:
-    """Hertz solution for a given approach δ > 0 [m] (see :func:`hertz`)."""
+    """Hertz solution for a given approach (see :func:`hertz`).
+
+    Parameters
+    ----------
+    A, B : float
+        The gap's curvature coefficients h = A x² + B y². [1/m]
+    approach : float
+        δ > 0. [m]
+    contact_modulus : float
+        E* of the pair. [Pa]
+
+    Returns
+    -------
+    HertzSolution
+    """
     if not (approach > 0 and math.isfinite(approach)):
         raise InputError(f"approach {approach!r} m must be positive")
     a1, b1, p1, d1 = _unit_solution(A, B, contact_modulus)
