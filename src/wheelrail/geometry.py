@@ -107,8 +107,18 @@ class WheelBody:
     pivot_y: float
 
     def inside(self, x, y, z):
-        """r(u) − ρ at track points (x, y, z): positive inside the wheel, the distance to its surface along the
-        radius. [m]"""
+        """r(u) − ρ at track points: positive inside the wheel, the distance to its surface along the radius.
+
+        Parameters
+        ----------
+        x, y, z : float or array_like
+            Track coordinates (x along the track, y lateral, z up). [m]
+
+        Returns
+        -------
+        ndarray
+            r(u) − ρ. [m]
+        """
         c, sn = math.cos(self.yaw), math.sin(self.yaw)
         # into the unyawed wheelset's frame: turn back by ψ about the vertical through (0, pivot_y)
         yr = y - self.pivot_y
@@ -183,9 +193,20 @@ class ContactGeometry:
     window: float = 0.04
 
     def in_plane(self, angle: float, y_ref: float) -> ContactGeometry:
-        """The same wheel and rail seen in the contact plane inclined by ``angle`` through the rail's surface at
-        track y = ``y_ref`` (CONTACT's plane of a combined patch: the weighted reference angle through the weighted
-        reference point). [rad], [m]"""
+        """The same wheel and rail seen in another contact plane (CONTACT's plane of a combined patch: the weighted
+        reference angle through the weighted reference point).
+
+        Parameters
+        ----------
+        angle : float
+            The plane's inclination. [rad]
+        y_ref : float
+            Track y of the rail's surface point the plane passes through. [m]
+
+        Returns
+        -------
+        ContactGeometry
+        """
         z_ref = float(np.interp(y_ref, self.y_track, self.z_rail))
         s, f, fr, closure, s_offset = _plane_section(self.y_track, self.z_rail, self.z_wheel, y_ref, z_ref, angle,
                                                      self.window, self.spacing)  # fmt: skip
@@ -193,10 +214,20 @@ class ContactGeometry:
                        rail_height=fr, vertical_closure=closure, plane_offset=s_offset)  # fmt: skip
 
     def interpenetration(self, vertical_approach: float) -> list[dict]:
-        """The regions where the wheel, lowered by ``vertical_approach`` from its first touch, overlaps the rail (in
-        the vertical view, as CONTACT locates its patches): each with its lateral extent ``y`` and the rail's ``z``
-        at its ends, its weight ∝ ∫ p^{5/2} dy and the weighted centre ``y_ref`` and surface angle ``angle``
-        (CONTACT's ``compute_wgt_center_1d``), laterally ordered. [m], [rad]"""
+        """The regions where the wheel overlaps the rail in the vertical view, as CONTACT locates its patches.
+
+        Parameters
+        ----------
+        vertical_approach : float
+            How far the wheel is lowered from its first touch. [m]
+
+        Returns
+        -------
+        list of dict
+            Laterally ordered; each with its lateral extent ``y`` and the rail's ``z`` at its ends [m], its weight
+            ∝ ∫ p^{5/2} dy, the weighted centre ``y_ref`` [m] and surface angle ``angle`` [rad] (CONTACT's
+            ``compute_wgt_center_1d``).
+        """
         pen = vertical_approach - (self.z_rail - self.z_wheel)
         idx = np.flatnonzero(pen > 0.0)
         if idx.size == 0:
@@ -225,16 +256,38 @@ class ContactGeometry:
         return -(self.y_contact - b.pivot_y) * math.tan(b.yaw)
 
     def plane_s(self, y) -> np.ndarray:
-        """The contact plane's s of the rail's surface points at track y. [m]"""
+        """The contact plane's s of the rail's surface points.
+
+        Parameters
+        ----------
+        y : float or array_like
+            Track y of the points. [m]
+
+        Returns
+        -------
+        ndarray
+            s in the contact plane. [m]
+        """
         y = np.asarray(y, dtype=float)
         z = np.interp(y, self.y_track, self.z_rail)
         g0 = self.contact_angle
         return (y - self.y_contact) * math.cos(g0) - (z - self.z_contact) * math.sin(g0) - self.plane_offset
 
     def reference_s(self, vertical_approach: float) -> float:
-        """The contact plane's s of CONTACT's reference point for a wheel lowered by ``vertical_approach`` from its
-        first touch: the centre of the vertical interpenetration p(y) weighted by ∫ (p − y²-free x-parabola)² dx ∝
-        p^{5/2} (CONTACT's ``compute_wgt_center_1d``), on the rail's surface. CONTACT centres an element on it. [m]"""
+        """The contact plane's s of CONTACT's reference point: the centre of the vertical interpenetration p(y)
+        weighted by ∫ (p − y²-free x-parabola)² dx ∝ p^{5/2} (CONTACT's ``compute_wgt_center_1d``), on the rail's
+        surface. CONTACT centres an element on it.
+
+        Parameters
+        ----------
+        vertical_approach : float
+            How far the wheel is lowered from its first touch. [m]
+
+        Returns
+        -------
+        float
+            s of the reference point. [m]
+        """
         pen = vertical_approach - (self.z_rail - self.z_wheel)
         w = np.where(pen > 0.0, pen, 0.0) ** 2.5
         total = float(np.sum(w))
@@ -243,9 +296,23 @@ class ContactGeometry:
         return float(self.plane_s(float(np.sum(w * self.y_track)) / total))
 
     def gap(self, x, s_points, lower: float = 0.0) -> np.ndarray:
-        """The undeformed distance of the surfaces along the contact plane's normal at (x, s) of the plane, the
-        wheel (a body of revolution, :class:`WheelBody`) lowered vertically by ``lower`` from its first touch; x
-        along the rolling direction from :attr:`locus_x`, shape (len(x), len(s)). [m]"""
+        """The undeformed distance of the surfaces along the contact plane's normal at points (x, s) of the plane,
+        the wheel a body of revolution (:class:`WheelBody`).
+
+        Parameters
+        ----------
+        x : array_like
+            Along the rolling direction, from :attr:`locus_x`. [m]
+        s_points : array_like
+            Across, in the contact plane. [m]
+        lower : float
+            How far the wheel is lowered vertically from its first touch. [m]
+
+        Returns
+        -------
+        ndarray
+            The gap, shape (len(x), len(s_points)). [m]
+        """
         b = self.wheel_body
         x = np.asarray(x, dtype=float)[:, None]
         sp = np.asarray(s_points, dtype=float)[None, :]
@@ -281,8 +348,18 @@ class ContactGeometry:
         return np.gradient(self.rail_height, self.s)
 
     def local_angle(self, s_points) -> np.ndarray:
-        """The rail surface's own contact angle at positions s of the contact plane, γ − atan(dn/ds): each
-        element's inclination in track coordinates. [rad]"""
+        """The rail surface's own contact angle γ − atan(dn/ds): each element's inclination in track coordinates.
+
+        Parameters
+        ----------
+        s_points : array_like
+            Positions s in the contact plane. [m]
+
+        Returns
+        -------
+        ndarray
+            The angle. [rad]
+        """
         return self.contact_angle - np.arctan(np.interp(s_points, self.s, self.rail_slope))
 
     @property

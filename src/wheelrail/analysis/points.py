@@ -75,6 +75,15 @@ def classify_segments(points: dict, time: ArrayLike, mu: ArrayLike) -> list[dict
     stable means dμ/dξ > 0 (B→C), on unloading dμ/dξ < 0 (D→E), i.e. dμ/dt > 0 in both. The segment from the
     start to the first point and the one after the last point are included.
 
+    Parameters
+    ----------
+    points : dict
+        Point name (A–E) -> index into the series, or None (:func:`find_points`).
+    time : array_like
+        t. [s]
+    mu : array_like
+        μ along the run. [-]
+
     Returns
     -------
     list of dict

@@ -169,7 +169,20 @@ class CombinedTable:
     meta: dict = field(default_factory=dict)
 
     def interpolate(self, name: str, point) -> float:
-        """Multilinear interpolation of a variable at (ξ, η, φ, v), clamped to the axes (the files' rule)."""
+        """Multilinear interpolation of a variable, clamped to the axes (the files' rule).
+
+        Parameters
+        ----------
+        name : str
+            ``mu_x``, ``mu_y`` [-], ``mz`` [m] or ``T_max`` [°C].
+        point : sequence of float
+            (ξ [-], η [-], φ [1/m], v [m/s]).
+
+        Returns
+        -------
+        float
+            In the variable's unit.
+        """
         idx, wts = [], []
         for ax, x in zip(self.axes, point):
             ax = np.asarray(ax, float)

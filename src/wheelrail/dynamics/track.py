@@ -151,7 +151,18 @@ class TrackConditions:
         return any(s.clean is not None for s in self.sections)
 
     def index_at(self, position: float) -> int:
-        """Index (into :attr:`parameter_sets`) of the set at a position. [m]"""
+        """The parameter set at a track position.
+
+        Parameters
+        ----------
+        position : float
+            Track position. [m]
+
+        Returns
+        -------
+        int
+            Index into :attr:`parameter_sets`.
+        """
         names = self.parameter_sets
         for s in self.sections:
             if position < s.end:

@@ -157,8 +157,20 @@ class WheelsetElement:
         return self.sim.vehicle.n_axles
 
     def step(self, step_size: float, demand: float | None = None) -> dict:
-        """Advance by ``step_size`` [s] at the demanded deceleration ``demand`` [m/s²] (None: as before) and return
-        :meth:`outputs`."""
+        """Advance the stop.
+
+        Parameters
+        ----------
+        step_size : float
+            Time to advance (whole control periods, at least one). [s]
+        demand : float, optional
+            The demanded deceleration from now on (None: as before). [m/s²]
+
+        Returns
+        -------
+        dict
+            :meth:`outputs`.
+        """
         st = self.stepper
         if demand is not None:
             st.set_demand(demand)

@@ -254,7 +254,24 @@ def hertz_patch(
     rolling_radius: float = math.inf,
     origin: float = 0.0,
 ) -> Patch:
-    """The Hertz ellipse as a :class:`Patch`."""
+    """The Hertz ellipse as a :class:`Patch`.
+
+    Parameters
+    ----------
+    h : HertzSolution
+    elastic : CombinedElastic
+        The pair's elastic constants.
+    contact_angle : float
+        γ of the patch. [rad]
+    rolling_radius : float
+        The wheel's rolling radius there. [m]
+    origin : float
+        Lateral position of the ellipse's centre in the patch's coordinate. [m]
+
+    Returns
+    -------
+    Patch
+    """
     y = origin + np.linspace(-h.b, h.b, 2001)
     xl = h.a * np.sqrt(np.clip(1 - ((y - origin) / h.b) ** 2, 0, None))
     return Patch(
@@ -317,7 +334,22 @@ def hertz_from_radii(
 
 
 def profile_curvature(s: ArrayLike, separation: ArrayLike, window: float = 2e-3) -> float:
-    """Relative lateral curvature B = f''(0)/2 from a least-squares parabola f ≈ B s² over |s| ≤ window. [1/m]"""
+    """Relative lateral curvature B = f''(0)/2 from a least-squares parabola f ≈ B s².
+
+    Parameters
+    ----------
+    s : array_like
+        Lateral positions from the contact point. [m]
+    separation : array_like
+        The profiles' separation there. [m]
+    window : float
+        The fit uses |s| ≤ window. [m]
+
+    Returns
+    -------
+    float
+        B. [1/m]
+    """
     sel = np.abs(s) <= window
     ss, ff = s[sel], separation[sel]
     B = float(np.sum(ff * ss**2) / np.sum(ss**4))

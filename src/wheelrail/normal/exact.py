@@ -37,7 +37,22 @@ def _F(X, Y):
 
 def influence_kernel(nx: int, ny: int, dx: float, dy: float, contact_modulus: float) -> np.ndarray:
     """Displacement at element centres (i dx, j dy), |i| < nx, |j| < ny, of a unit pressure on the element at the
-    origin, both bodies together; shape (2 nx − 1, 2 ny − 1) with the origin at [nx − 1, ny − 1]. [m/Pa]"""
+    origin, both bodies together.
+
+    Parameters
+    ----------
+    nx, ny : int
+        Elements along and across. [-]
+    dx, dy : float
+        Element size. [m]
+    contact_modulus : float
+        E* of the pair. [Pa]
+
+    Returns
+    -------
+    ndarray
+        Shape (2 nx − 1, 2 ny − 1) with the origin at [nx − 1, ny − 1]. [m/Pa]
+    """
     x = (np.arange(-(nx - 1), nx) * dx)[:, None]
     y = (np.arange(-(ny - 1), ny) * dy)[None, :]
     a, b = 0.5 * dx, 0.5 * dy
@@ -285,7 +300,17 @@ class ExactPatch(Patch):
 
     def grid(self, nx: int = 100, ny: int = 25) -> ContactGrid:
         """Strip-adapted grid (as :meth:`Patch.grid`) with the exact pressure interpolated bilinearly from the
-        element grid and scaled so that Σ p ΔA equals the patch load."""
+        element grid and scaled so that Σ p ΔA equals the patch load.
+
+        Parameters
+        ----------
+        nx, ny : int
+            Cells per strip and strips. [-]
+
+        Returns
+        -------
+        ContactGrid
+        """
         if not (isinstance(nx, (int, np.integer)) and nx >= 2 and isinstance(ny, (int, np.integer)) and ny >= 1):
             raise InputError(f"grid size nx={nx!r}, ny={ny!r}: need integers nx ≥ 2 and ny ≥ 1")
         lo, hi = self.y_limits
