@@ -35,6 +35,25 @@ class Registry:
         self._entries: dict[str, Entry] = {}
 
     def register(self, name: str, function, description: str, citations=(), **info) -> Entry:
+        """Add an entry.
+
+        Parameters
+        ----------
+        name : str
+            Its name (looked up without case).
+        function : callable
+            What the entry runs or builds.
+        description : str
+            One line, for listings and errors.
+        citations : tuple of str
+            Keys of ``CITATIONS.bib``.
+        **info
+            The entry's own data (parameter loaders, capabilities, fields), read by its callers.
+
+        Returns
+        -------
+        Entry
+        """
         if name in self._entries:
             raise ValueError(f"{self.kind} {name!r} is registered twice")
         e = Entry(name, function, description, tuple(citations), dict(info))
@@ -42,7 +61,12 @@ class Registry:
         return e
 
     def unregister(self, name: str) -> None:
-        """Remove an entry (a plug-in's, a test's toy)."""
+        """Remove an entry (a plug-in's, a test's toy).
+
+        Parameters
+        ----------
+        name : str
+        """
         self._entries.pop(self[name].name)
 
     def __getitem__(self, name: str) -> Entry:

@@ -667,7 +667,18 @@ BUILTIN_PROFILES = {
 
 
 def builtin_profiles(kind: str | None = None) -> dict:
-    """Names and descriptions of the built-in profiles (optionally only wheels or only rails)."""
+    """Names and descriptions of the built-in profiles.
+
+    Parameters
+    ----------
+    kind : {"wheel", "rail"}, optional
+        Only wheels or only rails (default both).
+
+    Returns
+    -------
+    dict
+        Name -> description.
+    """
     return {k: v[3] for k, v in BUILTIN_PROFILES.items() if kind is None or v[1] == kind}
 
 

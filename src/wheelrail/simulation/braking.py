@@ -182,10 +182,25 @@ class BrakingResult:
         }
 
     def save(self, directory: str | Path, stem: str = "braking", figures: tuple[str, ...] = ()) -> dict:
-        """Write ``<stem>.nc`` (netCDF), ``<stem>_timeseries.csv``, ``<stem>_table1`` (.csv, .md), the figures in
-        the ``figures`` formats (none by default) and, last, ``<stem>_summary.json``: the summary marks the output
-        complete, so a run whose figures fail (a full disk) leaves its data but no summary. Each file is written
-        atomically (temporary name, then rename). Returns the paths."""
+        """Write the run: ``<stem>.nc`` (netCDF), ``<stem>_timeseries.csv``, ``<stem>_table1`` (.csv, .md), the
+        figures and, last, ``<stem>_summary.json``: the summary marks the output complete, so a run whose figures
+        fail (a full disk) leaves its data but no summary. Each file is written atomically (temporary name, then
+        rename).
+
+        Parameters
+        ----------
+        directory : str or Path
+            Created if missing.
+        stem : str
+            The files' common name.
+        figures : tuple of str
+            Figure formats (png, pdf, …; none by default).
+
+        Returns
+        -------
+        dict
+            What was written -> its path.
+        """
         from wheelrail import provenance as prov
 
         d = ensure_directory(directory)
@@ -218,7 +233,19 @@ class BrakingResult:
         return record(parameter_set=ps, title="wheelrail transient braking run")
 
     def save_figures(self, directory: str | Path, formats: tuple[str, ...] = ("png",)) -> dict:
-        """The standard figures of a run (the paper's Figs. 7–10), in the given formats. Returns the paths."""
+        """The standard figures of a run (the paper's Figs. 7–10).
+
+        Parameters
+        ----------
+        directory : str or Path
+        formats : tuple of str
+            png, pdf, svg, …
+
+        Returns
+        -------
+        dict
+            Figure name -> list of paths.
+        """
         from wheelrail.plotting import braking as fig
 
         d = ensure_directory(directory)
@@ -232,8 +259,17 @@ class BrakingResult:
         }
 
     def plot(self, kind: str = "adhesion"):
-        """A figure of the run: ``speed`` (Fig. 7), ``adhesion`` (Fig. 8), ``stress`` (Fig. 9), ``temperature``
-        (Fig. 10). Returns the matplotlib Figure."""
+        """A figure of the run.
+
+        Parameters
+        ----------
+        kind : {"speed", "adhesion", "stress", "temperature"}
+            The paper's Figs. 7, 8, 9 and 10.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
         from wheelrail.plotting import braking as fig
 
         makers = {

@@ -199,7 +199,34 @@ def creep_table(
     spin: ArrayLike = 0.0,
 ) -> CurveTable:
     """:func:`creep_curve` without xarray: the same computation, returned as a :class:`CurveTable` of numpy
-    arrays (fast to start: the command line uses it)."""
+    arrays (fast to start: the command line uses it).
+
+    Parameters
+    ----------
+    model : str or ModelSetup
+        A registry name or a complete model set-up.
+    creepages : array_like
+        Longitudinal creepages ξ; positive in braking. [-]
+    vehicle_speed : float
+        v. [m/s]
+    contact : ContactSetup or NormalContact, optional
+        Default: the paper's contact.
+    params, options, nx, ny :
+        With a model name: see :class:`ModelSetup`.
+    entry_temperature : float, optional
+        Of the surfaces entering the contact, models with a temperature only (default 25 °C). [°C]
+    progress : callable, optional
+        Called with (i, n) after each point.
+    lateral_creepage : float or array_like
+        η. [-]
+    spin : float or array_like
+        φ. [1/m]
+
+    Returns
+    -------
+    CurveTable
+        The variables of :data:`CURVE_VARIABLES` along the running variable, and :func:`creep_curve`'s attributes.
+    """
     if isinstance(model, ModelSetup):
         if params is not None or options is not None or (nx, ny) != (100, 25):
             raise InputError("give params, options and the grid inside the ModelSetup, not beside it")
@@ -271,9 +298,20 @@ def _none_if_nan(values):
 
 
 def curve_to_json(ds: Any) -> dict:
-    """JSON-ready dict of a creep-curve Dataset: ``running``, ``creepage_pct``, ``lateral_creepage_pct``,
-    ``spin_per_m``, ``mu``, ``Fx_N``, ``Fy_N``, ``Mz_Nm``, ``T_max_C``, ``tau_max_MPa`` (``null`` where a model
-    has no value), ``converged``, ``all_converged``."""
+    """A creep curve as JSON-ready data.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or CurveTable
+        From :func:`creep_curve` or :func:`creep_table`.
+
+    Returns
+    -------
+    dict
+        ``running``, ``model``, ``parameter_set``, the conditions, ``creepage_pct``, ``lateral_creepage_pct``,
+        ``spin_per_m``, ``mu``, ``Fx_N``, ``Fy_N``, ``Mz_Nm``, ``T_max_C``, ``tau_max_MPa`` (``null`` where a model
+        has no value), ``converged``, ``all_converged``.
+    """
     conv = _col(ds, "converged").astype(bool)
     return {
         "running": ds.attrs.get("running", "creepage"),
@@ -297,7 +335,14 @@ def curve_to_json(ds: Any) -> dict:
 
 
 def curve_to_csv(ds: Any, path: str | Path) -> None:
-    """Write a creep-curve Dataset as CSV (``name [unit]`` headers; creepage in %, τ in MPa)."""
+    """Write a creep curve as CSV (``name [unit]`` headers; creepage in %, τ in MPa; the provenance in ``#``
+    lines), whole or not at all.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or CurveTable
+    path : str or Path
+    """
     from wheelrail._io import write_csv
     from wheelrail.provenance import comment_lines
 

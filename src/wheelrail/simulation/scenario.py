@@ -246,7 +246,25 @@ LIMIT_MODES = {"cap": "clip the programme at the limit (it dwells there)", "scal
 def programme_from_name(
     name: str, max_creepage: float = 0.30, duration: float = 10.0, limit=None, limit_mode: str = "cap"
 ) -> Programme:
-    """``sine``, ``cosine``, ``eq23`` or a CSV file path."""
+    """A creepage programme by name or file.
+
+    Parameters
+    ----------
+    name : str
+        ``sine``, ``cosine``, ``eq23`` (:data:`PROGRAMMES`) or a CSV file path (time [s], creepage [%]).
+    max_creepage : float
+        The named programmes' maximum. [-]
+    duration : float
+        The named programmes' duration. [s]
+    limit : float, optional
+        A cap on the ``eq23`` programme. [-]
+    limit_mode : {"cap", "scale"}
+        Dwell at the cap, or scale the programme to it.
+
+    Returns
+    -------
+    Programme
+    """
     if name in PROGRAMMES:
         return PROGRAMMES[name].function(max_creepage, duration, limit, limit_mode)
     if Path(name).exists():  # (a folder or a device: the reader says what it is)
@@ -327,7 +345,18 @@ class BrakingScenario:
         return np.linspace(0.0, n * self.time_step, n + 1)
 
     def vehicle_speed(self, t: ArrayLike):
-        """Vehicle speed v(t) = v0 − a t. [m/s]"""
+        """Vehicle speed v(t) = v0 − a t.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Time. [s]
+
+        Returns
+        -------
+        ndarray
+            v. [m/s]
+        """
         return self.initial_speed - self.deceleration * np.asarray(t, float)
 
     def describe(self) -> dict:

@@ -291,7 +291,17 @@ class ModelSetup:
         return resolve(self.model, self.params, self.options)
 
     def with_overrides(self, **options) -> ModelSetup:
-        """A copy whose option overrides are updated by ``options`` (the one merge rule)."""
+        """A copy whose option overrides are updated (the one merge rule).
+
+        Parameters
+        ----------
+        **options
+            Option name -> value, over those already given.
+
+        Returns
+        -------
+        ModelSetup
+        """
         if self.options is not None and not isinstance(self.options, dict):
             raise InputError("with_overrides needs the options as a dict of overrides")
         return replace(self, options={**(self.options or {}), **options})

@@ -276,9 +276,21 @@ def _beside(field: str, value, spec_path: Path):
 
 
 def case_id(fields: dict, kind: str = "braking") -> str:
-    """Stable identifier of a case: a hash of its canonical field values, the content of the files they name
-    (programme CSVs, profiles, parameter and track files: an edited file makes a new case) and its kind (but for
-    braking runs)."""
+    """Stable identifier of a case: a hash of its canonical field values, the content of the files they name and of
+    the files those name (programme CSVs, profiles, parameter files with their ``extends`` chains, track files with
+    their sets: an edited file makes a new case) and its kind (but for braking runs).
+
+    Parameters
+    ----------
+    fields : dict
+        The case's fields, in their units.
+    kind : {"braking", "stop"}
+
+    Returns
+    -------
+    str
+        12 hex digits.
+    """
     f = dict(fields) if kind == "braking" else {**fields, "__kind__": kind}
     for k in FILE_FIELDS:
         v = f.get(k)

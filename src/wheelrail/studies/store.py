@@ -248,6 +248,17 @@ def sweep_status(out: str | Path) -> dict:
 
     A damaged ``spec.json`` is reported (``damaged["spec.json"]``) with the intact finished cases counted; the
     next run with the spec writes it again.
+
+    Parameters
+    ----------
+    out : str or Path
+        The sweep's directory.
+
+    Returns
+    -------
+    dict
+        ``name``, ``total``, ``done``, ``failed``, ``pending`` (counts; None where a damaged spec hides them),
+        ``errors`` (case -> message) and ``damaged`` (case or file -> why).
     """
     out = Path(out)
     spec_file = out / "spec.json"
