@@ -44,7 +44,15 @@ def _version() -> str:
 
 
 def set_command(argv: list[str], cwd: str | None = None) -> None:
-    """Remember the command line of this process (the CLI calls it with its arguments, without ``wheelrail``)."""
+    """Remember the command line of this process (the CLI calls it).
+
+    Parameters
+    ----------
+    argv : list of str
+        The arguments, without ``wheelrail``.
+    cwd : str, optional
+        The working directory (default the current one).
+    """
     global _COMMAND
     argv = [str(a) for a in argv]
     _COMMAND = {"argv": argv, "cwd": cwd or os.getcwd(), "text": shlex.join(["wheelrail", *argv])}
@@ -175,7 +183,20 @@ def record(inputs=(), parameter_set=None, call: str | None = None, title: str | 
 
 
 def netcdf_attributes(rec: dict, title: str) -> dict:
-    """Global attributes of a netCDF file after the CF conventions, and the record in full (``provenance``, JSON)."""
+    """Global attributes of a netCDF file after the CF conventions, and the record in full.
+
+    Parameters
+    ----------
+    rec : dict
+        A provenance record (:func:`record`).
+    title : str
+        The file's title.
+
+    Returns
+    -------
+    dict
+        ``Conventions``, ``title``, ``source``, ``history``, … and ``provenance`` (the record as JSON).
+    """
     from wheelrail._io import to_json
 
     attrs = {
@@ -192,7 +213,17 @@ def netcdf_attributes(rec: dict, title: str) -> dict:
 
 
 def comment_lines(rec: dict) -> list[str]:
-    """The record as ``#`` comment lines for the head of a CSV file."""
+    """The record as ``#`` comment lines for the head of a CSV file.
+
+    Parameters
+    ----------
+    rec : dict
+        A provenance record (:func:`record`).
+
+    Returns
+    -------
+    list of str
+    """
     lines = [f"# {rec.get('title', 'written by wheelrail')}",
              f"# wheelrail {rec['version']}, {rec['created_utc']}", f"# command: {rec['command']}"]  # fmt: skip
     lines += [f"# input: {f['path']} sha256 {f['sha256']}" for f in rec["inputs"]]
@@ -203,7 +234,17 @@ def comment_lines(rec: dict) -> list[str]:
 
 
 def markdown_note(rec: dict) -> str:
-    """The record as the closing paragraph of a Markdown report."""
+    """The record as the closing paragraph of a Markdown report.
+
+    Parameters
+    ----------
+    rec : dict
+        A provenance record (:func:`record`).
+
+    Returns
+    -------
+    str
+    """
     lines = [
         "## Provenance",
         "",

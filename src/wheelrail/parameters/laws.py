@@ -232,7 +232,18 @@ class ThirdBodyLaw:
         return self.kind in ("film", "mixed")
 
     def value(self, key: str):
-        """A coefficient with the law's default where it is optional (the mixed law's :data:`MIXED_DEFAULTS`)."""
+        """A coefficient with the law's default where it is optional (the mixed law's :data:`MIXED_DEFAULTS`).
+
+        Parameters
+        ----------
+        key : str
+            The coefficient's name.
+
+        Returns
+        -------
+        float
+            In the coefficient's unit (:data:`LAW_SCHEMAS`).
+        """
         if key in self.coefficients:
             return self.coefficients[key]
         if self.kind == "mixed" and key in MIXED_DEFAULTS:
@@ -250,9 +261,25 @@ class ThirdBodyLaw:
         ahead). ``"law"`` keeps the law's own T_ref (the strength falls with the rail temperature). The quadratic
         and exponential laws carry their temperatures in their polynomials and are returned unchanged.
 
-        A ``mixed`` law is also bound to the contact's load [N], semi-axes (a along, b across the rolling
-        direction) [m] and reduced modulus E' [Pa] (the film constant of
+        A ``mixed`` law is also bound to the contact's load, semi-axes and reduced modulus (the film constant of
         :func:`wheelrail.lubrication.film_constant`).
+
+        Parameters
+        ----------
+        water_temperature : float
+            Of the water (or contaminant) on the rail. [°C]
+        reference : {"water", "law"}
+            Where the softening counts from.
+        load : float, optional
+            The contact's normal load (mixed law). [N]
+        semi_axes : (float, float), optional
+            a along and b across the rolling direction (mixed law). [m]
+        modulus : float, optional
+            Reduced modulus E' (mixed law). [Pa]
+
+        Returns
+        -------
+        ThirdBodyLaw
         """
         if reference not in ("water", "law"):
             raise InputError(f"softening reference {reference!r}; valid: water, law")
@@ -279,18 +306,42 @@ class ThirdBodyLaw:
         return ThirdBodyLaw(self.kind, new, self.p_range, self.T_range, contact)
 
     def evaluate(self, pressure, temperature, energy=0.0, speed=None):
-        """τc1, τc2 [Pa], Le, Lp [m/Pa] at pressure [Pa] and temperature [°C] (vectorised).
+        """The layer's critical stresses and flexibilities (vectorised).
 
-        ``energy`` is the frictional energy per unit area dissipated since the surface entered the contact
-        [J/m²] and ``speed`` the rolling speed [m/s]; only the ``film`` law reads them (a film law with a speed
-        factor needs the speed).
+        Parameters
+        ----------
+        pressure : float or array_like
+            Normal pressure. [Pa]
+        temperature : float or array_like
+            Layer temperature. [°C]
+        energy : float or array_like
+            Frictional energy per unit area dissipated since the surface entered the contact (the ``film`` law
+            only). [J/m²]
+        speed : float, optional
+            Rolling speed (a ``film`` law with a speed factor). [m/s]
+
+        Returns
+        -------
+        tuple of ndarray
+            τc1, τc2 [Pa], Le, Lp [m/Pa].
         """
         return self.evaluate_with_derivative(pressure, temperature, energy, speed)[:4]
 
     def evaluate_with_derivative(self, pressure, temperature, energy=0.0, speed=None):
-        """τc1, τc2 [Pa], Le, Lp [m/Pa] and their derivatives with respect to the temperature [Pa/K, m/(Pa K)]
-        (vectorised; zero where the temperature is clamped to the calibrated range or a floor holds). The ECF
-        temperature iteration takes Newton steps with them (docs/model.md §6.3)."""
+        """τc1, τc2, Le, Lp and their derivatives with respect to the temperature (vectorised; zero where the
+        temperature is clamped to the calibrated range or a floor holds). The ECF temperature iteration takes Newton
+        steps with them (docs/model.md §6.3).
+
+        Parameters
+        ----------
+        pressure, temperature, energy, speed :
+            As in :meth:`evaluate`. [Pa], [°C], [J/m²], [m/s]
+
+        Returns
+        -------
+        tuple of ndarray
+            τc1, τc2 [Pa], Le, Lp [m/Pa], then their temperature derivatives [Pa/K], [m/(Pa K)].
+        """
         p = np.clip(np.asarray(pressure, float) / MPA, *self.p_range)
         T_in = np.asarray(temperature, float)
         inside = (T_in > self.T_range[0]) & (T_in < self.T_range[1])

@@ -17,7 +17,18 @@ _COLORS = {True: "tab:green", False: "tab:red"}
 
 
 def fig_speed(result: Any, title="Fig. 7"):
-    """(a) deceleration and (b) speed over time."""
+    """(a) deceleration and (b) speed over time.
+
+    Parameters
+    ----------
+    result : BrakingResult
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     ds = result.dataset
     t = ds.time.values
     fig, (a, b) = new_figure(1, 2, figsize=(10, 3.8))
@@ -58,7 +69,18 @@ def _suptitle(title, name):
 
 
 def fig_adhesion(result: Any, title="Fig. 8"):
-    """(a) creepage and adhesion over time; (b) adhesion over creepage with A–E and the phases."""
+    """(a) creepage and adhesion over time; (b) adhesion over creepage with A–E and the phases.
+
+    Parameters
+    ----------
+    result : BrakingResult
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     ds = result.dataset
     t, xi, mu = ds.time.values, ds.creepage.values, ds.mu.values
     fig, (a, b) = new_figure(1, 2, figsize=(11, 4.2))
@@ -86,7 +108,19 @@ def fig_adhesion(result: Any, title="Fig. 8"):
 
 
 def fig_maps(result: Any, variable="tau_map", title="Fig. 9"):
-    """Maps of τ (``tau_map``, elastic cells marked) or T (``T_map``) at the points A–E."""
+    """Maps of τ or T over the patch at the points A–E.
+
+    Parameters
+    ----------
+    result : BrakingResult
+    variable : {"tau_map", "T_map"}
+        The stress (elastic cells marked) or the temperature.
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     ds = result.dataset
     if "point" not in ds.coords:
         fig, ax = new_figure()
@@ -129,7 +163,19 @@ def fig_maps(result: Any, variable="tau_map", title="Fig. 9"):
 
 
 def fig_curves(results: Any, labels, title):
-    """Adhesion characteristic curves of several runs on one axis (Figs. 11, 12)."""
+    """Adhesion characteristic curves of several runs on one axis (Figs. 11, 12).
+
+    Parameters
+    ----------
+    results : list of BrakingResult
+    labels : list of str
+        One per run.
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_figure(figsize=(7, 4.5))
     labelled = []
     xmax = ymax = 0.0

@@ -14,6 +14,12 @@ __all__ = ["plot_calibration", "plot_wet_sets"]
 def plot_calibration(result, path: str | Path = None):
     """Plot a :class:`wheelrail.calibration.CalibrationResult`: data and fit per curve, and the residuals.
 
+    Parameters
+    ----------
+    result : CalibrationResult
+    path : str or Path, optional
+        Also write the figure there (its format from the extension).
+
     Returns
     -------
     matplotlib.figure.Figure

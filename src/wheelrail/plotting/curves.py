@@ -15,6 +15,13 @@ def plot_creep_curve(curves, path: str | Path = None, title=None):
     """Plot one or several creep-curve Datasets (:func:`wheelrail.creep_curve`): μ on the left axis, T_max on
     the right axis where the model has a temperature.
 
+    Parameters
+    ----------
+    curves : xarray.Dataset or list of them
+    path : str or Path, optional
+        Also write the figure there (its format from the extension).
+    title : str, optional
+
     Returns
     -------
     matplotlib.figure.Figure
@@ -51,6 +58,13 @@ def plot_creep_curve(curves, path: str | Path = None, title=None):
 def plot_force_curve(curves, path: str | Path = None, title=None):
     """Plot one or several combined-creepage curves (:func:`wheelrail.creep_curve` with lateral creepage or
     spin): F_x/N and F_y/N (left) and M_z (right) over the curve's running variable.
+
+    Parameters
+    ----------
+    curves : xarray.Dataset or list of them
+    path : str or Path, optional
+        Also write the figure there (its format from the extension).
+    title : str, optional
 
     Returns
     -------

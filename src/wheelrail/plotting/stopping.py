@@ -25,7 +25,17 @@ def _curve(ax, amap, speed, temperature):
 
 def fig_stop(result: Any, title: str = ""):
     """Four panels: vehicle, wheel and reference speeds, creepages, valve states over time; (ξ, μ) over the
-    adhesion curve."""
+    adhesion curve.
+
+    Parameters
+    ----------
+    result : StopResult
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, axes = new_figure(2, 2, figsize=(12, 7.5))
     (a, b), (c, d) = axes
     t = result.times
@@ -66,7 +76,18 @@ def fig_stop(result: Any, title: str = ""):
 
 
 def fig_controllers(results: dict, title: str = "controllers compared"):
-    """Speed over distance and (ξ, μ) of the first axle for several stops (``{label: StopResult}``)."""
+    """Speed over distance and (ξ, μ) of the first axle for several stops.
+
+    Parameters
+    ----------
+    results : dict
+        Label -> StopResult.
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (a, b) = new_figure(1, 2, figsize=(12, 4.5))
     amap = None
     for label, r in results.items():
@@ -93,7 +114,17 @@ def fig_controllers(results: dict, title: str = "controllers compared"):
 
 def fig_wsp_test(result: Any, title: str = ""):
     """Two panels of a WSP test: (a) the stopping-distance extension of every run over its stop at the available
-    adhesion; (b) speed over distance of every run (solid) and of its reference (dotted)."""
+    adhesion; (b) speed over distance of every run (solid) and of its reference (dotted).
+
+    Parameters
+    ----------
+    result : WSPTestResult
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (a, b) = new_figure(1, 2, figsize=(12, 4.8))
     rows = result.rows
     conds = list(dict.fromkeys(r["condition"] for r in rows))
@@ -127,8 +158,19 @@ def fig_wsp_test(result: Any, title: str = ""):
 
 def fig_contaminated(result: Any, axle_positions, title: str = ""):
     """Two panels of a stop over a contaminated patch the wheels clean: (a) the adhesion each axle meets along the
-    track, (b) the contamination level it meets (1: the contaminated rail, 0: the clean one). ``axle_positions``:
-    each axle's distance behind the leading one [m] (``Vehicle.axle_positions``)."""
+    track, (b) the contamination level it meets (1: the contaminated rail, 0: the clean one).
+
+    Parameters
+    ----------
+    result : StopResult
+    axle_positions : sequence of float
+        Each axle's distance behind the leading one (``Vehicle.axle_positions``). [m]
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (a, b) = new_figure(1, 2, figsize=(12, 4.6))
     level = result.axles["rail_level"]
     mu = result.axles["mu"]

@@ -41,7 +41,23 @@ def plot_sweep(
 ):
     """A metric over two swept fields of :func:`wheelrail.studies.open_sweep`'s Dataset: a coloured grid with each
     cell's value where every combination is present (dark text on light cells, light on dark), else a scatter.
-    Either field may be numeric or categorical (text). Returns the Figure."""
+    Either field may be numeric or categorical (text).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Of :func:`wheelrail.studies.open_sweep`.
+    metric : str
+        A metric variable of the sweep (e.g. ``mu_max``, ``stopping_distance_m``).
+    x, y : str
+        Two swept fields.
+    path : str or Path, optional
+        Also write the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     if metric not in ds or x not in ds.coords or y not in ds.coords:
         raise InputError(f"plot_sweep: unknown metric or field ({metric}, {x}, {y})")
     import matplotlib as mpl

@@ -60,8 +60,21 @@ STORED_KEY = "_stored_stats"
 def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = None) -> dict:
     """Run one case and store it (executed on a worker). Never raises for a failing case: the error is recorded.
 
-    ``cid`` is the case's identity as the submitting process computed it (it hashes the input files' content);
-    default: computed here.
+    Parameters
+    ----------
+    fields : dict
+        The case's fields, in their units.
+    out : str
+        The sweep's directory.
+    kind : {"braking", "stop"}
+    cid : str, optional
+        The case's identity as the submitting process computed it (it hashes the input files' content); default:
+        computed here.
+
+    Returns
+    -------
+    dict
+        The case's record (``status`` ``done`` or ``failed``, its metrics or error, its timings).
     """
     cid = cid or case_id(fields, kind)
     out = Path(out)

@@ -34,7 +34,19 @@ METRICS = KINDS["braking"][1]
 
 
 def metrics(summary: dict, kind: str = "braking") -> dict:
-    """The scalar metrics of a summary stored per case."""
+    """The scalar metrics of a summary stored per case.
+
+    Parameters
+    ----------
+    summary : dict
+        A braking or stop summary.
+    kind : {"braking", "stop"}
+
+    Returns
+    -------
+    dict
+        Metric name -> value (:data:`KINDS`' metrics).
+    """
     if kind == "stop":
         m = {k: summary[k] for k in KINDS["stop"][1] if k in summary}
         m["n_locked_axles"] = len(summary["locked_axles"])
@@ -322,8 +334,14 @@ def _kind(out: Path) -> str:
 
 
 def write_index(out: Path) -> None:
-    """``index.csv``: one row per finished case, the fields then the metrics (the names carry their units, as in
-    the spec: ``speed_kmh``, ``T_max_C``)."""
+    """Write ``index.csv``: one row per finished case, the fields then the metrics (the names carry their units, as
+    in the spec: ``speed_kmh``, ``T_max_C``).
+
+    Parameters
+    ----------
+    out : Path
+        The sweep's directory.
+    """
     fields, mets = KINDS[_kind(out)]
     cols = ["case", *fields, *mets, "runtime_s"]
     lines = [*provenance_lines(out), ",".join(cols)]
