@@ -89,13 +89,14 @@ def _write_special(path: Path, content) -> Path:
     """Write into an existing device or FIFO (``--out /dev/null``, a pipe another program reads): opened without
     blocking, so that a FIFO nobody reads is an error, not a hang; renaming a file over it (what
     :func:`write_atomic` does with files) would replace the device itself."""
+    import errno
     import fcntl
     import tempfile
 
     try:
         fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK)
     except OSError as exc:
-        why = "nobody reads the FIFO" if exc.errno == 6 else exc.strerror or str(exc)  # ENXIO
+        why = "nobody reads the FIFO" if exc.errno == errno.ENXIO else exc.strerror or str(exc)
         raise InputError(f"cannot write {path}: {why}") from None
     try:
         fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) & ~os.O_NONBLOCK)

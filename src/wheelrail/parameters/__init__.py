@@ -20,7 +20,14 @@ from wheelrail import _validate as check
 from wheelrail._io import read_text, resolve_from
 from wheelrail.citations import cite
 from wheelrail.errors import InputError
-from wheelrail.parameters.laws import DEFAULT_P_RANGE, DEFAULT_T_RANGE, LAW_SCHEMAS, ThirdBodyLaw, check_coefficients
+from wheelrail.parameters.laws import (
+    DEFAULT_P_RANGE,
+    DEFAULT_T_RANGE,
+    LAW_SCHEMAS,
+    ThirdBodyLaw,
+    bad_coefficient,
+    check_coefficients,
+)
 
 __all__ = ["ParameterSet", "parameter_sets", "SCHEMAS", "ThirdBodyLaw", "validity_notes", "VALIDITY_KEYS"]
 
@@ -280,14 +287,7 @@ def _validate(data, model, name):
             raise InputError(f"{where}: unknown coefficient {key!r}; valid: {', '.join(schema)}")
         unit, lo, hi = schema[key]
         if isinstance(value, bool) or not (check.is_real(value) and lo <= value <= hi):
-            raise InputError(
-                f"{where}: {key} = {value!r} "
-                + (
-                    f"is text, not a number [{unit}]"
-                    if isinstance(value, str)
-                    else f"{unit} outside its range [{lo}, {hi}]"
-                )
-            )
+            raise bad_coefficient(where, key, value, unit, lo, hi)
     missing = [k for k in schema if k not in data["coefficients"]]
     if missing:
         raise InputError(f"{where}: missing coefficient(s) {', '.join(missing)}")

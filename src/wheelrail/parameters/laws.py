@@ -134,6 +134,12 @@ def law_kinds() -> dict[str, str]:
     }
 
 
+def bad_coefficient(where: str, key: str, value, unit: str, lo: float, hi: float) -> InputError:
+    """The error of a coefficient that is text or outside its range (one message for every schema)."""
+    what = f"is text, not a number [{unit}]" if isinstance(value, str) else f"{unit} outside its range [{lo}, {hi}]"
+    return InputError(f"{where}: {key} = {value!r} {what}")
+
+
 def check_coefficients(kind: str, coefficients: dict, where: str = "third-body law") -> None:
     """Refuse unknown, missing or out-of-range coefficients of a law kind (one schema per kind)."""
     if kind not in LAW_SCHEMAS:
@@ -160,14 +166,7 @@ def check_coefficients(kind: str, coefficients: dict, where: str = "third-body l
             if not ok:
                 raise InputError(f"{where}: {key} must be a {unit} finite numbers, got {value!r}")
         elif isinstance(value, bool) or not (check.is_real(value) and lo <= value <= hi):
-            raise InputError(
-                f"{where}: {key} = {value!r} "
-                + (
-                    f"is text, not a number [{unit}]"
-                    if isinstance(value, str)
-                    else f"{unit} outside its range [{lo}, {hi}]"
-                )
-            )
+            raise bad_coefficient(where, key, value, unit, lo, hi)
     if kind == "mixed":
         if coefficients.get("gamma_limit", 0.0) > coefficients.get("mu_boundary", 1.0):
             raise InputError(f"{where}: gamma_limit (the film's shear) must not exceed mu_boundary (the asperities')")
