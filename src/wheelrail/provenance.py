@@ -82,7 +82,18 @@ def current_command() -> dict:
 
 def input_files(argv: list[str] | None) -> list[str]:
     """The arguments of a command line that name existing files (``--opt VALUE`` and ``--opt=VALUE``), each
-    followed by the files it names in turn (:func:`file_dependencies`): the inputs whose hashes a record keeps."""
+    followed by the files it names in turn (:func:`file_dependencies`): the inputs whose hashes a record keeps.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command's arguments.
+
+    Returns
+    -------
+    list of str
+        The files, each once, in order.
+    """
     out = []
     for a in argv or []:
         value = a.split("=", 1)[1] if a.startswith("--") and "=" in a else a

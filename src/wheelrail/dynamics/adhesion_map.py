@@ -191,8 +191,24 @@ class DirectModel:
         return sign * tot.mu, (T if not math.isfinite(tmax) else tmax)
 
     def lookup(self, xi: float, v: float, T: float, step: float = 2e-4) -> tuple[float, float, float]:
-        """(μ, ∂μ/∂ξ, T_max) as :func:`wheelrail.dynamics._kernels.map_lookup` gives them (the slope by a
-        one-sided difference over ``step``, away from 0 and 0.99; 0 beyond 0.99)."""
+        """(μ, ∂μ/∂ξ, T_max) of the model as :func:`wheelrail.dynamics._kernels.map_lookup` gives the map's.
+
+        Parameters
+        ----------
+        xi : float
+            Creepage (odd: negative is traction). [-]
+        v : float
+            Vehicle speed. [m/s]
+        T : float
+            Entry temperature. [°C]
+        step : float
+            The slope's one-sided difference, away from 0 and 0.99 (0 beyond 0.99). [-]
+
+        Returns
+        -------
+        tuple of float
+            μ [-], ∂μ/∂ξ [-], T_max [°C].
+        """
         a = abs(xi)
         mu, tm = self(a, v, T)
         sign = -1.0 if xi < 0 else 1.0

@@ -92,7 +92,13 @@ class Measurement:
 
 @dataclass(frozen=True)
 class Command:
-    """A controller's output: one :class:`~wheelrail.dynamics.Valve` state per axle (0 fill, 1 hold, 2 dump)."""
+    """A controller's output.
+
+    Attributes
+    ----------
+    valves : ndarray of int
+        One :class:`~wheelrail.dynamics.Valve` state per axle (0 fill, 1 hold, 2 dump).
+    """
 
     valves: np.ndarray
 
@@ -132,13 +138,29 @@ CONTROL_DEFAULTS = {
 
 @dataclass
 class NoController:
-    """The brake applies the demand; nothing protects the wheels. ``period``: the control period, as the other
-    controllers' (it sets when the brake follows the demand). [s]"""
+    """The brake applies the demand; nothing protects the wheels.
+
+    Parameters
+    ----------
+    period : float
+        The control period, as the other controllers' (it sets when the brake follows the demand). [s]
+    """
 
     period: float = 0.01
 
     def compiled(self, context: StopContext) -> dict:
-        """The kernel's code and scalars of this controller."""
+        """The kernel's code and scalars of this controller.
+
+        Parameters
+        ----------
+        context : StopContext
+            What the stop is (axles, period, wheel radius, the demand's torque).
+
+        Returns
+        -------
+        dict
+            ``code`` (the kernel's controller code) and the controller's scalars.
+        """
         return {"code": rec.CTL_NONE}
 
     def __call__(self, m: Measurement) -> Command:
@@ -239,7 +261,18 @@ class WSPController:
         return {k: getattr(self, k) for k in names}
 
     def compiled(self, context: StopContext) -> dict:
-        """The kernel's code and scalars of this controller."""
+        """The kernel's code and scalars of this controller.
+
+        Parameters
+        ----------
+        context : StopContext
+            What the stop is (axles, period, wheel radius, the demand's torque).
+
+        Returns
+        -------
+        dict
+            ``code`` (the kernel's controller code) and the controller's scalars.
+        """
         self._check(context)
         return {"code": rec.CTL_WSP, **self._scalars()}
 
@@ -249,7 +282,12 @@ class WSPController:
 
     def start(self, context: StopContext) -> None:
         """Fresh state for a stop (called by the simulation; a stop's own copy, so one controller object can run
-        several stops)."""
+        several stops).
+
+        Parameters
+        ----------
+        context : StopContext
+        """
         self._check(context)
         self._axle = np.zeros((context.n_axles, rec.AXLE_COLUMNS))
         self._ref = np.zeros(rec.REF_SLOTS)
@@ -311,7 +349,18 @@ class IdealCreepageController:
         check.positive("period", self.period, "s")
 
     def compiled(self, context: StopContext) -> dict:
-        """The kernel's code and scalars of this controller."""
+        """The kernel's code and scalars of this controller.
+
+        Parameters
+        ----------
+        context : StopContext
+            What the stop is (axles, period, wheel radius, the demand's torque).
+
+        Returns
+        -------
+        dict
+            ``code`` (the kernel's controller code) and the controller's scalars.
+        """
         return {"code": rec.CTL_IDEAL, "perfect": self.actuator == "perfect", "target": self.target or 0.0}
 
     def __call__(self, m: Measurement) -> Command:

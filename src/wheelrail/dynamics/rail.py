@@ -67,7 +67,18 @@ class RailState:
         check.in_range("sand effect", self.sand_effect, 0.0, 1.0, "-")
 
     def sand(self, n_axles: int) -> np.ndarray:
-        """The share of the contamination each axle's sand takes away (0: no sander). [-]"""
+        """The share of the contamination each axle's sand takes away (0: no sander).
+
+        Parameters
+        ----------
+        n_axles : int
+            Axles of the train.
+
+        Returns
+        -------
+        ndarray
+            One share per axle, from the leading one. [-]
+        """
         out = np.zeros(n_axles)
         for a in self.sand_axles:
             if a >= n_axles:
@@ -76,13 +87,37 @@ class RailState:
         return out
 
     def slots(self, behind_last: float, travel: float) -> int:
-        """Ring slots that span the train (the last axle ``behind_last`` metres behind the first) and one period's
-        travel, with a margin. [-]"""
+        """Ring slots that span the train and one period's travel, with a margin.
+
+        Parameters
+        ----------
+        behind_last : float
+            The last axle's distance behind the first. [m]
+        travel : float
+            The distance of one control period. [m]
+
+        Returns
+        -------
+        int
+            The ring's slots. [-]
+        """
         return int(math.ceil((behind_last + 2.0 * travel + 10.0) / self.cell)) + 8
 
     def arrays(self, n_axles: int, behind_last: float, travel: float) -> tuple[np.ndarray, np.ndarray]:
-        """The kernel's ring: passes (slot × axle × (time [s], flux [W/m²], duration [s]), time −1: none) and the
-        cell each slot holds."""
+        """The kernel's ring of passes.
+
+        Parameters
+        ----------
+        n_axles : int
+        behind_last, travel : float
+            As in :meth:`slots`. [m]
+
+        Returns
+        -------
+        tuple of ndarray
+            The passes (slot × axle × (time [s], flux [W/m²], duration [s]); time −1: none) and the cell each slot
+            holds.
+        """
         k = self.slots(behind_last, travel)
         rail = np.zeros((k, n_axles, 3))
         rail[:, :, 0] = -1.0

@@ -56,8 +56,18 @@ def _stem(stem) -> Path:
 
 def map_dataset(amap, record: dict | None = None):
     """The map as an xarray Dataset: ``mu`` [1] and ``T_max`` [°C] over ``creepage`` [1], ``speed`` [m/s] and
-    ``entry_temperature`` [°C], with the map's model, contact, tolerance and measured error in the attributes (and
-    the provenance ``record`` as CF global attributes, if given)."""
+    ``entry_temperature`` [°C], with the map's model, contact, tolerance and measured error in the attributes.
+
+    Parameters
+    ----------
+    amap : AdhesionMap
+    record : dict, optional
+        A provenance record, written as CF global attributes.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
     import xarray as xr
 
     from wheelrail.provenance import netcdf_attributes
@@ -269,8 +279,24 @@ def combined_table(model, contact, creepage, lateral, spin, speeds, entry_temper
 
 
 def write_combined_table(table: CombinedTable, stem, formats=("nc", "csv"), record: dict | None = None) -> dict:
-    """Write a :class:`CombinedTable` as ``<stem>.nc`` (dimensions creepage, lateral_creepage, spin, speed) and/or
-    ``<stem>.csv`` (one row per node, the creepage fastest, then lateral creepage, spin, speed). Returns the paths."""
+    """Write a :class:`CombinedTable`.
+
+    Parameters
+    ----------
+    table : CombinedTable
+    stem : str or Path
+        The path without extension.
+    formats : tuple of str
+        ``nc`` (dimensions creepage, lateral_creepage, spin, speed) and/or ``csv`` (one row per node, the creepage
+        fastest, then lateral creepage, spin, speed).
+    record : dict, optional
+        The provenance record (default: a new one).
+
+    Returns
+    -------
+    dict
+        Format -> path written.
+    """
     from wheelrail.provenance import comment_lines, netcdf_attributes
     from wheelrail.provenance import record as new_record
 

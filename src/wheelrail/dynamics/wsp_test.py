@@ -100,7 +100,16 @@ class WSPTestSpec:
         check.positive("patch_length", self.patch_length, "m")
 
     def track(self, condition: str) -> TrackConditions:
-        """The rail of a condition."""
+        """The rail of a test condition.
+
+        Parameters
+        ----------
+        condition : {"low", "very-low", "sudden-change"}
+
+        Returns
+        -------
+        TrackConditions
+        """
         if condition == "low":
             return TrackConditions.uniform(self.low)
         if condition == "very-low":

@@ -10,7 +10,24 @@ __all__ = ["compare_methods", "methods_table", "benchmark_rows", "benchmark_tabl
 def compare_methods(
     loads=(1e4, 68670.0), shifts=(0.0, 0.5e-3, 5e-3), methods=("kp", "kpec", "exact"), wheel="S1002", rail="UIC60"
 ) -> list[dict]:
-    """One row per (load, shift, method): area, p_max, approach, length, width, patches (SI). Loads are vertical."""
+    """The normal-contact methods side by side.
+
+    Parameters
+    ----------
+    loads : sequence of float
+        Vertical wheel loads. [N]
+    shifts : sequence of float
+        Lateral wheelset shifts. [m]
+    methods : sequence of str
+        Names of :data:`wheelrail.normal.NORMAL_METHODS`.
+    wheel, rail : str
+        Profiles.
+
+    Returns
+    -------
+    list of dict
+        One row per (load, shift, method): area, p_max, approach, length, width, patches (SI).
+    """
     rows = []
     for load in loads:
         for dy in shifts:
@@ -33,7 +50,16 @@ def compare_methods(
 
 
 def methods_table(rows) -> str:
-    """The rows as a Markdown table (mm, MPa, µm, kN)."""
+    """:func:`compare_methods`' rows as a Markdown table (mm, MPa, µm, kN).
+
+    Parameters
+    ----------
+    rows : list of dict
+
+    Returns
+    -------
+    str
+    """
     out = [
         "| load [kN] | Δy [mm] | method | area [mm²] | p_max [MPa] | approach [µm] | L × W [mm] | patches |",
         "|---|---|---|---|---|---|---|---|",
@@ -75,7 +101,16 @@ def benchmark_rows(reference: list[dict], element_size: float = 2e-4, method: st
 
 
 def benchmark_table(rows) -> str:
-    """:func:`benchmark_rows` as a Markdown table: CONTACT's values and wheelrail's differences in %."""
+    """:func:`benchmark_rows` as a Markdown table: CONTACT's values and wheelrail's differences in %.
+
+    Parameters
+    ----------
+    rows : list of dict
+
+    Returns
+    -------
+    str
+    """
     out = [
         "| Δy [mm] | yaw [mrad] | Fn [kN] | approach [µm] | Δ | area [mm²] | Δ | p_max [MPa] | Δ | patches | region |",
         "|---|---|---|---|---|---|---|---|---|---|---|",

@@ -37,6 +37,18 @@ class Programme:
     duration: float
 
     def creepage(self, t: ArrayLike):
+        """The prescribed creepage.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Time from the programme's start. [s]
+
+        Returns
+        -------
+        ndarray
+            ξ(t). [-]
+        """
         raise NotImplementedError
 
     def __call__(self, t):
@@ -186,6 +198,12 @@ class TabulatedProgramme(Programme):
             raise InputError(f"{path}: {exc} (read {said})") from None
 
     def to_csv(self, path: str | Path) -> None:
+        """Write the programme as the CSV :meth:`from_csv` reads (``time [s], creepage [%]``).
+
+        Parameters
+        ----------
+        path : str or Path
+        """
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["time [s]", "creepage [%]"])

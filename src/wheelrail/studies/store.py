@@ -353,8 +353,20 @@ def write_index(out: Path) -> None:
 
 
 def open_sweep(out: str | Path, _status_of: tuple | None = None):
-    """The finished cases of a sweep directory as an xarray Dataset (dimension ``case``). (``_status_of``: the
-    spec and case identities, when the caller knows them.)"""
+    """The finished cases of a sweep directory as an xarray Dataset.
+
+    Parameters
+    ----------
+    out : str or Path
+        The sweep's directory.
+    _status_of : tuple, optional
+        The spec and case identities, when the caller knows them (internal).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimension ``case``: each case's fields and metrics.
+    """
     import numpy as np
     import xarray as xr
 

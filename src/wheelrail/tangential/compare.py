@@ -28,7 +28,17 @@ EXACT_CASES = (
 def exact_errors(cases=EXACT_CASES) -> list[dict]:
     """One row per case and fast model (FASTSIM with its parabolic and its pressure bound, Polach with constant
     friction): the exact theory's forces and the fast model's errors (keys ``exact`` (F_x, F_y, M_z) [N, N, N m],
-    ``dFx``, ``dFy`` [μN], ``dMz`` [μN c], NaN where the model has no M_z)."""
+    ``dFx``, ``dFy`` [μN], ``dMz`` [μN c], NaN where the model has no M_z).
+
+    Parameters
+    ----------
+    cases : sequence of tuple
+        (label, a [m], b [m], normal load [N], μ [-], ξ [-], η [-], φ [1/m]) (default :data:`EXACT_CASES`).
+
+    Returns
+    -------
+    list of dict
+    """
     from wheelrail.normal.contact import ellipse_contact
     from wheelrail.tangential.exact import exact_tangential
     from wheelrail.tangential.fastsim import FastsimOptions, fastsim
@@ -59,7 +69,16 @@ def exact_errors(cases=EXACT_CASES) -> list[dict]:
 
 
 def errors_markdown(rows) -> str:
-    """:func:`exact_errors` as a Markdown table (errors in % of μN and of μN c)."""
+    """:func:`exact_errors` as a Markdown table (errors in % of μN and of μN c).
+
+    Parameters
+    ----------
+    rows : list of dict
+
+    Returns
+    -------
+    str
+    """
 
     def pct(v):
         return "—" if not math.isfinite(v) else f"{100 * v:+.1f}".replace("-0.0", "+0.0")
