@@ -20,6 +20,11 @@ _LOAD = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|nan|inf|-inf
 def parse_load(text) -> float:
     """A wheel load from text: ``68670`` (N), ``68.67kN``, ``0.06867MN``, ``7t`` (wheel mass), ``14t-axle``.
 
+    Parameters
+    ----------
+    text : str or float
+        A number (N) or a number with a unit (SI prefixes are case-sensitive).
+
     Returns
     -------
     float
@@ -55,7 +60,20 @@ def parse_load(text) -> float:
 
 
 def parse_range(text: str, name: str = "range") -> list[float]:
-    """``start:stop:step`` (inclusive of stop within half a step) or a comma list → list of floats."""
+    """Numbers from a range or a list.
+
+    Parameters
+    ----------
+    text : str
+        ``start:stop:step`` (inclusive of stop within half a step) or a comma list.
+    name : str
+        What the numbers are, for the message.
+
+    Returns
+    -------
+    list of float
+        In the unit the text is in.
+    """
     s = str(text).strip()
     try:
         if ":" in s:
@@ -83,7 +101,22 @@ _LEN = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|nan|inf)\s*(m
 
 
 def parse_length(text, default_unit: str = "mm", name: str = "length") -> float:
-    """A length from text with an optional unit (``460``, ``460mm``, ``0.46m``, ``inf``). [m]"""
+    """A length from text with an optional unit.
+
+    Parameters
+    ----------
+    text : str or float
+        ``460``, ``460mm``, ``0.46m``, ``inf``.
+    default_unit : {"mm", "m"}
+        The unit of a bare number.
+    name : str
+        What the length is, for the message.
+
+    Returns
+    -------
+    float
+        The length. [m]
+    """
     if check.is_real(text):
         value, unit = float(text), default_unit
     else:
@@ -97,7 +130,20 @@ def parse_length(text, default_unit: str = "mm", name: str = "length") -> float:
 
 
 def parse_slope(text, name: str = "cant") -> float:
-    """A slope: ``1:40``, ``1/40``, ``0.025`` or ``0``. [-]"""
+    """A slope from text.
+
+    Parameters
+    ----------
+    text : str or float
+        ``1:40``, ``1/40``, ``0.025`` or ``0``.
+    name : str
+        What the slope is, for the message.
+
+    Returns
+    -------
+    float
+        The slope. [-]
+    """
     s = str(text).strip()
     try:
         if ":" in s or "/" in s:

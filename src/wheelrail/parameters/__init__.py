@@ -64,7 +64,17 @@ def _names(model) -> list[str]:
 
 
 def parameter_sets(model: str = "ecf") -> dict[str, str]:
-    """Names and descriptions of the built-in parameter sets of a model."""
+    """Names and descriptions of the built-in parameter sets of a model.
+
+    Parameters
+    ----------
+    model : {"ecf", "polach"}
+
+    Returns
+    -------
+    dict
+        Name -> description.
+    """
     return {n: _load(n, model, ()).get("description", "") for n in _names(model)}
 
 
@@ -168,7 +178,18 @@ class ParameterSet:
         return dict(self.data.get("options", {}))
 
     def info(self, key: str) -> dict:
-        """Unit, range, value and source of one coefficient."""
+        """Unit, range, value and source of one coefficient.
+
+        Parameters
+        ----------
+        key : str
+            The coefficient's name.
+
+        Returns
+        -------
+        dict
+            ``value``, ``unit``, ``range`` (low, high; or the choices) and ``source``.
+        """
         schema = self._schema()
         if key not in schema:
             raise InputError(f"parameter set {self.name!r} has no coefficient {key!r}; valid: {', '.join(schema)}")

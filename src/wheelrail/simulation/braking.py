@@ -309,7 +309,17 @@ def _write_table_csv(path, rows, comment=()):
 
 
 def table_markdown(rows: list[dict]) -> str:
-    """Table 1 as Markdown."""
+    """Table 1 (the points A–E) as Markdown.
+
+    Parameters
+    ----------
+    rows : list of dict
+        :meth:`BrakingResult.point_table` rows.
+
+    Returns
+    -------
+    str
+    """
     out = [
         "| point | t [s] | ξ [%] | μ [-] | T_max [°C] | τ_max [MPa] | phase into it |",
         "|---|---|---|---|---|---|---|",

@@ -141,8 +141,28 @@ class Model:
         displacement: np.ndarray | None = None,
         water_temperature: float | None = None,
     ) -> TangentialResult:
-        """One evaluation on one patch (``water_temperature``: where a temperature model's softening starts,
-        default the entry temperature; models without temperature ignore it). [°C]"""
+        """One evaluation on one patch.
+
+        Parameters
+        ----------
+        grid : ContactGrid
+            The patch's grid and pressure.
+        flexibilities : Flexibilities
+            Kalker's L1, L2, L3 of the patch. [m/Pa]
+        state : RollingState
+            Speeds and creepages.
+        entry_temperature : float
+            Of the surfaces entering the contact (models with a temperature). [°C]
+        displacement : ndarray, optional
+            The transient models' plastic displacement carried from the last step. [m]
+        water_temperature : float, optional
+            Where a temperature model's softening starts (default the entry temperature; models without
+            temperature ignore it). [°C]
+
+        Returns
+        -------
+        TangentialResult
+        """
         fn = TANGENTIAL_MODELS[self.name].function
         return fn(
             grid,
@@ -157,8 +177,21 @@ class Model:
 
     def validity_notes(self, speed_kmh=None, entry_temperature_C=None, warn: bool = False) -> list[str]:
         """Sentences for a run outside the parameter set's stated range of validity
-        (:func:`wheelrail.parameters.validity_notes`), each also issued as a
-        :class:`~wheelrail.errors.WheelRailWarning` with ``warn``. [km/h], [°C]"""
+        (:func:`wheelrail.parameters.validity_notes`).
+
+        Parameters
+        ----------
+        speed_kmh : float or (float, float), optional
+            The speed, or the lowest and highest the run reaches. [km/h]
+        entry_temperature_C : float or (float, float), optional
+            Likewise the entry temperature. [°C]
+        warn : bool
+            Also issue each as a :class:`~wheelrail.errors.WheelRailWarning`.
+
+        Returns
+        -------
+        list of str
+        """
         import warnings
 
         from wheelrail.errors import WheelRailWarning

@@ -143,7 +143,16 @@ def _largest(values) -> float:
 
 
 def combine(results) -> ContactTotals:
-    """The patches' results of one wheel as :class:`ContactTotals`.
+    """The patches' results of one wheel as :class:`ContactTotals` (μ = ΣF_x/ΣN, the one aggregation).
+
+    Parameters
+    ----------
+    results : iterable of TangentialResult
+        One per patch.
+
+    Returns
+    -------
+    ContactTotals
 
     Examples
     --------

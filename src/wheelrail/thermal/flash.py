@@ -270,5 +270,22 @@ def constant_flux_temperature(
     wheel: Material = STEEL,
     rail: Material = STEEL,
 ):
-    """Analytic ΔT = 2 q √s / (√π (β_w√v_w + β_r√v_0)) for a constant flux q [W/m²] over a distance s [m]. [K]"""
+    """Analytic ΔT = 2 q √s / (√π (β_w√v_w + β_r√v_0)) for a constant flux over a distance.
+
+    Parameters
+    ----------
+    q : float
+        The flux into both surfaces together. [W/m²]
+    distance : float or array_like
+        s from the leading edge. [m]
+    wheel_speed, rail_speed : float
+        v_w and v_0. [m/s]
+    wheel, rail : Material
+        Their thermal properties (β = √(k ρ c)).
+
+    Returns
+    -------
+    ndarray
+        ΔT. [K]
+    """
     return kernel_constant(wheel_speed, rail_speed, wheel, rail) * q * np.sqrt(np.asarray(distance, float))

@@ -56,7 +56,21 @@ def source_rise(flux: float, duration: float, elapsed: float, effusivity: float)
 def partition(mode: int, beta_w: float, beta_r: float, wheel_speed: float, rail_speed: float) -> float:
     """The wheel's share α of the frictional power (:func:`wheelrail.thermal.heat_partition` for one pair of
     speeds; ``mode`` 0 ``"speed"``, 1 ``"effusivity"``, 2 ``"half"``). A wheel at rest (locked) takes none of it in
-    the ``"speed"`` mode: the rail moves through the contact, the wheel's spot does not. [-]
+    the ``"speed"`` mode: the rail moves through the contact, the wheel's spot does not.
+
+    Parameters
+    ----------
+    mode : int
+        0 ``"speed"``, 1 ``"effusivity"``, 2 ``"half"``.
+    beta_w, beta_r : float
+        The wheel's and the rail's thermal effusivity. [W s^0.5/(m² K)]
+    wheel_speed, rail_speed : float
+        The surfaces' speeds through the contact. [m/s]
+
+    Returns
+    -------
+    float
+        α. [-]
 
     Examples
     --------
