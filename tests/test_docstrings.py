@@ -89,3 +89,45 @@ def test_parameters_documented_with_units(fn):
             assert re.search(r"\[[^\]]*\]", desc), f"{fn.__name__}: {p.name!r} ({typ}) has no [unit]"
     for name in entries:
         assert name in inspect.signature(fn).parameters, f"{fn.__name__}: documents unknown parameter {name!r}"
+
+
+def _public_callables():
+    """Every public function, class and public method with arguments of every public module's ``__all__``."""
+    import importlib
+    import inspect
+    import pkgutil
+
+    import wheelrail
+
+    for m in pkgutil.walk_packages(wheelrail.__path__, "wheelrail."):
+        parts = m.name.split(".")[1:]
+        if any(p.startswith("_") for p in parts) or parts[0] == "cli":
+            continue
+        mod = importlib.import_module(m.name)
+        for name in getattr(mod, "__all__", ()):
+            obj = getattr(mod, name, None)
+            if obj is None or getattr(obj, "__module__", "") != m.name:
+                continue
+            cands = [obj] if inspect.isfunction(obj) else []
+            if inspect.isclass(obj):
+                cands = [obj] + [v for k, v in vars(obj).items() if inspect.isfunction(v) and not k.startswith("_")]
+            for c in cands:
+                try:
+                    params = [p for p in inspect.signature(c).parameters if p not in ("self", "cls")]
+                except (TypeError, ValueError):
+                    continue
+                if params:
+                    yield f"{m.name}.{getattr(c, '__qualname__', name)}", c
+
+
+def test_every_public_callable_documents_its_parameters():
+    """Issue 26: numpydoc on every public callable with arguments — a Parameters section (a dataclass or enum may
+    give its fields as Attributes; a method may inherit its base's docstring)."""
+    import inspect
+
+    missing = []
+    for name, c in _public_callables():
+        doc = inspect.getdoc(c) or ""
+        if "Parameters\n----------" not in doc and not (inspect.isclass(c) and "Attributes\n----------" in doc):
+            missing.append(name)
+    assert not missing, "\n".join(missing)

@@ -97,7 +97,21 @@ class WheelBody:
     the axle through ``centre`` (y, z) turned by the roll in the y–z plane, the wheelset yawed by ψ about the
     vertical through (x = 0, y = ``pivot_y``). The exact normal method takes its gap from it (CONTACT's 3-D
     surfaces): the rolling-direction curvature of every strip (Meusnier's cos γ/r with the strip's own angle and
-    radius), the yawed wheel's contact locus and its lead come out of the shape itself. [m, rad]"""
+    radius), the yawed wheel's contact locus and its lead come out of the shape itself.
+
+    Attributes
+    ----------
+    u, r : ndarray
+        The profile: radius over the axial coordinate. [m]
+    centre : (float, float)
+        The axle's point (y, z) in track coordinates. [m]
+    roll : float
+        The axle's roll in the y–z plane. [rad]
+    yaw : float
+        ψ of the wheelset. [rad]
+    pivot_y : float
+        Track y of the vertical the wheelset yaws about. [m]
+    """
 
     u: np.ndarray
     r: np.ndarray

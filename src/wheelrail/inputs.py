@@ -37,7 +37,23 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Field:
-    """A user-facing input: its group (scenario, contact or model), type, unit and description."""
+    """A user-facing input: one row of the one table of fields (:data:`FIELDS`).
+
+    Attributes
+    ----------
+    group : {"scenario", "contact", "model", "stop", "curve"}
+    type : type
+        float, int, bool or str.
+    unit : str
+        The unit the field is given in ("1": dimensionless).
+    description : str
+    low, high : float, optional
+        The range in the field's unit (the set-ups' range in SI, tested).
+    open : bool or {"low", "high"}
+        Which ends the range excludes.
+    to : dict, optional
+        Set-up class name -> (attribute, factor from the field's unit to SI; None keeps the value).
+    """
 
     group: str
     type: type

@@ -92,7 +92,13 @@ def _asymptotes(g, nu, a_small):
 
 @dataclass(frozen=True)
 class KalkerCoefficients:
-    """Kalker's creepage and spin coefficients c11, c22, c23, c33 (dimensionless)."""
+    """Kalker's creepage and spin coefficients (:func:`kalker_coefficients`).
+
+    Attributes
+    ----------
+    c11, c22, c23, c33 : float or ndarray
+        Longitudinal, lateral, lateral–spin and spin coefficients. [-]
+    """
 
     c11: float | np.ndarray
     c22: float | np.ndarray
@@ -166,7 +172,13 @@ def kalker_coefficients(a, b, poisson_ratio: float = 0.28) -> KalkerCoefficients
 
 @dataclass(frozen=True)
 class Flexibilities:
-    """FASTSIM flexibilities of Kalker's simplified theory. [m/Pa]"""
+    """FASTSIM flexibilities of Kalker's simplified theory (:func:`flexibilities`).
+
+    Attributes
+    ----------
+    L1, L2, L3 : float
+        Longitudinal, lateral and spin flexibility. [m/Pa]
+    """
 
     L1: float
     L2: float

@@ -61,7 +61,13 @@ def set_command(argv: list[str], cwd: str | None = None) -> None:
 @contextlib.contextmanager
 def command(argv: list[str]):
     """The command line of what runs inside the ``with`` block (the CLI's, restored afterwards: a test or a
-    notebook that calls ``wheelrail.cli.main`` and then the API records each as itself)."""
+    notebook that calls ``wheelrail.cli.main`` and then the API records each as itself).
+
+    Parameters
+    ----------
+    argv : list of str
+        The arguments, without ``wheelrail``.
+    """
     global _COMMAND
     before = _COMMAND
     set_command(argv)

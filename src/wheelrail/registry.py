@@ -18,7 +18,19 @@ __all__ = ["Entry", "Registry"]
 
 @dataclass(frozen=True)
 class Entry:
-    """One registered model."""
+    """One registered entry (a model, a method, a programme, a controller, …).
+
+    Attributes
+    ----------
+    name : str
+    function : callable
+        What the entry runs or builds.
+    description : str
+    citations : tuple of str
+        Keys of ``CITATIONS.bib``.
+    info : dict
+        The entry's own data (parameter loaders, capabilities, fields), read by its callers.
+    """
 
     name: str
     function: Callable[..., Any]
@@ -28,7 +40,13 @@ class Entry:
 
 
 class Registry:
-    """Name → :class:`Entry`, in registration order."""
+    """Name → :class:`Entry`, in registration order.
+
+    Parameters
+    ----------
+    kind : str
+        What the entries are ("tangential model", "normal-contact method", …), for messages.
+    """
 
     def __init__(self, kind: str):
         self.kind = kind

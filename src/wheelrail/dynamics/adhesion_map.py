@@ -158,7 +158,16 @@ def _read_cached(path: Path, key: str):
 
 class DirectModel:
     """The model itself on the map's contact: μ and T_max at any (ξ, v, T_entry), as the map tabulates them (μ odd
-    in ξ; a locked wheel slides at ξ = 0.99)."""
+    in ξ; a locked wheel slides at ξ = 0.99).
+
+    Parameters
+    ----------
+    model : ModelSetup
+    contact : ContactSetup
+        Solved once, here.
+    water_temperature : float, optional
+        Where a temperature model's softening starts (the ambient). [°C]
+    """
 
     def __init__(self, model: ModelSetup, contact: ContactSetup, water_temperature: float | None = 25.0):
         self.setup = model
@@ -221,7 +230,21 @@ class DirectModel:
 
 @dataclass
 class AdhesionMap:
-    """μ and T_max on the nodes of :class:`MapAxes` (arrays of shape (n_creepage, n_speed, n_temperature))."""
+    """μ and T_max on the nodes of :class:`MapAxes`.
+
+    Attributes
+    ----------
+    axes : MapAxes
+        The nodes (creepage [-], speed [m/s], entry temperature [°C]).
+    mu : ndarray
+        μ, shape (n_creepage, n_speed, n_temperature). [-]
+    T_max : ndarray
+        The largest contact temperature, same shape. [°C]
+    key : str
+        What the map depends on, hashed (:func:`map_key`).
+    meta : dict
+        How it was built: ``build_time_s``, ``cached``, ``evaluations``, ``max_error``, ``check``, …
+    """
 
     axes: MapAxes
     mu: np.ndarray
@@ -606,9 +629,25 @@ def _build(model, contact, axes, ambient, key, per_stratum, progress, notice) ->
 
 
 def error_along(amap_index_points: dict, maps: list, directs: list, per_stratum: int = 6, seed: int = 7) -> dict:
-    """The maps against the model at states a stop visited: ``{map index: (ξ, v, T_entry) arrays}``, sampled at
-    random within each creepage × speed stratum that the stop visited. Returns ``{"max_error", "points",
-    "strata"}`` (strata: bands, points, largest |Δμ|)."""
+    """The maps against the model at states a stop visited, sampled at random within each creepage × speed stratum
+    that the stop visited.
+
+    Parameters
+    ----------
+    amap_index_points : dict
+        Map index -> (ξ [-], v [m/s], T_entry [°C]) arrays of the states.
+    maps : list of AdhesionMap
+    directs : list of DirectModel
+        The model behind each map.
+    per_stratum : int
+        Points per stratum. [-]
+    seed : int
+
+    Returns
+    -------
+    dict
+        ``max_error``, ``points`` and ``strata`` (bands, points, largest |Δμ|).
+    """
     rng = np.random.default_rng(seed)
     worst = 0.0
     points = 0

@@ -16,7 +16,17 @@ __all__ = ["BrakeDemand", "BrakeActuator", "Valve"]
 
 
 class Valve(IntEnum):
-    """States of a wheel-slide-protection valve: fill (apply), hold, dump (vent)."""
+    """States of a wheel-slide-protection valve.
+
+    Attributes
+    ----------
+    FILL : int
+        0: the cylinder fills towards the demand (apply).
+    HOLD : int
+        1: the pressure is held.
+    DUMP : int
+        2: the cylinder vents.
+    """
 
     FILL = 0
     HOLD = 1

@@ -105,7 +105,14 @@ class Command:
 
 @runtime_checkable
 class Controller(Protocol):
-    """The interface of a controller (``start`` is optional)."""
+    """The interface of a controller: ``__call__(m: Measurement) -> Command`` each period, and optionally
+    ``start(context: StopContext)`` before the stop.
+
+    Attributes
+    ----------
+    period : float
+        The control period (also the loop's clock: docs/closed-loop.md §5), 0.1 ms to 1 s. [s]
+    """
 
     period: float
 

@@ -127,7 +127,26 @@ class StopScenario:
 
 @dataclass
 class StopResult:
-    """Result of a stop: time series (numpy; ``dataset`` builds an xarray Dataset) and the summary."""
+    """Result of a stop: time series (numpy; ``dataset`` builds an xarray Dataset) and the summary.
+
+    Attributes
+    ----------
+    times : ndarray
+        One per control period. [s]
+    vehicle_speed, position : ndarray
+        Of the vehicle and its leading axle. [m/s], [m]
+    axles : dict
+        Name -> array (period × axle) of :data:`AXLE_SERIES` (units there).
+    series : dict
+        Name -> array of :data:`GLOBAL_SERIES`.
+    summary_data : dict
+        :meth:`summary`'s (docs/closed-loop.md §7).
+    maps : list of AdhesionMap
+        The maps the stop ran on.
+    controller_name : str
+    setup : dict
+        The simulation's description (SI).
+    """
 
     times: np.ndarray
     vehicle_speed: np.ndarray

@@ -169,10 +169,19 @@ _DIMS = ("creepage", "lateral_creepage", "spin", "speed")
 
 @dataclass
 class CombinedTable:
-    """F_x/N, F_y/N, M_z/N and T_max on the grid of ``axes`` (creepage [-], lateral_creepage [-], spin [1/m],
-    speed [m/s]); arrays of shape (n_creepage, n_lateral, n_spin, n_speed). ``meta``: model, contact, entry
-    temperature [°C], ``max_error`` (largest |Δ(F/N)| of multilinear interpolation against the model at random
-    points), ``converged``."""
+    """F_x/N, F_y/N, M_z/N and T_max on a grid.
+
+    Attributes
+    ----------
+    axes : tuple of ndarray
+        creepage [-], lateral_creepage [-], spin [1/m], speed [m/s].
+    values : dict
+        ``mu_x``, ``mu_y`` [-], ``mz`` [m], ``T_max`` [°C]: arrays of shape (n_creepage, n_lateral, n_spin,
+        n_speed).
+    meta : dict
+        model, contact, entry temperature [°C], ``max_error`` (largest |Δ(F/N)| of multilinear interpolation
+        against the model at random points), ``converged``.
+    """
 
     axes: tuple
     values: dict

@@ -25,6 +25,21 @@ class Section:
     μ = level · μ_params + (1 − level) · μ_clean (docs/closed-loop.md §4). With ``recovery`` [s] the level
     relaxes back to its value before the train between passes, level ← level0 − (level0 − level) e^(−Δt/recovery)
     (fresh water running back; 0: no recovery).
+
+    Attributes
+    ----------
+    start, end : float
+        The section's extent (``end`` ``inf``: to the end of the track). [m]
+    params : str
+        The parameter set of its rail (a name or a file).
+    clean : str, optional
+        The set of the clean rail under a contamination.
+    level : float
+        The contamination before the train, in [0, 1]. [-]
+    cleaning : float
+        The frictional energy per unit area that lowers the level by 1/e. [J/m²]
+    recovery : float
+        The level's recovery time between passes (0: none). [s]
     """
 
     start: float
@@ -69,6 +84,11 @@ class TrackConditions:
         [[section]]
         start_m = 1200
         params = "dry"        # open-ended
+
+    Attributes
+    ----------
+    sections : tuple of Section
+        Contiguous, from 0 m on.
     """
 
     sections: tuple

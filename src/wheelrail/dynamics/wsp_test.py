@@ -121,7 +121,19 @@ class WSPTestSpec:
 
 @dataclass
 class WSPTestResult:
-    """The runs of a WSP test: ``rows`` (one dict per run, keys of :data:`COLUMNS`), the stops themselves."""
+    """The runs of a WSP test.
+
+    Attributes
+    ----------
+    spec : WSPTestSpec
+    rows : list of dict
+        One per run, keys of :data:`COLUMNS`.
+    stops : list of StopResult
+        The stops themselves.
+    references : list of dict
+        Each run's reference stop at the available adhesion (:func:`reference_stop`).
+    controller : str
+    """
 
     spec: WSPTestSpec
     rows: list

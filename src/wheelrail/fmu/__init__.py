@@ -232,8 +232,25 @@ def export_fmu(kind: str, fields: dict, out, record: dict | None = None, progres
     :mod:`wheelrail.inputs` reads them) and write it to ``out`` (``.fmu``).
 
     The element is built once here (its maps too, for the wheelset), so that a bad set-up is refused now, not in
-    the importing tool (``progress`` as :func:`~wheelrail.dynamics.build_map` takes it). Needs pythonfmu
-    (``pip install wheelrail[fmu]``).
+    the importing tool. Needs pythonfmu (``pip install wheelrail[fmu]``).
+
+    Parameters
+    ----------
+    kind : {"contact", "wheelset"}
+        The element (:data:`FMU_KINDS`).
+    fields : dict
+        The command's fields in user units.
+    out : str or Path
+        The ``.fmu`` to write.
+    record : dict, optional
+        The provenance record (default: a new one).
+    progress : callable, optional
+        As :func:`~wheelrail.dynamics.build_map` takes it.
+
+    Returns
+    -------
+    Path
+        The FMU written.
     """
     import tempfile
 

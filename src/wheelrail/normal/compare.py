@@ -81,8 +81,22 @@ def benchmark_rows(reference: list[dict], element_size: float = 2e-4, method: st
     ``pmax_MPa``. wheelrail solves the built-in S1002/UIC60 (the benchmark's files) at the same lateral shift, roll
     and yaw, for the reference's normal force (its friction changes the vertical balance, which a normal problem
     without tangential forces does not have). Returns one dict per row with both solutions (SI) and wheelrail's
-    region. ``method`` is wheelrail's method to set beside the reference (``"kpec"`` beside CONTACT's KPEC, which
-    neglects the yaw and says so)."""
+    region.
+
+    Parameters
+    ----------
+    reference : list of dict
+        The reference solver's rows.
+    element_size : float
+        Of wheelrail's exact method. [m]
+    method : str
+        wheelrail's method to set beside the reference (``"kpec"`` beside CONTACT's KPEC, which neglects the yaw and
+        says so).
+
+    Returns
+    -------
+    list of dict
+    """
     import warnings
 
     rows = []

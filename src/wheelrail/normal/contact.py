@@ -454,7 +454,20 @@ class NormalProblem:
     wheel's geometry at the contact, the load [N], the combined elastic constants, the Hertz reference (None
     where the separation is not convex), the contact-plane constants and the methods' options (``epsilon``,
     ``combine_distance``, ``separate_angle``, ``coupled``, ``element_size``, ``approach_direction``,
-    ``vertical_load``, ``yaw``, ``patch_separation``, ``patch_combination``)."""
+    ``vertical_load``, ``yaw``, ``patch_separation``, ``patch_combination``).
+
+    Attributes
+    ----------
+    geometry : ContactGeometry
+    load : float
+        The normal load to carry. [N]
+    elastic : CombinedElastic
+    hertz : HertzSolution or None
+    kw : dict
+        The contact-plane constants every method's patches take.
+    options : dict
+        The methods' options.
+    """
 
     geometry: Any
     load: float

@@ -124,7 +124,22 @@ class _Blended:
 
 @dataclass(frozen=True)
 class ExactSolution:
-    """Pressure on the element grid (shape (nx, ny): x along axis 0), the approach and the iteration record."""
+    """Pressure on the element grid, the approach and the iteration record (:func:`solve_exact`).
+
+    Attributes
+    ----------
+    x, y : ndarray
+        Element centres along and across. [m]
+    pressure : ndarray
+        Shape (nx, ny), x along axis 0. [Pa]
+    approach : float
+        δ. [m]
+    load : float
+        Σ p ΔA. [N]
+    iterations : int
+    residual : float
+        The last relative pressure change. [-]
+    """
 
     x: np.ndarray
     y: np.ndarray
@@ -274,6 +289,15 @@ class ExactPatch(Patch):
     ``pressure_map`` has shape (n_rows, n_x) on the element centres ``x_nodes`` (rolling direction) and ``y``
     (lateral, the rows). The strip description of :class:`Patch` (half-lengths, centres) is the rows' contact
     extent; the pressure is the grid's own, not semi-elliptic.
+
+    Attributes
+    ----------
+    pressure_map : ndarray
+        Shape (n_rows, n_x). [Pa]
+    x_nodes : ndarray
+        The element centres along the rolling direction. [m]
+
+    The other attributes are :class:`Patch`'s.
     """
 
     pressure_map: np.ndarray | None = None

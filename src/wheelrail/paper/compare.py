@@ -26,7 +26,16 @@ __all__ = [
 
 
 def compare_rows(result: Any) -> list[dict]:
-    """One row per number the paper reports: point, quantity, paper, wheelrail, difference."""
+    """One row per number the paper reports: point, quantity, paper, wheelrail, difference.
+
+    Parameters
+    ----------
+    result : BrakingResult
+
+    Returns
+    -------
+    list of dict
+    """
     table = {r["point"]: r for r in result.point_table()}
     rows = []
     for name, vals in PAPER_VALUES.items():
@@ -48,7 +57,23 @@ def compare_rows(result: Any) -> list[dict]:
 def full_sliding_temperature(grid: ContactGrid, mu: float, state: RollingState, entry_temperature: float) -> float:
     """Largest flash temperature of full sliding with the traction μ p: q = μ p |w| in every cell, the heat model
     of docs/model.md §6. All of the frictional power μ N |w| becomes heat, distributed as the pressure (a scale of
-    what the power can heat, docs/model.md §6.3). [°C]"""
+    what the power can heat, docs/model.md §6.3).
+
+    Parameters
+    ----------
+    grid : ContactGrid
+        The patch.
+    mu : float
+        The traction coefficient. [-]
+    state : RollingState
+    entry_temperature : float
+        [°C]
+
+    Returns
+    -------
+    float
+        [°C]
+    """
     q = np.abs(mu * state.sliding_speed) * grid.pressure_from_leading_edge
     T = flash_temperature(q, grid.dx, state.wheel_speed, state.vehicle_speed, entry_temperature)
     return float(np.max(T))
@@ -70,7 +95,22 @@ def temperature_lower_bound(grid: ContactGrid, power: float, state: RollingState
     The heat model of docs/model.md §6 is linear in the flux: a unit of heat per unit width put into cell k of
     strip j raises the strip's last cell by G_jk. Whatever the distribution, strip j with heat Q_j per unit width
     reaches at least c_j Q_j at its last cell, c_j = min_k G_jk; the largest temperature is smallest when all
-    strips reach the same c_j Q_j, so T_max ≥ T_entry + P / (Δy Σ_j 1/c_j) with P = Σ_j Q_j Δy. [°C]
+    strips reach the same c_j Q_j, so T_max ≥ T_entry + P / (Δy Σ_j 1/c_j) with P = Σ_j Q_j Δy.
+
+    Parameters
+    ----------
+    grid : ContactGrid
+        The patch.
+    power : float
+        The frictional power into the patch. [W]
+    state : RollingState
+    entry_temperature : float
+        [°C]
+
+    Returns
+    -------
+    float
+        The bound. [°C]
     """
     ny, nx = grid.pressure.shape
     unit = np.broadcast_to(np.eye(nx)[:, None, :], (nx, ny, nx))  # a unit flux in cell k of every strip
@@ -98,7 +138,17 @@ def paper_point_lower_bound(result: Any, grid: ContactGrid, name: str, sliding: 
 
 
 def dwell_values(result: Any) -> tuple[float, float, float]:
-    """(μ at the start of the dwell at the maximum creepage, μ at D, tread temperature at D [°C])."""
+    """Values at the dwell and at D.
+
+    Parameters
+    ----------
+    result : BrakingResult
+
+    Returns
+    -------
+    tuple of float
+        μ at the start of the dwell at the maximum creepage [-], μ at D [-], tread temperature at D [°C].
+    """
     xi, mu = result.series["creepage"], result.series["mu"]
     first = int(np.flatnonzero(xi >= xi.max() - 1e-12)[0])
     d = result.points["D"]
@@ -106,7 +156,16 @@ def dwell_values(result: Any) -> tuple[float, float, float]:
 
 
 def loading_falls(result: Any) -> bool:
-    """μ falls somewhere on the loading branch (up to D)."""
+    """μ falls somewhere on the loading branch (up to D).
+
+    Parameters
+    ----------
+    result : BrakingResult
+
+    Returns
+    -------
+    bool
+    """
     mu = result.series["mu"]
     d = result.points["D"]
     return bool((mu[1 : d + 1] - mu[:d] < -1e-9).any())

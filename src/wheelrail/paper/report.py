@@ -205,7 +205,19 @@ def _sets_section() -> list[str]:
 
 
 def report_markdown(results: Any, runtime: float) -> str:
-    """The report (Markdown) of the runs ``results`` (case id → BrakingResult)."""
+    """The paper's report as Markdown.
+
+    Parameters
+    ----------
+    results : dict
+        Case id -> BrakingResult.
+    runtime : float
+        The runs' wall time. [s]
+
+    Returns
+    -------
+    str
+    """
     L = ["# wheelrail: reproduction of the reference paper", ""]
     wet = ParameterSet("wet")
     L.append(

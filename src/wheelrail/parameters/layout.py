@@ -13,7 +13,13 @@ __all__ = ["LawKind", "QUANTITIES", "TRANSITION_KEYS", "MIXED_KEYS", "N_COEF"]
 
 
 class LawKind(IntEnum):
-    """Codes of the built-in third-body laws."""
+    """Codes of the built-in third-body laws (the compiled kernels' ``kind``).
+
+    Attributes
+    ----------
+    QUADRATIC, EXPONENTIAL, TRANSITION, FILM, MIXED : int
+        0 to 4, the law kinds of :data:`wheelrail.parameters.laws.LAW_SCHEMAS`.
+    """
 
     QUADRATIC = 0
     EXPONENTIAL = 1

@@ -10,7 +10,27 @@ __all__ = ["plot_contact", "plot_strip_map"]
 
 
 def plot_strip_map(ax, grid, values, y_offset=0.0, cmap="viridis", vmin=None, vmax=None, scale=1e3):
-    """Draw a strip-adapted grid quantity as quadrilaterals; returns the mappable."""
+    """Draw a strip-adapted grid quantity as quadrilaterals.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    grid : ContactGrid
+    values : ndarray
+        One per cell, shape (ny, nx).
+    y_offset : float
+        Added to the strips' lateral positions. [m]
+    cmap : str
+    vmin, vmax : float, optional
+        The colour scale's ends (default the values').
+    scale : float
+        Metres to the axes' unit (1e3: mm).
+
+    Returns
+    -------
+    matplotlib.collections.PolyCollection
+        The mappable (for a colour bar).
+    """
     from matplotlib.collections import PolyCollection
 
     polys, cols = [], []

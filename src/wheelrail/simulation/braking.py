@@ -340,6 +340,12 @@ def table_markdown(rows: list[dict]) -> str:
 class BrakingSimulation:
     """Run a braking scenario on a contact set-up with a model set-up (each defaults to the paper's case).
 
+    Parameters
+    ----------
+    scenario : BrakingScenario, optional
+    contact : ContactSetup, optional
+    model : ModelSetup, optional
+
     Examples
     --------
     >>> from wheelrail.simulation import BrakingScenario, BrakingSimulation, ModelSetup, SineProgramme

@@ -150,7 +150,15 @@ def creep_curve(
 class CurveTable:
     """A creep curve as plain numpy arrays (what :func:`creep_table` returns; :meth:`to_dataset` gives the
     xarray Dataset of :func:`creep_curve`). ``table["mu"]`` or ``table.mu`` is an array along the running
-    variable; ``attrs`` are the Dataset's attributes."""
+    variable; ``attrs`` are the Dataset's attributes.
+
+    Attributes
+    ----------
+    variables : dict
+        Name -> array along the running variable (:data:`CURVE_VARIABLES`, SI).
+    attrs : dict
+        The curve's attributes (model, parameter set, speed, loads, entry temperature, provenance).
+    """
 
     variables: dict
     attrs: dict

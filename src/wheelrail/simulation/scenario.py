@@ -157,7 +157,17 @@ class RiseHoldFallProgramme(Programme):
 
 @dataclass(frozen=True)
 class TabulatedProgramme(Programme):
-    """A programme from samples (t [s], ξ [-]), linear in between."""
+    """A programme from samples, linear in between.
+
+    Attributes
+    ----------
+    times : tuple of float
+        From 0, increasing. [s]
+    creepages : tuple of float
+        ξ at each time, in [0, 1). [-]
+    source : str
+        Where the samples came from (file and the columns read), for reports.
+    """
 
     times: tuple
     creepages: tuple
@@ -217,7 +227,15 @@ class TabulatedProgramme(Programme):
 
 @dataclass(frozen=True)
 class CallableProgramme(Programme):
-    """A programme from a Python callable t [s] ↦ ξ [-] (vectorised or scalar)."""
+    """A programme from a Python callable.
+
+    Attributes
+    ----------
+    function : callable
+        t [s] ↦ ξ [-] (vectorised or scalar), in [0, 1).
+    duration : float
+        [s]
+    """
 
     function: Callable[[float], float]
     duration: float = 10.0

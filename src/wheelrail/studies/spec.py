@@ -137,7 +137,15 @@ def _no_repeats(values: list, where: str) -> None:
 
 
 class SweepSpec:
-    """A parsed sweep specification (see the module docstring)."""
+    """A parsed sweep specification (see the module docstring), every case's set-up checked when it is built.
+
+    Parameters
+    ----------
+    data : dict
+        ``name``, ``kind`` (braking or stop), ``[base]``, ``[vary]``, ``[zip]`` (field values in their units).
+    source : str
+        Where it came from, for messages (:meth:`load` gives the file).
+    """
 
     def __init__(self, data: dict, source: str = "spec"):
         self.source = source

@@ -145,7 +145,14 @@ def _verified_record(d: Path, cid: str):
 
 def prepare(out: Path, spec: SweepSpec) -> None:
     """Create the store and record its spec; a directory of another spec is refused, a damaged spec.json
-    replaced (with a warning: the cases' identities do not depend on it)."""
+    replaced (with a warning: the cases' identities do not depend on it).
+
+    Parameters
+    ----------
+    out : Path
+        The sweep's directory.
+    spec : SweepSpec
+    """
     ensure_directory(out / "cases")
     spec_file = out / "spec.json"
     text = json.dumps(spec.to_dict(), indent=1, sort_keys=True)
@@ -182,13 +189,39 @@ def provenance_lines(out: Path) -> list[str]:
 
 
 def store_lock(out: Path):
-    """Hold the store's lock (``out/.lock``, see :func:`wheelrail._io.directory_lock`) while writing."""
+    """Hold the store's lock (``out/.lock``, see :func:`wheelrail._io.directory_lock`) while writing.
+
+    Parameters
+    ----------
+    out : Path
+        The sweep's directory.
+
+    Returns
+    -------
+    contextmanager
+    """
     return directory_lock(out, "sweep")
 
 
 def case_state(out: Path, cases: list[dict], kind: str = "braking", ids: list[str] | None = None):
-    """(done, failed, pending, damaged) of the cases: lists of case fields, and {case id: reason} of the cases
-    whose files were damaged (they are pending again)."""
+    """Where each case stands.
+
+    Parameters
+    ----------
+    out : Path
+        The sweep's directory.
+    cases : list of dict
+        The spec's cases (their fields).
+    kind : {"braking", "stop"}
+    ids : list of str, optional
+        The cases' identities, when known (default: computed).
+
+    Returns
+    -------
+    tuple
+        (done, failed, pending): lists of case fields, and damaged: {case id: reason} of the cases whose files were
+        damaged (they are pending again).
+    """
     done, failed, pending, damaged = [], [], [], {}
     d = out / "cases"
     for k, f in enumerate(cases):
@@ -231,7 +264,20 @@ def write_record(out: Path, cid: str, record: dict) -> dict:
 
 def stored_stats(out: Path, cid: str, record: dict):
     """The stats (modification time, size, inode) of a stored case's record and files as this process sees them
-    (what :func:`adopt_record` compares), or None."""
+    (what :func:`adopt_record` compares).
+
+    Parameters
+    ----------
+    out : Path
+    cid : str
+        The case's identity.
+    record : dict
+        Its record (naming its files).
+
+    Returns
+    -------
+    list or None
+    """
     return _as_seen(_case_stats(out / "cases", cid, record))
 
 
@@ -243,7 +289,21 @@ def _as_seen(st):
 def adopt_record(out: Path, cid: str, record: dict, seen) -> bool:
     """Take a record another process (a worker) stored and verified as verified here, if its record's and files'
     stats here are those the writer saw right after writing (``seen``, from :func:`stored_stats`): then they are
-    the files it wrote, and reading them back would only repeat its checks. Returns whether it was adopted."""
+    the files it wrote, and reading them back would only repeat its checks.
+
+    Parameters
+    ----------
+    out : Path
+    cid : str
+    record : dict
+    seen : list
+        The stats the writer saw (:func:`stored_stats`).
+
+    Returns
+    -------
+    bool
+        Whether it was adopted.
+    """
     st = _case_stats(out / "cases", cid, record)
     if not seen or st is None or _as_seen(st) != [list(x) for x in seen]:
         return False

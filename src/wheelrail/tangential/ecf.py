@@ -186,7 +186,18 @@ def combined_displacement(grid: ContactGrid, flexibilities: Flexibilities, state
 
 
 def steady_displacement(grid: ContactGrid, state: RollingState) -> np.ndarray:
-    """Bristle displacement of a steady passage, u = (w/V)(x_lead − x), grid order (docs/model.md §5.2). [m]"""
+    """Bristle displacement of a steady passage, u = (w/V)(x_lead − x) (docs/model.md §5.2).
+
+    Parameters
+    ----------
+    grid : ContactGrid
+    state : RollingState
+
+    Returns
+    -------
+    ndarray
+        u, grid order. [m]
+    """
     return (state.sliding_speed / state.rolling_speed) * grid.distance_from_leading_edge
 
 

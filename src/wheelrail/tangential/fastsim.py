@@ -47,7 +47,19 @@ def _parabolic_cached(grid, ellipse):
 
 def parabolic_bound(grid: ContactGrid, ellipse: tuple[float, float] | None = None):
     """Kalker's parabolic traction bound p = 2N/(πab)(1 − x²/a² − y²/b²) for an ellipse, else per strip
-    a parabola in x carrying the strip's load; exact cell averages along x. [Pa]"""
+    a parabola in x carrying the strip's load; exact cell averages along x.
+
+    Parameters
+    ----------
+    grid : ContactGrid
+    ellipse : (float, float), optional
+        Semi-axes (a, b) of a Hertz ellipse. [m]
+
+    Returns
+    -------
+    ndarray
+        The bound per cell. [Pa]
+    """
     xl = grid.half_length
     xc = grid.x_lead - xl
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -77,21 +77,55 @@ class SlidingHistory:
         self._w: list[float] = []
 
     def append(self, step_end: float, sliding_speed: float) -> None:
-        """Record the step ending at ``step_end`` [s] with sliding speed w [m/s]."""
+        """Record a step.
+
+        Parameters
+        ----------
+        step_end : float
+            When the step ends. [s]
+        sliding_speed : float
+            w over the step. [m/s]
+        """
         self._t.append(float(step_end))
         self._w.append(float(sliding_speed))
 
     def is_steady(self, transit_time: float, upto: int | None = None) -> bool:
         """Step ``upto`` (default the last) is at least as long as the transit: every bristle in the patch
-        entered during it."""
+        entered during it.
+
+        Parameters
+        ----------
+        transit_time : float
+            The time a surface point takes to cross the patch. [s]
+        upto : int, optional
+            The step (default the last).
+
+        Returns
+        -------
+        bool
+        """
         n = len(self._t) if upto is None else upto + 1
         if n < 2:
             return True
         return self._t[n - 1] - self._t[n - 2] >= transit_time
 
     def displacement(self, grid: ContactGrid, rolling_speed: float, upto: int | None = None):
-        """Bristle displacements on ``grid`` (grid order) at step ``upto`` (default the last), or ``None`` for a
-        steady passage (the models compute u = w s/V themselves). [m]"""
+        """Bristle displacements at a step, or ``None`` for a steady passage (the models compute u = w s/V
+        themselves).
+
+        Parameters
+        ----------
+        grid : ContactGrid
+        rolling_speed : float
+            V. [m/s]
+        upto : int, optional
+            The step (default the last).
+
+        Returns
+        -------
+        ndarray or None
+            u, grid order. [m]
+        """
         transit = grid.max_distance / rolling_speed if rolling_speed > 0 else math.inf
         if self.is_steady(transit, upto):
             return None

@@ -42,8 +42,27 @@ def mixed_lubrication(
     """Evaluate the mixed-lubrication wet contact on one patch (the arguments of :func:`~wheelrail.tangential.ecf.ecf`;
     ``parameters`` a :class:`~wheelrail.parameters.laws.ThirdBodyLaw` of kind ``mixed``).
 
-    ``entry_temperature`` is the temperature of both surfaces entering the contact, ``water_temperature`` that of
-    the water on the rail (default: the entry temperature) [°C]; the film thins where the contact heats it.
+    The film thins where the contact heats it.
+
+    Parameters
+    ----------
+    grid : ContactGrid
+    flexibilities : Flexibilities
+        [m/Pa]
+    state : RollingState
+    parameters : ThirdBodyLaw
+        Of kind ``mixed``.
+    options : ECFOptions, optional
+    entry_temperature : float
+        Of both surfaces entering the contact. [°C]
+    displacement : ndarray, optional
+        The transient plastic displacement carried from the last step. [m]
+    water_temperature : float, optional
+        Of the water on the rail (default: the entry temperature). [°C]
+
+    Returns
+    -------
+    TangentialResult
     """
     if getattr(parameters, "kind", None) != "mixed":
         raise InputError("the mixed model takes a mixed-lubrication law (a parameter set with law = \"mixed\", "

@@ -121,7 +121,27 @@ class ContactTotals:
     ``normal_load``, ``force_x``, ``force_y`` [N], ``moment_z`` [N m] and ``dissipated_power`` [W] are sums;
     ``mu`` = ΣF_x/ΣN; ``temperature_max`` [°C] and ``tau_max`` [Pa] the largest of the patches (NaN where no
     patch has a map); ``slip_fraction`` the load-weighted mean (NaN if any patch has none); ``max_iterations`` the
-    largest, ``n_unconverged`` the sum, ``converged`` all."""
+    largest, ``n_unconverged`` the sum, ``converged`` all.
+
+    Attributes
+    ----------
+    normal_load, force_x, force_y : float
+        [N]
+    moment_z : float
+        [N m]
+    mu : float
+        ΣF_x/ΣN. [-]
+    temperature_max : float
+        [°C]
+    tau_max : float
+        [Pa]
+    slip_fraction : float
+        [-]
+    max_iterations, n_unconverged : int
+    converged : bool
+    dissipated_power : float
+        [W]
+    """
 
     normal_load: float
     force_x: float

@@ -127,7 +127,25 @@ def contact_state(
     extra_creepage: float = 0.0,
 ) -> RollingState:
     """The :class:`RollingState` of one wheel's contact: the creepages of :func:`contact_creepages` at vehicle
-    speed V, with ``extra_creepage`` added to ξ (e.g. a braking creepage on top of the kinematic one). [-]"""
+    speed V, with ``extra_creepage`` added to ξ (e.g. a braking creepage on top of the kinematic one).
+
+    Parameters
+    ----------
+    motion : WheelsetMotion
+    rolling_radius : float
+        The wheel's rolling radius at the contact. [m]
+    contact_angle : float
+        γ. [rad]
+    lateral_position : float
+        The contact's distance from the wheelset's centre. [m]
+    side : {"right", "left"}
+    extra_creepage : float
+        Added to ξ. [-]
+
+    Returns
+    -------
+    RollingState
+    """
     xi, eta, phi = contact_creepages(motion, rolling_radius, contact_angle, lateral_position, side)
     xi = xi + check.real("extra_creepage", extra_creepage, "-")
     if not -1.0 < xi < 1.0:

@@ -45,7 +45,18 @@ class WheelThermalMemory:
         self._fluxes: list[float] = []
 
     def temperature(self, t: float) -> float:
-        """Tread temperature at time t (heat of the completed steps). [°C]"""
+        """Tread temperature (heat of the completed steps).
+
+        Parameters
+        ----------
+        t : float
+            Time. [s]
+
+        Returns
+        -------
+        float
+            [°C]
+        """
         if not self._fluxes:
             return self.ambient
         te = np.asarray(self._edges)
@@ -54,6 +65,14 @@ class WheelThermalMemory:
         return self.ambient + 2.0 / (math.sqrt(math.pi) * self.beta) * float(np.dot(q, a))
 
     def add(self, t_end: float, wheel_power: float) -> None:
-        """Record the mean power into the wheel over the step ending at t_end. [s], [W]"""
+        """Record the mean power into the wheel over a step.
+
+        Parameters
+        ----------
+        t_end : float
+            When the step ends. [s]
+        wheel_power : float
+            The mean power into the wheel. [W]
+        """
         self._edges.append(float(t_end))
         self._fluxes.append(float(wheel_power) / self.area)
