@@ -31,7 +31,10 @@ def _jit_elliptic():
     return complete_elliptic
 
 
-built = pytest.mark.skipif(_aot.load() is None, reason="compiled-ahead module not built (make install builds it)")
+#: the module of the current sources beside the package (make install builds it; one a first use built into the
+#: user's cache folder does not count: the child processes below look in their own cache folders)
+HERE_BUILT = any(Path(_aot.__file__).resolve().parent.glob(f"{_aot.module_name()}.*")) and _aot.load() is not None
+built = pytest.mark.skipif(not HERE_BUILT, reason="compiled-ahead module not built (make install builds it)")
 
 
 def test_makefile_rebuilds_on_the_same_sources():
@@ -167,7 +170,7 @@ def test_a_long_run_loads_numba_for_its_threads():
         "a = p(W / 10); b = 'numba' in sys.modules; c = p(W); print(a, b, c, 'numba' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
-    if _aot.load() is None:
+    if not HERE_BUILT:
         assert out[0] == "True"  # no compiled-ahead kernel: numba's threads are the default anyway
     else:
         assert out[:2] == ["False", "False"]

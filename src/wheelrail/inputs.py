@@ -317,6 +317,8 @@ def check_fields(fields: dict, groups: tuple = ("scenario", "contact", "model"))
     for k, v in fields.items():
         if k not in valid:
             raise InputError(f"unknown field {k!r}; valid: {', '.join(valid)}")
+        if v is None:
+            continue  # not set: the set-up's own default (what a sweep's filled-in defaults carry for these)
         out[k] = _typed(k, v)
     return out
 
@@ -823,7 +825,7 @@ def field_defaults(stop: bool = True) -> dict:
         gauge_height_mm=f"{tr.gauge_height * 1e3:g}",
         flange_back_mm=f"{tr.flange_back_distance * 1e3:g}",
         nominal_radius_mm=f"{tr.nominal_radius * 1e3:g}",
-        params="wet",
+        params=None,  # the model's own default set (ECF's wet, the mixed model's wet-mixed, ...), chosen by its entry
         interpolation="spline",
     )
     if stop:

@@ -449,12 +449,20 @@ class BrakingSimulation:
             u = history.displacement(g, st.rolling_speed, upto=i) if model.is_transient else None
             r = model.evaluate(g, fl, st, entry_temperature=entries[i], displacement=u,
                                water_temperature=water_temperature)  # fmt: skip
-            taus.append(r.tau_x if r.tau_x is not None else np.full(g.shape, np.nan))
-            temps.append(r.temperature if r.temperature is not None else np.full(g.shape, np.nan))
-            els.append((r.elastic if r.elastic is not None else np.zeros(g.shape, bool)).astype(np.int8))
+            # a model that solves on its own grid (the exact theory's elements) has no map on the run's strip grid
+            taus.append(_on_grid(r.tau_x, g.shape, np.nan))
+            temps.append(_on_grid(r.temperature, g.shape, np.nan))
+            els.append(_on_grid(r.elastic, g.shape, False).astype(np.int8))
         if names:
             out.update(tau_map=np.array(taus), T_map=np.array(temps), elastic_map=np.array(els))
         return out
+
+
+def _on_grid(values, shape, fill):
+    """``values`` where they lie on the run's grid (``shape``), else ``fill`` everywhere."""
+    if values is None or np.shape(values) != tuple(shape):
+        return np.full(shape, fill)
+    return values
 
 
 class _Recorder:

@@ -88,7 +88,8 @@ def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = No
         else:
             from wheelrail.simulation.braking import BrakingSimulation
 
-            sc, ct, md = setup_from_fields({**fields, "name": cid})
+            f = {k: v for k, v in fields.items() if v is not None}  # (None: not set, the set-up's own default)
+            sc, ct, md = setup_from_fields({**f, "name": cid})
             res = BrakingSimulation(sc, ct, md).run()
         t_store = time.perf_counter()
         summ = res.summary()
