@@ -257,6 +257,7 @@ def read_columns(path, what: str, columns: list, *, header: bool | None = None) 
     rows = [(no, [c.strip() for c in next(csv.reader([line], delimiter=delimiter))]) for no, line in lines]
     first_no, first = rows[0]
     picks, factors, said, units = [], [], [], []
+    names = None  # the header's cells, if the file has one
     if not all(is_number(c) for c in first if c):
         names = first
         rows = rows[1:]
@@ -307,7 +308,7 @@ def read_columns(path, what: str, columns: list, *, header: bool | None = None) 
             units.append(unit)
             said.append(f"column {i + 1} as {col.names[0]} [{unit}]")
     out = [[] for _ in columns]
-    shown = [None if i is None else (names[i] if "names" in locals() else f"column {i + 1}") for i in picks]
+    shown = [None if i is None else (names[i] if names is not None else f"column {i + 1}") for i in picks]
     for no, r in rows:
         try:
             vals = [col.default if i is None else float(r[i]) for i, col in zip(picks, columns)]

@@ -83,13 +83,11 @@ def run_case(fields: dict, out: str, kind: str = "braking", cid: str | None = No
         if kind == "stop":
             from wheelrail.dynamics import StopSimulation
 
-            f = {k: v for k, v in fields.items() if v is not None}
-            res = StopSimulation(**stop_from_fields(f)).run()
+            res = StopSimulation(**stop_from_fields(fields)).run()  # (None fields: not set, check_fields)
         else:
             from wheelrail.simulation.braking import BrakingSimulation
 
-            f = {k: v for k, v in fields.items() if v is not None}  # (None: not set, the set-up's own default)
-            sc, ct, md = setup_from_fields({**f, "name": cid})
+            sc, ct, md = setup_from_fields({**fields, "name": cid})
             res = BrakingSimulation(sc, ct, md).run()
         t_store = time.perf_counter()
         summ = res.summary()

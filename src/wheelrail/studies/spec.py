@@ -193,15 +193,14 @@ class SweepSpec:
         file that is missing, is refused when the spec is loaded, not case by case at run time."""
         from wheelrail.inputs import setup_from_fields, stop_from_fields
 
+        if self.kind == "stop":
+            from wheelrail.dynamics import StopSimulation
         for n, f in enumerate(self.cases(), 1):
-            given = {k: v for k, v in f.items() if v is not None}
             try:
                 if self.kind == "stop":
-                    from wheelrail.dynamics import StopSimulation
-
-                    StopSimulation(**stop_from_fields(given))  # (its own checks: the grid, the period; no map)
+                    StopSimulation(**stop_from_fields(f))  # (its own checks: the grid, the period; no map)
                 else:
-                    setup_from_fields({**given, "name": "check"})
+                    setup_from_fields({**f, "name": "check"})
             except InputError as exc:
                 changed = {k: v for k, v in f.items() if k in self.vary or k in self.zipped}
                 which = ", ".join(f"{k}={v!r}" for k, v in changed.items())
